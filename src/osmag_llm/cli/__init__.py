@@ -1,0 +1,1 @@
+"""The ``osmag`` command line tool."""

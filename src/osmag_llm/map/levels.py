@@ -1,0 +1,41 @@
+"""Level strings.  osmAG levels are strings: "-1", "0", "1", "0.5"; "1;2" means the element is on both levels.
+
+Ordering is numeric where the level parses as a number, and by text after all numeric levels otherwise.
+"""
+from typing import Iterable, List, Tuple
+
+DEFAULT_LEVEL = "0"
+
+
+def split_levels(raw: str) -> List[str]:
+    """``"1;2"`` -> ``["1", "2"]``; empty or blank -> ``[]``.  Order kept, duplicates dropped."""
+    out = []  # type: List[str]
+    for tok in (raw or "").split(";"):
+        tok = tok.strip()
+        if tok and tok not in out:
+            out.append(tok)
+    return out
+
+
+def level_sort_key(level: str) -> Tuple[int, float, str]:
+    try:
+        return (0, float(level), level)
+    except ValueError:
+        return (1, 0.0, level)
+
+
+def sorted_levels(levels: Iterable[str]) -> List[str]:
+    return sorted(set(levels), key=level_sort_key)
+
+
+def levels_overlap(a: Iterable[str], b: Iterable[str]) -> bool:
+    sa = set(a)
+    return any(x in sa for x in b)
+
+
+def same_level(a: str, b: str) -> bool:
+    """True when two level strings name the same level ("1" == "1.0")."""
+    if a == b:
+        return True
+    ka, kb = level_sort_key(a), level_sort_key(b)
+    return ka[0] == 0 and kb[0] == 0 and ka[1] == kb[1]

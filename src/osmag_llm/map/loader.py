@@ -1,0 +1,329 @@
+"""Build an :class:`OsmagMap` from an osmAG / semantic-osmAG OSM XML file.
+
+Conventions (docs/osmag_map_model.md; the C++ model implements the same):
+- metric frame ``osmag``: ENU tangent plane at the node tagged ``name=root`` (first node otherwise, with a warning);
+- references resolved by id, then name (same level first), then inferred from geometry (see :mod:`.resolve`);
+- an element without ``level`` inherits its parent's (passages: their areas'), else ``"0"``;
+- semantic nodes belong to the room their ``osmAG:parent`` names, else the smallest area containing them.
+"""
+import hashlib
+import math
+from typing import Dict, List, Optional
+
+from . import errors as W
+from . import semantic_keys as K
+from .errors import MapError
+from .geo import LocalTangentPlane
+from .geometry import polygon_area, point_in_polygon
+from .levels import DEFAULT_LEVEL, split_levels
+from .model import (BY_ID, BY_NAME, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node,
+                    OsmagMap, Passage, SemanticNode)
+from .resolve import resolve_parents, resolve_passages, resolve_ref
+from .stable_id import area_key, assign_ids, node_key
+from .xml_io import DEFAULT_MAX_BYTES, parse_osm_bytes, read_osm_file
+
+
+def load_map(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> OsmagMap:
+    """Load an osmAG file.  Raises :class:`MapError` for unusable input; untidy input gives ``map.warnings``."""
+    tree, data = read_osm_file(path, max_bytes)
+    return build_map(tree, path, data)
+
+
+def load_map_bytes(data: bytes, path: str = "<bytes>") -> OsmagMap:
+    return build_map(parse_osm_bytes(data, path), path, data)
+
+
+def _tags(el) -> Dict[str, str]:
+    out = {}
+    for t in el.findall("tag"):
+        k = t.get("k")
+        if k is not None:
+            out[k] = t.get("v", "")
+    return out
+
+
+def _coord(el, attr: str, lo: float, hi: float, path: str) -> float:
+    raw = el.get(attr)
+    eid = el.get("id", "?")
+    if raw is None:
+        raise MapError("missing %s" % attr, path, el.sourceline, "node %s" % eid)
+    try:
+        v = float(raw)
+    except ValueError:
+        raise MapError("%s '%s' is not a number" % (attr, raw), path, el.sourceline, "node %s" % eid)
+    if not math.isfinite(v) or v < lo or v > hi:
+        raise MapError("%s %s is out of range [%g, %g]" % (attr, raw, lo, hi), path, el.sourceline, "node %s" % eid)
+    return v
+
+
+def _float_tag(m: OsmagMap, tags: Dict[str, str], key: str, element: str, line) -> Optional[float]:
+    if key not in tags:
+        return None
+    try:
+        v = float(tags[key])
+        if math.isfinite(v):
+            return v
+    except ValueError:
+        pass
+    m.warnings.append(W.MapWarning(W.BAD_VALUE, "%s='%s' is not a number; ignored" % (key, tags[key]), element, line))
+    return None
+
+
+def build_map(tree, path: str, data: bytes = b"") -> OsmagMap:
+    root = tree.getroot()
+    node_els = root.findall("node")
+    way_els = root.findall("way")
+    if not node_els:
+        raise MapError("no <node> elements: not an osmAG map", path, root.sourceline, "<osm>")
+
+    # ---- nodes and origin -------------------------------------------------------------------------------------
+    raw_nodes = []
+    seen = set()
+    origin_el = None
+    for el in node_els:
+        nid = el.get("id")
+        if not nid:
+            raise MapError("node without id", path, el.sourceline, "node")
+        if nid in seen:
+            raise MapError("duplicate node id", path, el.sourceline, "node %s" % nid)
+        seen.add(nid)
+        lat = _coord(el, "lat", -90.0, 90.0, path)
+        lon = _coord(el, "lon", -180.0, 180.0, path)
+        tags = _tags(el)
+        raw_nodes.append((nid, lat, lon, tags, el.sourceline))
+        if origin_el is None and tags.get(K.NAME) == K.ROOT_NAME:
+            origin_el = (lat, lon)
+    m = OsmagMap(path=path, origin_lat=0.0, origin_lon=0.0, origin_source="root", tree=tree,
+                 content_hash=hashlib.sha256(data).hexdigest() if data else "")
+    if origin_el is None:
+        origin_el = (raw_nodes[0][1], raw_nodes[0][2])
+        m.origin_source = "first_node"
+        m.warnings.append(W.MapWarning(W.NO_ROOT, "no node tagged name=root; the first node (%s) is the origin"
+                                       % raw_nodes[0][0], "<osm>", root.sourceline))
+    m.origin_lat, m.origin_lon = origin_el
+    ltp = LocalTangentPlane(m.origin_lat, m.origin_lon)
+    for nid, lat, lon, tags, line in raw_nodes:
+        x, y = ltp.forward(lat, lon)
+        m.nodes[nid] = Node(nid, lat, lon, x, y, tags, line)
+
+    # ---- ways -------------------------------------------------------------------------------------------------
+    referenced = set()
+    way_ids = set()
+    for el in way_els:
+        wid = el.get("id")
+        if not wid:
+            raise MapError("way without id", path, el.sourceline, "way")
+        if wid in way_ids:
+            raise MapError("duplicate way id", path, el.sourceline, "way %s" % wid)
+        way_ids.add(wid)
+        tags = _tags(el)
+        refs = []
+        for nd in el.findall("nd"):
+            ref = nd.get("ref")
+            if ref not in m.nodes:
+                raise MapError("references node %s which does not exist" % ref, path, nd.sourceline,
+                               "way %s" % wid)
+            refs.append(ref)
+        referenced.update(refs)
+        name = tags.get(K.NAME, "")
+        elabel = "way %s '%s'" % (wid, name) if name else "way %s" % wid
+        wtype = tags.get(K.TYPE, "")
+        if wtype == "area":
+            _add_area(m, wid, name, elabel, refs, tags, el.sourceline, path)
+        elif wtype == "passage":
+            _add_passage(m, wid, name, elabel, refs, tags, el.sourceline, path)
+        elif any(k.startswith(K.FURNITURE_PREFIX) for k in tags):
+            pts = [(m.nodes[r].x, m.nodes[r].y) for r in refs]
+            closed = len(refs) > 2 and refs[0] == refs[-1]
+            if closed:
+                pts = pts[:-1]
+            m.furniture[wid] = Furniture(wid, tags.get("osmAG:furniture_name", name),
+                                         tags.get("osmAG:furniture_type", ""), refs, pts, closed, tags,
+                                         tags.get(K.PARENT, ""), el.sourceline)
+
+    for nid, node in m.nodes.items():
+        if nid not in referenced and not node.tags:
+            m.warnings.append(W.MapWarning(W.UNREFERENCED_NODE, "untagged node used by no way", "node %s" % nid,
+                                           node.line))
+
+    # ---- references, levels -----------------------------------------------------------------------------------
+    resolve_parents(m)
+    _inherit_area_levels(m)
+    resolve_passages(m)
+    _passage_levels(m)
+    _duplicate_names(m)
+    _area_ids(m)
+    _semantic_nodes(m, path)
+    return m
+
+
+def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
+    ring = list(refs)
+    if len(ring) >= 2 and ring[0] == ring[-1]:
+        ring = ring[:-1]
+    elif ring:
+        m.warnings.append(W.MapWarning(W.UNCLOSED_RING, "area ring is not closed; closed it", elabel, line))
+    distinct = []
+    for r in ring:
+        if not distinct or distinct[-1] != r:
+            distinct.append(r)
+    if len(distinct) > 1 and distinct[0] == distinct[-1]:
+        distinct.pop()
+    pts = [(m.nodes[r].x, m.nodes[r].y) for r in distinct]
+    if len(set(pts)) < 3:
+        raise MapError("area has %d distinct points, needs at least 3" % len(set(pts)), path, line, elabel)
+    a = Area(id=wid, name=name, level_raw=tags.get(K.LEVEL, "").strip(), levels=split_levels(tags.get(K.LEVEL, "")),
+             area_type=tags.get(K.AREA_TYPE, ""), usage=tags.get(K.AREA_USAGE, ""), height=None,
+             node_ids=distinct, polygon=pts, tags=tags, line=line, parent_ref=tags.get(K.PARENT, "").strip(),
+             description=tags.get(K.DESCRIPTION, ""))
+    a.height = _float_tag(m, tags, K.HEIGHT, elabel, line)
+    a.area_m2 = polygon_area(pts)
+    m.areas[wid] = a
+
+
+def _add_passage(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
+    if len(refs) < 2 or refs[0] == refs[-1] and len(set(refs)) < 2:
+        raise MapError("passage has %d distinct nodes, needs 2" % len(set(refs)), path, line, elabel)
+    if len(refs) > 2:
+        m.warnings.append(W.MapWarning(W.PASSAGE_EXTRA_NODES, "passage has %d nodes; its end points are used"
+                                       % len(refs), elabel, line))
+    a, b = m.nodes[refs[0]], m.nodes[refs[-1]]
+    m.passages[wid] = Passage(id=wid, name=name, level_raw=tags.get(K.LEVEL, "").strip(),
+                              levels=split_levels(tags.get(K.LEVEL, "")), passage_type=tags.get(K.PASSAGE_TYPE, ""),
+                              node_ids=[refs[0], refs[-1]], a=(a.x, a.y), b=(b.x, b.y), tags=tags, line=line,
+                              from_ref=tags.get(K.FROM, "").strip(), to_ref=tags.get(K.TO, "").strip())
+
+
+def _inherit_area_levels(m: OsmagMap) -> None:
+    done = {}  # type: Dict[str, List[str]]
+
+    def eff(aid: str, depth: int = 0) -> List[str]:
+        if aid in done:
+            return done[aid]
+        a = m.areas[aid]
+        if a.levels:
+            lv = a.levels
+        elif a.parent is not None and depth < 64:
+            lv = eff(a.parent, depth + 1)
+        else:
+            lv = [DEFAULT_LEVEL]
+        done[aid] = list(lv)
+        return done[aid]
+
+    for aid in m.areas:
+        m.areas[aid].levels = eff(aid)
+
+
+def _passage_levels(m: OsmagMap) -> None:
+    for p in m.passages.values():
+        if p.levels:
+            continue
+        fa = m.areas[p.from_area].levels if p.from_area else []
+        ta = m.areas[p.to_area].levels if p.to_area else []
+        both = [lv for lv in fa if lv in ta]
+        p.levels = both or list(fa or ta or [DEFAULT_LEVEL])
+
+
+def _duplicate_names(m: OsmagMap) -> None:
+    seen = {}  # type: Dict[tuple, Area]
+    for a in m.areas.values():
+        if not a.name:
+            continue
+        for lv in a.levels:
+            other = seen.get((a.name, lv))
+            if other is not None and other.id != a.id:
+                m.warnings.append(W.MapWarning(W.DUPLICATE_NAME, "area name '%s' on level %s is also used by way %s"
+                                               % (a.name, lv, other.id), a.label(), a.line))
+                break
+            seen[(a.name, lv)] = a
+
+
+def _area_ids(m: OsmagMap) -> None:
+    keys, prefixes = {}, {}
+    for a in m.areas.values():
+        lat = sum(m.nodes[n].lat for n in a.node_ids) / len(a.node_ids)
+        lon = sum(m.nodes[n].lon for n in a.node_ids) / len(a.node_ids)
+        keys[a.id] = area_key(a.name, a.level_raw, lat, lon)
+        prefixes[a.id] = "r"
+    ids = assign_ids(keys, prefixes)
+    explicit = _explicit_ids(m, [(a.id, a.tags, a.label(), a.line) for a in m.areas.values()])
+    for a in m.areas.values():
+        a.sid = explicit.get(a.id, ids[a.id])
+
+
+def _explicit_ids(m: OsmagMap, elems) -> Dict[str, str]:
+    out, used = {}, {}
+    for eid, tags, label, line in elems:
+        v = tags.get(K.STABLE_ID, "").strip()
+        if not v:
+            continue
+        if v in used:
+            m.warnings.append(W.MapWarning(W.DUPLICATE_STABLE_ID, "%s '%s' is also used by %s; derived id used"
+                                           % (K.STABLE_ID, v, used[v]), label, line))
+            continue
+        used[v] = label
+        out[eid] = v
+    return out
+
+
+def _split_observed(text: str) -> List[str]:
+    items = []
+    for part in text.replace(";", ",").replace("\n", ",").split(","):
+        part = part.strip().strip(".").strip()
+        if part and part not in items:
+            items.append(part)
+    return items
+
+
+def _semantic_nodes(m: OsmagMap, path: str) -> None:
+    found = []
+    for n in m.nodes.values():
+        if K.OBJECT_NAME in n.tags:
+            found.append((n, OBJECT, n.tags[K.OBJECT_NAME].strip()))
+        elif K.OBSERVED_OBJECT in n.tags:
+            found.append((n, VIEWPOINT, n.tags[K.OBSERVED_OBJECT].strip()))
+    keys = {n.id: node_key(kind, label, n.lat, n.lon) for n, kind, label in found}
+    prefixes = {n.id: ("o" if kind == OBJECT else "v") for n, kind, _ in found}
+    ids = assign_ids(keys, prefixes)
+    explicit = _explicit_ids(m, [(n.id, n.tags, "node %s" % n.id, n.line) for n, _, _ in found])
+    used = set(a.sid for a in m.areas.values())
+    for n, kind, label in found:
+        elabel = "node %s '%s'" % (n.id, label[:40])
+        sid = explicit.get(n.id, ids[n.id])
+        if sid in used:
+            m.warnings.append(W.MapWarning(W.DUPLICATE_STABLE_ID, "stable id '%s' clashes; derived id used" % sid,
+                                           elabel, n.line))
+            sid = ids[n.id]
+        used.add(sid)
+        levels = split_levels(n.tags.get(K.LEVEL, ""))
+        room, how = resolve_ref(m, n.tags.get(K.PARENT, "").strip(), levels)
+        p = (n.x, n.y)
+        if room is not None:
+            if not m.areas[room].contains(p):
+                m.warnings.append(W.MapWarning(W.SEMANTIC_OUTSIDE_ROOM, "lies outside its osmAG:parent %s"
+                                               % m.areas[room].label(), elabel, n.line))
+        else:
+            cand = None
+            for lv in (levels or [None]):
+                cand = m.area_at(p, lv)
+                if cand is not None:
+                    break
+            if cand is not None:
+                if n.tags.get(K.PARENT):
+                    m.warnings.append(W.MapWarning(W.REF_INFERRED, "osmAG:parent '%s' matches no area; room %s "
+                                                   "inferred by containment" % (n.tags[K.PARENT], cand.label()),
+                                                   elabel, n.line))
+                room, how = cand.id, INFERRED if n.tags.get(K.PARENT) else NONE
+            else:
+                how = UNRESOLVED
+                m.warnings.append(W.MapWarning(W.SEMANTIC_NO_ROOM, "lies in no area%s" %
+                                               (" on level %s" % ";".join(levels) if levels else ""), elabel, n.line))
+        if n.tags.get(K.PARENT):
+            m.ref_stats.add(how)
+        level = levels[0] if levels else (m.areas[room].levels[0] if room else DEFAULT_LEVEL)
+        observed = [label] if kind == OBJECT else _split_observed(label)
+        s = SemanticNode(id=n.id, sid=sid, kind=kind, label=label, observed=observed, x=n.x, y=n.y, lat=n.lat,
+                         lon=n.lon, level=level, room=room, room_how=how, tags=n.tags, line=n.line)
+        s.z = _float_tag(m, n.tags, K.Z, elabel, n.line)
+        s.yaw = _float_tag(m, n.tags, K.YAW, elabel, n.line)
+        m.semantic_nodes[sid] = s

@@ -1,0 +1,80 @@
+"""Safe reading and atomic writing of OSM XML (lxml).
+
+The parser never resolves entities, never loads a DTD and never touches the network; a document with a DOCTYPE
+that declares entities is refused (billion laughs).  Files over ``max_bytes`` are refused before reading.
+"""
+import os
+import tempfile
+
+from lxml import etree
+
+from .errors import MapError
+
+DEFAULT_MAX_BYTES = 200 * 1024 * 1024
+
+
+def _parser() -> "etree.XMLParser":
+    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
+                           huge_tree=False, remove_blank_text=False, remove_comments=False)
+
+
+def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
+    if not data.strip():
+        raise MapError("empty file", path)
+    try:
+        root = etree.fromstring(data, parser=_parser())
+    except etree.XMLSyntaxError as e:
+        line = e.position[0] if getattr(e, "position", None) else None
+        raise MapError("not well-formed XML: %s" % (e.msg if hasattr(e, "msg") else e), path, line)
+    except ValueError as e:  # e.g. unicode strings with encoding declaration
+        raise MapError("not XML: %s" % e, path)
+    tree = root.getroottree()
+    dt = tree.docinfo
+    if dt.internalDTD is not None or (dt.doctype or "").strip():
+        raise MapError("DOCTYPE/DTD is not allowed in osmAG files (entities are never expanded)", path,
+                       1, "<!DOCTYPE>")
+    if not isinstance(root.tag, str) or root.tag != "osm":
+        raise MapError("root element is <%s>, expected <osm>" % (root.tag if isinstance(root.tag, str) else "?"),
+                       path, root.sourceline, "<%s>" % root.tag)
+    for el in root.iter():
+        if isinstance(el, etree._Entity):
+            raise MapError("entity references are not allowed", path, el.sourceline, "&%s;" % el.name)
+    return tree
+
+
+def read_osm_file(path: str, max_bytes: int = DEFAULT_MAX_BYTES):
+    """Returns (tree, raw bytes)."""
+    try:
+        size = os.path.getsize(path)
+    except OSError as e:
+        raise MapError("cannot read file: %s" % e.strerror, path)
+    if size > max_bytes:
+        raise MapError("file is %d bytes, over the limit of %d bytes (max_bytes)" % (size, max_bytes), path)
+    try:
+        with open(path, "rb") as f:
+            data = f.read(max_bytes + 1)
+    except OSError as e:
+        raise MapError("cannot read file: %s" % e.strerror, path)
+    return parse_osm_bytes(data, path), data
+
+
+def write_atomic(path: str, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file in the same directory and an atomic rename."""
+    d = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".%s." % os.path.basename(path), suffix=".tmp", dir=d)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        if os.path.exists(path):
+            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def tree_to_bytes(tree) -> bytes:
+    return etree.tostring(tree, xml_declaration=True, encoding="UTF-8")
