@@ -1,0 +1,26 @@
+# osmag_llm: build, test and demo entry points (see docs/building.md).
+#   make build     system packages, venvs and catkin_make (tools/setup.sh; idempotent)
+#   make test      build, then every test suite (tools/run_tests.sh); last line: N passed, N failed, N skipped
+#   make demo      build, then tools/demo.sh
+#   make clean     remove the catkin build/devel spaces and test results (keeps the venvs)
+#   make distclean remove all of .ws/ (venvs too)
+SHELL := /bin/bash
+.DEFAULT_GOAL := build
+.PHONY: setup build test demo clean distclean
+
+setup build:
+	@bash tools/setup.sh
+
+test: setup
+	@bash tools/run_tests.sh
+
+demo: setup
+	@if [ ! -f tools/demo.sh ]; then \
+	  echo "make demo: tools/demo.sh does not exist yet (nothing to demo)"; exit 1; fi
+	@bash tools/demo.sh
+
+clean:
+	rm -rf .ws/catkin/build .ws/catkin/devel .ws/catkin/install .ws/test_results .ws/logs .ws/ros_home
+
+distclean:
+	rm -rf .ws

@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# Set up everything osmag_llm needs to build and test, idempotently:
+#   1. system packages: Debian 12 -> apt-get install the missing ones of tools/debian_packages.txt;
+#      Ubuntu + /opt/ros/noetic -> rosdep install --from-paths . --ignore-src -y
+#   2. venvs: .ws/venv (ROS python, system site packages) and .ws/venv38 (Python 3.8, ROS-free);
+#      pip runs only when the requirements file changed
+#   3. catkin_make in .ws/catkin (src/osmag_llm -> the repository)
+# Usage: tools/setup.sh [deps] [venv] [build]    (no argument = all three)
+# Environment: OSMAG_SKIP_APT=1, OSMAG_SKIP_VENV38=1, OSMAG_PY38=/path/to/python3.8,
+#              OSMAG_JOBS=2, OSMAG_BUILD_TYPE=RelWithDebInfo, OSMAG_VERBOSE=1, OSMAG_CMAKE_ARGS="..."
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+WS="$ROOT/.ws"
+CATKIN_WS="$WS/catkin"
+ROS_PY=/usr/bin/python3
+export PATH="/usr/bin:$PATH"   # ROS tools and python first, not pyenv's
+JOBS="${OSMAG_JOBS:-2}"
+BUILD_TYPE="${OSMAG_BUILD_TYPE:-RelWithDebInfo}"
+
+log() { echo "[setup] $*"; }
+die() { echo "[setup] ERROR: $*" >&2; exit 1; }
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+hash_of() { cat "$@" 2>/dev/null | sha256sum | cut -d' ' -f1; }
+
+ensure_ws_dir() {
+  mkdir -p "$CATKIN_WS/src" "$WS/logs"
+  # .ws is inside the package: never let catkin / rospack crawl into it.
+  [ -f "$WS/CATKIN_IGNORE" ] || touch "$WS/CATKIN_IGNORE"
+  local link="$CATKIN_WS/src/osmag_llm"
+  if [ ! -L "$link" ] || [ "$(readlink "$link")" != "../../.." ]; then
+    rm -rf "$link"
+    ln -s ../../.. "$link"
+  fi
+}
+
+# ------------------------------------------------------------------ 1. system packages
+step_deps() {
+  if [ "${OSMAG_SKIP_APT:-0}" = 1 ]; then log "system packages: skipped (OSMAG_SKIP_APT=1)"; return; fi
+  if [ -f /opt/ros/noetic/setup.bash ]; then
+    set +u; source /opt/ros/noetic/setup.bash; set -u
+    command -v rosdep >/dev/null || die "rosdep not found: apt-get install python3-rosdep"
+    if [ ! -d /etc/ros/rosdep/sources.list.d ]; then
+      log "rosdep init"; as_root rosdep init
+    fi
+    if [ ! -d "$HOME/.ros/rosdep/sources.cache" ]; then log "rosdep update"; rosdep update; fi
+    if rosdep check --from-paths "$ROOT" --ignore-src >/dev/null 2>&1; then
+      log "system packages: all rosdep keys installed"
+    else
+      log "rosdep install --from-paths . --ignore-src -y"
+      (cd "$ROOT" && rosdep install --from-paths . --ignore-src -y)
+    fi
+    return
+  fi
+  command -v dpkg-query >/dev/null || die "neither /opt/ros/noetic nor dpkg found: install the packages of tools/debian_packages.txt by hand (see docs/building.md)"
+  local pkgs missing=()
+  mapfile -t pkgs < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$ROOT/tools/debian_packages.txt" | grep -v '^$')
+  local status
+  for p in "${pkgs[@]}"; do
+    status="$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)"
+    [ "$status" = installed ] || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "system packages: all ${#pkgs[@]} of tools/debian_packages.txt installed"
+    return
+  fi
+  log "apt-get install ${missing[*]}"
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+    >"$WS/logs/apt.log" 2>&1 || { tail -n 30 "$WS/logs/apt.log"; die "apt-get install failed (log: .ws/logs/apt.log)"; }
+}
+
+# ------------------------------------------------------------------ 2. venvs
+# make_venv DIR PYTHON REQUIREMENTS [venv args...]
+make_venv() {
+  local dir="$1" py="$2" req="$3"; shift 3
+  if [ ! -x "$dir/bin/python" ] || ! "$dir/bin/python" -c 'import sys' >/dev/null 2>&1; then
+    log "creating venv ${dir#$ROOT/} ($("$py" --version 2>&1))"
+    rm -rf "$dir"
+    "$py" -m venv "$@" "$dir" || die "could not create venv ${dir#$ROOT/} with $py (on Debian/Ubuntu: apt-get install python3-venv)"
+  fi
+  local want have
+  want="$(hash_of "$req")-$("$dir/bin/python" -c 'import sys; print(sys.version.split()[0])')"
+  have="$(cat "$dir/.osmag_requirements_stamp" 2>/dev/null || true)"
+  if [ "$want" = "$have" ]; then
+    log "venv ${dir#$ROOT/}: requirements up to date"
+    return
+  fi
+  log "venv ${dir#$ROOT/}: pip install -r ${req#$ROOT/}"
+  "$dir/bin/python" -m pip install -q --disable-pip-version-check -r "$req" \
+    >"$WS/logs/pip-$(basename "$dir").log" 2>&1 \
+    || { tail -n 30 "$WS/logs/pip-$(basename "$dir").log"; die "pip install failed for ${dir#$ROOT/} (log: .ws/logs/pip-$(basename "$dir").log)"; }
+  echo "$want" >"$dir/.osmag_requirements_stamp"
+}
+
+find_py38() {
+  if [ -n "${OSMAG_PY38:-}" ]; then echo "$OSMAG_PY38"; return; fi
+  local root
+  root="$(pyenv root 2>/dev/null || echo "$HOME/.pyenv")"
+  local c
+  for c in "$root/versions/3.8.18/bin/python" "$root"/versions/3.8.*/bin/python /usr/bin/python3.8; do
+    if [ -x "$c" ]; then echo "$c"; return; fi
+  done
+}
+
+step_venv() {
+  mkdir -p "$WS/logs"
+  [ -x "$ROS_PY" ] || die "$ROS_PY not found"
+  make_venv "$WS/venv" "$ROS_PY" "$ROOT/tools/python_requirements.txt" --system-site-packages
+  if [ "${OSMAG_SKIP_VENV38:-0}" = 1 ]; then log "venv .ws/venv38: skipped (OSMAG_SKIP_VENV38=1)"; return; fi
+  local py38
+  py38="$(find_py38)"
+  if [ -z "$py38" ]; then
+    log "venv .ws/venv38: SKIPPED, no Python 3.8 found (pyenv 3.8.x or /usr/bin/python3.8; set OSMAG_PY38=...)"
+    rm -rf "$WS/venv38"
+    return
+  fi
+  make_venv "$WS/venv38" "$py38" "$ROOT/tools/python38_requirements.txt"
+}
+
+# ------------------------------------------------------------------ 3. catkin_make
+step_build() {
+  ensure_ws_dir
+  if [ -f /opt/ros/noetic/setup.bash ]; then
+    set +u; source /opt/ros/noetic/setup.bash; set -u
+  fi
+  command -v catkin_make >/dev/null || die "catkin_make not found (run tools/setup.sh deps)"
+  local args=(-DPYTHON_EXECUTABLE="$ROS_PY" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -j"$JOBS")
+  # shellcheck disable=SC2206
+  [ -n "${OSMAG_CMAKE_ARGS:-}" ] && args+=(${OSMAG_CMAKE_ARGS})
+  # catkin_make re-runs CMake only when these arguments change; CMake re-runs by itself
+  # when CMakeLists.txt, cmake/*.cmake or the msg/srv/action directories change.
+  local logf="$WS/logs/catkin_make.log"
+  log "catkin_make in .ws/catkin (log: .ws/logs/catkin_make.log)"
+  if [ "${OSMAG_VERBOSE:-0}" = 1 ]; then
+    (cd "$CATKIN_WS" && catkin_make "${args[@]}") 2>&1 | tee "$logf" || die "catkin_make failed"
+  else
+    if ! (cd "$CATKIN_WS" && catkin_make "${args[@]}") >"$logf" 2>&1; then
+      grep -n -E 'error|Error|ERROR' "$logf" | head -n 40 || true
+      echo "----- last lines of .ws/logs/catkin_make.log -----"
+      tail -n 40 "$logf"
+      die "catkin_make failed"
+    fi
+    grep -E '^-- osmag_llm: ' "$logf" | sed 's/^-- /[setup]   /' | awk '!seen[$0]++' || true
+  fi
+  log "devel space ready: source .ws/catkin/devel/setup.bash"
+}
+
+steps=("$@")
+[ ${#steps[@]} -eq 0 ] && steps=(deps venv build)
+for s in "${steps[@]}"; do
+  case "$s" in
+    deps) step_deps ;;
+    venv) step_venv ;;
+    build) step_build ;;
+    *) die "unknown step '$s' (deps, venv, build)" ;;
+  esac
+done
