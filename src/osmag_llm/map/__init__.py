@@ -6,10 +6,10 @@
 """
 from .errors import MapError, MapWarning
 from .loader import build_map, load_map, load_map_bytes
-from .model import (BY_ID, BY_NAME, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node, OsmagMap,
+from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node, OsmagMap,
                     Passage, RefStats, SemanticNode)
 from .geo import LocalTangentPlane
 
 __all__ = ["MapError", "MapWarning", "load_map", "load_map_bytes", "build_map", "OsmagMap", "Area", "Passage",
            "Node", "Furniture", "SemanticNode", "RefStats", "LocalTangentPlane", "OBJECT", "VIEWPOINT", "BY_ID",
-           "BY_NAME", "INFERRED", "NONE", "UNRESOLVED"]
+           "BY_NAME", "CONTAINED", "INFERRED", "NONE", "UNRESOLVED"]

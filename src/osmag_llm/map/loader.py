@@ -16,9 +16,9 @@ from .errors import MapError
 from .geo import LocalTangentPlane
 from .geometry import polygon_area, point_in_polygon
 from .levels import DEFAULT_LEVEL, split_levels
-from .model import (BY_ID, BY_NAME, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node,
+from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node,
                     OsmagMap, Passage, SemanticNode)
-from .resolve import resolve_parents, resolve_passages, resolve_ref
+from .resolve import describe_failure, resolve_parents, resolve_passages, resolve_ref
 from .stable_id import area_key, assign_ids, node_key
 from .xml_io import DEFAULT_MAX_BYTES, parse_osm_bytes, read_osm_file
 
@@ -310,10 +310,12 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
                     break
             if cand is not None:
                 if n.tags.get(K.PARENT):
-                    m.warnings.append(W.MapWarning(W.REF_INFERRED, "osmAG:parent '%s' matches no area; room %s "
-                                                   "inferred by containment" % (n.tags[K.PARENT], cand.label()),
+                    m.warnings.append(W.MapWarning(W.REF_INFERRED, "osmAG:parent '%s' %s; room %s inferred by "
+                                                   "containment" % (n.tags[K.PARENT],
+                                                                    describe_failure(m, n.tags[K.PARENT]),
+                                                                    cand.label()),
                                                    elabel, n.line))
-                room, how = cand.id, INFERRED if n.tags.get(K.PARENT) else NONE
+                room, how = cand.id, INFERRED if n.tags.get(K.PARENT) else CONTAINED
             else:
                 how = UNRESOLVED
                 m.warnings.append(W.MapWarning(W.SEMANTIC_NO_ROOM, "lies in no area%s" %

@@ -11,6 +11,7 @@ BY_NAME = "name"
 INFERRED = "inferred"
 UNRESOLVED = "unresolved"
 NONE = "none"          # no reference tag and nothing to infer
+CONTAINED = "contained"  # semantic node without osmAG:parent: room = the smallest area containing it
 
 
 @dataclass

@@ -33,6 +33,14 @@ def resolve_ref(m: OsmagMap, value: str, levels: List[str], exclude: Optional[st
     return None, UNRESOLVED
 
 
+def describe_failure(m: OsmagMap, value: str) -> str:
+    """Why ``value`` did not resolve: it names nothing, or it names several areas none of them on the level."""
+    n = sum(1 for a in m.areas.values() if a.name == value)
+    if n > 1:
+        return "matches %d areas named '%s' and the level does not single one out" % (n, value)
+    return "matches no area"
+
+
 def _warn(m: OsmagMap, code: str, msg: str, element: str, line) -> None:
     m.warnings.append(W.MapWarning(code, msg, element, line))
 
@@ -46,11 +54,11 @@ def resolve_parents(m: OsmagMap) -> None:
             pid = infer_parent(m, a)
             if pid is not None:
                 how = INFERRED
-                _warn(m, W.REF_INFERRED, "osmAG:parent '%s' matches no area; inferred parent %s by containment"
-                      % (a.parent_ref, m.areas[pid].label()), a.label(), a.line)
+                _warn(m, W.REF_INFERRED, "osmAG:parent '%s' %s; inferred parent %s by containment"
+                      % (a.parent_ref, describe_failure(m, a.parent_ref), m.areas[pid].label()), a.label(), a.line)
             else:
-                _warn(m, W.REF_UNRESOLVED, "osmAG:parent '%s' matches no area and no containing area was found"
-                      % a.parent_ref, a.label(), a.line)
+                _warn(m, W.REF_UNRESOLVED, "osmAG:parent '%s' %s and no containing area was found"
+                      % (a.parent_ref, describe_failure(m, a.parent_ref)), a.label(), a.line)
         a.parent, a.parent_how = pid, how
         m.ref_stats.add(how)
     _break_cycles(m)
@@ -157,7 +165,7 @@ def resolve_passages(m: OsmagMap) -> None:
                 if pick:
                     tid, thow = pick[0], INFERRED
             for side, ref, aid, how in (("from", p.from_ref, fid, fhow), ("to", p.to_ref, tid, thow)):
-                what = "osmAG:%s '%s' matches no area" % (side, ref) if ref else "no osmAG:%s" % side
+                what = ("osmAG:%s '%s' %s" % (side, ref, describe_failure(m, ref))) if ref else "no osmAG:%s" % side
                 if how == INFERRED:
                     _warn(m, W.REF_INFERRED, "%s; inferred %s from the areas either side of the passage"
                           % (what, m.areas[aid].label()), p.label(), p.line)

@@ -18,9 +18,19 @@ def _parser() -> "etree.XMLParser":
                            huge_tree=False, remove_blank_text=False, remove_comments=False)
 
 
+def _refuse_doctype(data: bytes, path: str) -> None:
+    """A DOCTYPE in the prolog (before the root element) is refused before parsing: entities are never expanded."""
+    head = data[:data.find(b"<osm")] if b"<osm" in data else data
+    i = head.upper().find(b"<!DOCTYPE")
+    if i >= 0:
+        raise MapError("DOCTYPE/DTD is not allowed in osmAG files (entities are never expanded)", path,
+                       head.count(b"\n", 0, i) + 1, "<!DOCTYPE>")
+
+
 def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
     if not data.strip():
         raise MapError("empty file", path)
+    _refuse_doctype(data, path)
     try:
         root = etree.fromstring(data, parser=_parser())
     except etree.XMLSyntaxError as e:

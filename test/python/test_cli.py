@@ -1,0 +1,72 @@
+"""The osmag CLI: info, validate, strip, dump, align, native dispatch."""
+import json
+import os
+import subprocess
+import sys
+
+from conftest import DATA, REPO
+
+OSMAG = [sys.executable, os.path.join(REPO, "scripts", "osmag")]
+
+
+def run(*args):
+    r = subprocess.run(OSMAG + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, timeout=120)
+    return r.returncode, r.stdout, r.stderr
+
+
+def test_info_counts():
+    rc, out, err = run("info", os.path.join(DATA, "maps", "multilevel.osm"))
+    assert rc == 0, err
+    assert "levels: 4 (-1, 0.5, 1, 2)" in out
+    assert "areas: 10" in out and "passage graph: 4 edges" in out
+    assert "references: 0 by id, 15 by name, 0 inferred, 0 unresolved" in out
+
+
+def test_info_shared_shanghaitech(shared_maps_dir):
+    rc, out, _ = run("info", os.path.join(shared_maps_dir, "shanghaitech_d2_1_2F_3F.osm"))
+    assert rc == 0
+    assert "levels: 3 (1, 2, 3)" in out and "areas: 73" in out and "passages: 97" in out
+    assert "inferred" in out
+
+
+def test_validate_exit_codes():
+    assert run("validate", os.path.join(DATA, "maps", "two_rooms.osm"))[0] == 0
+    rc, out, _ = run("validate", os.path.join(DATA, "maps", "untidy.osm"))
+    assert rc == 1 and "unclosed_ring" in out and "6 warnings" in out
+    rc, out, _ = run("validate", os.path.join(DATA, "errors", "bad_lat.osm"))
+    assert rc == 1 and "error:" in out and "node -2" in out
+
+
+def test_strip_has_no_coordinates():
+    rc, out, _ = run("strip", os.path.join(DATA, "maps", "semantic.osm"))
+    assert rc == 0
+    assert "kitchen" in out and "measuring cup" in out and "fridge" in out
+    assert "31.0" not in out and "121.0" not in out and "lat" not in out
+
+
+def test_dump_is_json():
+    rc, out, _ = run("dump", os.path.join(DATA, "maps", "two_rooms.osm"))
+    d = json.loads(out)
+    assert rc == 0 and len(d["areas"]) == 3 and d["graph_edges"] == [["-101", "-102", "-103"]]
+
+
+def test_align_cli(tmp_path):
+    p = tmp_path / "pairs.txt"
+    p.write_text("# map_x map_y osmag_x osmag_y\n0 0 10 5\n1 0 10 6\n0 2 8 5\n")
+    rc, out, _ = run("align", "--pairs", str(p))
+    assert rc == 0 and "yaw 1.570796" in out and "rms residual 0.000" in out
+    p.write_text("0 0 10\n")
+    rc, _, err = run("align", "--pairs", str(p))
+    assert rc == 1 and "expected 4 numbers" in err and "Traceback" not in err
+
+
+def test_native_subcommand_message_when_not_built():
+    env = dict(os.environ, OSMAG_LLM_BIN_DIR="/nonexistent", CMAKE_PREFIX_PATH="")
+    r = subprocess.run(OSMAG + ["render", "--help"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, env=env, cwd="/", timeout=60)
+    from osmag_llm.cli.native import find_binary
+    if find_binary("osmag_render"):   # built in this checkout's workspace: it must run instead
+        assert "not built" not in r.stderr
+    else:
+        assert r.returncode == 2 and "osmag_render" in r.stderr and "not built" in r.stderr
