@@ -66,6 +66,7 @@
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-venv</test_depend>
 
   <export>
     <costmap_2d plugin="${prefix}/costmap_plugins.xml"/>

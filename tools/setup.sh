@@ -18,6 +18,8 @@ export PATH="/usr/bin:$PATH"   # ROS tools and python first, not pyenv's
 JOBS="${OSMAG_JOBS:-2}"
 BUILD_TYPE="${OSMAG_BUILD_TYPE:-RelWithDebInfo}"
 
+mkdir -p "$WS/logs"
+
 log() { echo "[setup] $*"; }
 die() { echo "[setup] ERROR: $*" >&2; exit 1; }
 
@@ -81,7 +83,11 @@ make_venv() {
   if [ ! -x "$dir/bin/python" ] || ! "$dir/bin/python" -c 'import sys' >/dev/null 2>&1; then
     log "creating venv ${dir#$ROOT/} ($("$py" --version 2>&1))"
     rm -rf "$dir"
-    "$py" -m venv "$@" "$dir" || die "could not create venv ${dir#$ROOT/} with $py (on Debian/Ubuntu: apt-get install python3-venv)"
+    if ! "$py" -m venv "$@" "$dir" >"$WS/logs/venv-$(basename "$dir").log" 2>&1; then
+      cat "$WS/logs/venv-$(basename "$dir").log" >&2
+      rm -rf "$dir"
+      return 2
+    fi
   fi
   local want have
   want="$(hash_of "$req")-$("$dir/bin/python" -c 'import sys; print(sys.version.split()[0])')"
@@ -110,16 +116,18 @@ find_py38() {
 step_venv() {
   mkdir -p "$WS/logs"
   [ -x "$ROS_PY" ] || die "$ROS_PY not found"
-  make_venv "$WS/venv" "$ROS_PY" "$ROOT/tools/python_requirements.txt" --system-site-packages
+  make_venv "$WS/venv" "$ROS_PY" "$ROOT/tools/python_requirements.txt" --system-site-packages \
+    || die "could not create .ws/venv with $ROS_PY (apt-get install python3-venv)"
   if [ "${OSMAG_SKIP_VENV38:-0}" = 1 ]; then log "venv .ws/venv38: skipped (OSMAG_SKIP_VENV38=1)"; return; fi
   local py38
   py38="$(find_py38)"
-  if [ -z "$py38" ]; then
-    log "venv .ws/venv38: SKIPPED, no Python 3.8 found (pyenv 3.8.x or /usr/bin/python3.8; set OSMAG_PY38=...)"
+  if [ -z "$py38" ] || [ ! -x "$py38" ]; then
+    log "venv .ws/venv38: SKIPPED, no Python 3.8 found (${py38:-pyenv 3.8.x or /usr/bin/python3.8}; set OSMAG_PY38=...)"
     rm -rf "$WS/venv38"
     return
   fi
-  make_venv "$WS/venv38" "$py38" "$ROOT/tools/python38_requirements.txt"
+  make_venv "$WS/venv38" "$py38" "$ROOT/tools/python38_requirements.txt" \
+    || log "venv .ws/venv38: SKIPPED, $py38 could not make a venv (apt-get install python3-venv / python3.8-venv)"
 }
 
 # ------------------------------------------------------------------ 3. catkin_make
