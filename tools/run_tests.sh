@@ -41,6 +41,10 @@ read -r -a extra_pytest <<<"${OSMAG_PYTEST_ARGS:-}"
 
 # (a) pytest, ROS python
 log "pytest test/python (ROS, $("$WS/venv/bin/python" --version 2>&1))"
+# src/ goes AFTER the devel space: `import osmag_llm` must find the devel package (it holds the
+# generated msg/srv modules and extends its __path__ to src/osmag_llm); a conftest that puts
+# src/ first when it is missing from sys.path then leaves sys.path alone.
+PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$ROOT/src" \
 "$WS/venv/bin/python" -m pytest -q -p no:cacheprovider --junitxml="$RESULTS/pytest-ros.xml" \
   "${extra_pytest[@]}" test/python
 rc=$?
