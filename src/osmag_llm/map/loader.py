@@ -282,7 +282,7 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
             found.append((n, OBJECT, n.tags[K.OBJECT_NAME].strip()))
         elif K.OBSERVED_OBJECT in n.tags:
             found.append((n, VIEWPOINT, n.tags[K.OBSERVED_OBJECT].strip()))
-    keys = {n.id: node_key(kind, label, n.lat, n.lon) for n, kind, label in found}
+    keys = {n.id: node_key(kind, label, n.tags.get(K.LEVEL, "").strip(), n.lat, n.lon) for n, kind, label in found}
     prefixes = {n.id: ("o" if kind == OBJECT else "v") for n, kind, _ in found}
     ids = assign_ids(keys, prefixes)
     explicit = _explicit_ids(m, [(n.id, n.tags, "node %s" % n.id, n.line) for n, _, _ in found])

@@ -2,9 +2,10 @@
 
 Scheme (the C++ model implements the same): ``prefix + hex``, where ``prefix`` is ``o`` (object node),
 ``v`` (viewpoint node) or ``r`` (area), and ``hex`` are the leading hex digits of FNV-1a-64 over the UTF-8 key
-    object/viewpoint:  "<kind>|<label>|<lat %.7f>,<lon %.7f>"
+    object/viewpoint:  "<kind>|<label>|<level as written>|<lat %.7f>,<lon %.7f>"
     area:              "area|<name>|<level raw>|<mean lat %.7f>,<mean lon %.7f> of its distinct ring nodes"
-Six digits are used; when two keys share six digits, both get more digits until they differ (deterministic).
+Six digits are used; when two distinct keys share six digits, both get more digits until they differ
+(deterministic); elements with identical keys get "-2", "-3", ... suffixes in element id order.
 An explicit ``semantic_osmAG:id`` tag overrides the derived id.
 """
 from typing import Dict, List
@@ -22,8 +23,8 @@ def fnv1a64(text: str) -> int:
     return h
 
 
-def node_key(kind: str, label: str, lat: float, lon: float) -> str:
-    return "%s|%s|%.7f,%.7f" % (kind, label, lat, lon)
+def node_key(kind: str, label: str, level_raw: str, lat: float, lon: float) -> str:
+    return "%s|%s|%s|%.7f,%.7f" % (kind, label, level_raw, lat, lon)
 
 
 def area_key(name: str, level_raw: str, mean_lat: float, mean_lon: float) -> str:
@@ -31,29 +32,33 @@ def area_key(name: str, level_raw: str, mean_lat: float, mean_lon: float) -> str
 
 
 def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]:
-    """``keys``: element id -> key string; ``prefixes``: element id -> prefix.  Returns element id -> stable id."""
-    full = {eid: "%016x" % fnv1a64(k) for eid, k in keys.items()}
-    digits = {eid: DEFAULT_DIGITS for eid in keys}
+    """``keys``: element id -> key string; ``prefixes``: element id -> prefix.  Returns element id -> stable id.
+
+    Distinct keys whose leading digits clash get more digits until they differ.  Elements with the very same
+    key (a duplicate: same label, level and place) share the base id and get ``-2``, ``-3``, ... in element id order.
+    """
+    unique = sorted(set((prefixes[e], keys[e]) for e in keys))
+    full = {u: "%016x" % fnv1a64(u[1]) for u in unique}
+    digits = {u: DEFAULT_DIGITS for u in unique}
     while True:
-        seen = {}  # type: Dict[str, List[str]]
-        for eid in keys:
-            seen.setdefault(prefixes[eid] + full[eid][:digits[eid]], []).append(eid)
-        clashes = [ids for ids in seen.values() if len(ids) > 1]
+        seen = {}  # type: Dict[str, List[tuple]]
+        for u in unique:
+            seen.setdefault(u[0] + full[u][:digits[u]], []).append(u)
+        clashes = [us for us in seen.values() if len(us) > 1]
         if not clashes:
-            return {eid: prefixes[eid] + full[eid][:digits[eid]] for eid in keys}
-        progressed = False
-        for ids in clashes:
-            for eid in ids:
-                if digits[eid] < 16:
-                    digits[eid] += 1
-                    progressed = True
-        if not progressed:  # identical keys: disambiguate by element id order
-            out = {eid: prefixes[eid] + full[eid][:digits[eid]] for eid in keys}
-            for ids in clashes:
-                for n, eid in enumerate(sorted(ids, key=_id_order)):
-                    if n:
-                        out[eid] += "-%d" % (n + 1)
-            return out
+            break
+        for us in clashes:
+            for u in us:
+                digits[u] += 1
+    base = {u: u[0] + full[u][:digits[u]] for u in unique}
+    out = {}  # type: Dict[str, str]
+    groups = {}  # type: Dict[tuple, List[str]]
+    for e in keys:
+        groups.setdefault((prefixes[e], keys[e]), []).append(e)
+    for u, members in groups.items():
+        for n, e in enumerate(sorted(members, key=_id_order)):
+            out[e] = base[u] if n == 0 else "%s-%d" % (base[u], n + 1)
+    return out
 
 
 def _id_order(eid: str):
