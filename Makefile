@@ -2,7 +2,7 @@
 #   make build     system packages, venvs and catkin_make (tools/setup.sh; idempotent)
 #   make test      build, then every test suite (tools/run_tests.sh); last line: N passed, N failed, N skipped
 #   make demo      build, then tools/demo.sh
-#   make clean     remove the catkin build/devel spaces and test results (keeps the venvs)
+#   make clean     remove the catkin build/devel spaces, test results, logs (keeps the venvs, .ws/models)
 #   make distclean remove all of .ws/ (venvs too)
 SHELL := /bin/bash
 .DEFAULT_GOAL := build

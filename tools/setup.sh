@@ -4,8 +4,9 @@
 #      Ubuntu + /opt/ros/noetic -> rosdep install --from-paths . --ignore-src -y
 #   2. venvs: .ws/venv (ROS python, system site packages) and .ws/venv38 (Python 3.8, ROS-free);
 #      pip runs only when the requirements file changed
+#   2b. hooks: every tools/setup.d/*.sh of the parts, in name order
 #   3. catkin_make in .ws/catkin (src/osmag_llm -> the repository)
-# Usage: tools/setup.sh [deps] [venv] [build]    (no argument = all three)
+# Usage: tools/setup.sh [deps] [venv] [hooks] [build]    (no argument = all four)
 # Environment: OSMAG_SKIP_APT=1, OSMAG_SKIP_VENV38=1, OSMAG_PY38=/path/to/python3.8,
 #              OSMAG_JOBS=2, OSMAG_BUILD_TYPE=RelWithDebInfo, OSMAG_VERBOSE=1, OSMAG_CMAKE_ARGS="..."
 set -euo pipefail
@@ -130,6 +131,18 @@ step_venv() {
     || log "venv .ws/venv38: SKIPPED, $py38 could not make a venv (apt-get install python3-venv / python3.8-venv)"
 }
 
+# ------------------------------------------------------------------ 2b. setup.d hooks
+# Extra set-up steps of the parts (e.g. assembling an offline model directory): every
+# tools/setup.d/*.sh, in name order, run with bash after the venvs. Each must be idempotent,
+# print its own "[setup] ..." lines and exit non-zero on failure.
+step_hooks() {
+  local hook
+  for hook in "$ROOT"/tools/setup.d/*.sh; do
+    [ -f "$hook" ] || continue
+    OSMAG_ROOT="$ROOT" bash "$hook" || die "set-up step ${hook#$ROOT/} failed"
+  done
+}
+
 # ------------------------------------------------------------------ 3. catkin_make
 step_build() {
   ensure_ws_dir
@@ -159,12 +172,13 @@ step_build() {
 }
 
 steps=("$@")
-[ ${#steps[@]} -eq 0 ] && steps=(deps venv build)
+[ ${#steps[@]} -eq 0 ] && steps=(deps venv hooks build)
 for s in "${steps[@]}"; do
   case "$s" in
     deps) step_deps ;;
     venv) step_venv ;;
+    hooks) step_hooks ;;
     build) step_build ;;
-    *) die "unknown step '$s' (deps, venv, build)" ;;
+    *) die "unknown step '$s' (deps, venv, hooks, build)" ;;
   esac
 done
