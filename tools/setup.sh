@@ -50,7 +50,7 @@ step_deps() {
     if [ ! -d /etc/ros/rosdep/sources.list.d ]; then
       log "rosdep init"; as_root rosdep init
     fi
-    if [ ! -d "$HOME/.ros/rosdep/sources.cache" ]; then log "rosdep update"; rosdep update; fi
+    if [ ! -d "${HOME:-/root}/.ros/rosdep/sources.cache" ]; then log "rosdep update"; rosdep update; fi
     if rosdep check --from-paths "$ROOT" --ignore-src >/dev/null 2>&1; then
       log "system packages: all rosdep keys installed"
     else
@@ -71,9 +71,10 @@ step_deps() {
     log "system packages: all ${#pkgs[@]} of tools/debian_packages.txt installed"
     return
   fi
+  # With Recommends, like the developers' machines (rosbash = rosrun, rosdep, ... are Recommends).
   log "apt-get install ${missing[*]}"
   as_root apt-get update -qq
-  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" \
     >"$WS/logs/apt.log" 2>&1 || { tail -n 30 "$WS/logs/apt.log"; die "apt-get install failed (log: .ws/logs/apt.log)"; }
 }
 
@@ -107,7 +108,7 @@ make_venv() {
 find_py38() {
   if [ -n "${OSMAG_PY38:-}" ]; then echo "$OSMAG_PY38"; return; fi
   local root
-  root="$(pyenv root 2>/dev/null || echo "$HOME/.pyenv")"
+  root="$(pyenv root 2>/dev/null || echo "${HOME:-/root}/.pyenv")"
   local c
   for c in "$root/versions/3.8.18/bin/python" "$root"/versions/3.8.*/bin/python /usr/bin/python3.8; do
     if [ -x "$c" ]; then echo "$c"; return; fi
