@@ -11,7 +11,11 @@ SHELL := /bin/bash
 setup build:
 	@bash tools/setup.sh
 
-test: setup
+# A failed catkin_make does not stop the test run: tools/run_tests.sh counts it as a failed
+# suite and still runs the suites that can run.
+test:
+	@bash tools/setup.sh deps venv hooks
+	@bash tools/setup.sh build || true
 	@bash tools/run_tests.sh
 
 demo: setup

@@ -22,16 +22,11 @@ export ROS_HOME="$WS/ros_home"   # rostest logs stay in the workspace
 
 log() { echo "[test] $*"; }
 
-if [ ! -f "$CATKIN_WS/devel/setup.bash" ]; then
-  echo "[test] ERROR: .ws/catkin/devel missing: run tools/setup.sh (or make test)" >&2
+if [ ! -x "$WS/venv/bin/python" ]; then
+  echo "[test] ERROR: .ws/venv missing: run tools/setup.sh (or make test)" >&2
   echo "0 passed, 1 failed, 0 skipped"
   exit 1
 fi
-if [ -f /opt/ros/noetic/setup.bash ]; then
-  set +u; source /opt/ros/noetic/setup.bash; set -u
-fi
-set +u; source "$CATKIN_WS/devel/setup.bash"; set -u
-
 rm -rf "$RESULTS" "$CATKIN_WS/build/test_results"
 mkdir -p "$RESULTS" "$WS/logs" "$ROS_HOME"
 cd "$ROOT"
@@ -39,7 +34,27 @@ cd "$ROOT"
 summary_args=()
 read -r -a extra_pytest <<<"${OSMAG_PYTEST_ARGS:-}"
 
+# A failed catkin_make (tools/setup.sh build) is one failed suite; the suites that can still
+# run do.
+build_rc="$(cat "$WS/logs/build_status" 2>/dev/null || echo 0)"
+if [ "$build_rc" != 0 ]; then
+  log "catkin_make FAILED (see .ws/logs/catkin_make.log): running what can run"
+  summary_args+=(--check "catkin_make (build)" 1)
+fi
+have_devel=0
+if [ -f "$CATKIN_WS/devel/setup.bash" ]; then
+  have_devel=1
+  if [ -f /opt/ros/noetic/setup.bash ]; then
+    set +u; source /opt/ros/noetic/setup.bash; set -u
+  fi
+  set +u; source "$CATKIN_WS/devel/setup.bash"; set -u
+fi
+
 # (a) pytest, ROS python
+if [ "$have_devel" = 0 ]; then
+  log "pytest (ROS python): NOT RUN, no devel space .ws/catkin/devel"
+  summary_args+=(--check "pytest (ROS python)" 1)
+else
 log "pytest test/python (ROS, $("$WS/venv/bin/python" --version 2>&1))"
 # src/ goes AFTER the devel space: `import osmag_llm` must find the devel package (it holds the
 # generated msg/srv modules and extends its __path__ to src/osmag_llm); a conftest that puts
@@ -49,6 +64,7 @@ PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$ROOT/src" \
   "${extra_pytest[@]}" test/python
 rc=$?
 summary_args+=(--pytest "pytest (ROS python)" "$rc" "$RESULTS/pytest-ros.xml")
+fi
 
 # (b) pytest, Python 3.8 without ROS
 if [ -x "$WS/venv38/bin/python" ]; then
@@ -66,6 +82,9 @@ fi
 # (c) gtests + rostests
 if [ "${OSMAG_SKIP_CATKIN_TESTS:-0}" = 1 ]; then
   summary_args+=(--skip "catkin run_tests" "OSMAG_SKIP_CATKIN_TESTS=1")
+elif [ ! -f "$CATKIN_WS/build/Makefile" ]; then
+  log "catkin run_tests: NOT RUN, no build space .ws/catkin/build"
+  summary_args+=(--check "catkin run_tests" 1)
 else
   log "catkin_make run_tests (gtest + rostest; log: .ws/logs/run_tests.log)"
   make -C "$CATKIN_WS/build" run_tests -j"$JOBS" \

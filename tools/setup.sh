@@ -157,6 +157,8 @@ step_build() {
   # catkin_make re-runs CMake only when these arguments change; CMake re-runs by itself
   # when CMakeLists.txt, cmake/*.cmake or the msg/srv/action directories change.
   local logf="$WS/logs/catkin_make.log"
+  # tools/run_tests.sh reports a failed build as a failed suite (make test runs it anyway)
+  echo 1 >"$WS/logs/build_status"
   log "catkin_make in .ws/catkin (log: .ws/logs/catkin_make.log)"
   if [ "${OSMAG_VERBOSE:-0}" = 1 ]; then
     (cd "$CATKIN_WS" && catkin_make "${args[@]}") 2>&1 | tee "$logf" || die "catkin_make failed"
@@ -169,6 +171,7 @@ step_build() {
     fi
     grep -E '^-- osmag_llm: ' "$logf" | sed 's/^-- /[setup]   /' | awk '!seen[$0]++' || true
   fi
+  echo 0 >"$WS/logs/build_status"
   log "devel space ready: source .ws/catkin/devel/setup.bash"
 }
 
