@@ -9,13 +9,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# Re-run CMake when files are added to / removed from these directories (the message
-# lists and the cmake/ fragments are globbed at configure time).
-foreach(_d msg srv action cmake)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d})
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_d})
-  endif()
-endforeach()
+# The message lists and the cmake/ fragments are globbed at configure time: re-check these
+# globs at every build and re-run CMake when a file was added or removed (even when the
+# directory did not exist at the last configure).
+if(NOT CMAKE_VERSION VERSION_LESS 3.12)
+  file(GLOB _osmag_watched CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv
+    ${CMAKE_CURRENT_SOURCE_DIR}/action/*.action ${CMAKE_CURRENT_SOURCE_DIR}/cmake/*.cmake)
+endif()
 
 ## ---------------------------------------------------------------- ROS packages
 set(_osmag_catkin_components

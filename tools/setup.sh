@@ -166,7 +166,7 @@ step_build() {
     if ! (cd "$CATKIN_WS" && catkin_make "${args[@]}") >"$logf" 2>&1; then
       grep -n -E 'error|Error|ERROR' "$logf" | head -n 40 || true
       echo "----- last lines of .ws/logs/catkin_make.log -----"
-      tail -n 40 "$logf"
+      tail -n 15 "$logf"
       die "catkin_make failed"
     fi
     grep -E '^-- osmag_llm: ' "$logf" | sed 's/^-- /[setup]   /' | awk '!seen[$0]++' || true
