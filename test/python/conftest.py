@@ -7,7 +7,7 @@ import pytest
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SRC = os.path.join(REPO, "src")
 if SRC not in sys.path:
-    sys.path.insert(0, SRC)
+    sys.path.append(SRC)  # after a sourced devel space, whose osmag_llm also holds the generated msg modules
 
 DATA = os.path.join(REPO, "test", "data")
 SHARED_MAPS = os.path.abspath(os.path.join(REPO, "..", "shared", "maps"))
