@@ -1,0 +1,447 @@
+"""Offline embedded retriever: all-MiniLM-L6-v2 sentence embeddings, hierarchical node + room scoring, query
+constraints and room-type priors.  No network; the default backend and the LLM's fallback.
+
+Per map (once per map version; embeddings cached on disk keyed by the map's content hash + the model):
+
+- every object node's name, and **every item of every viewpoint list separately** (a mean-pooled list loses to
+  look-alike single objects);
+- each room's name (+ type) and its description, whole and split into clauses;
+- each room's **type**, inferred from its usage tag and name (synonym table) and from its description and
+  contents (embedding similarity to the room-type prototypes of :mod:`..room_types`) as a distribution
+  ``P(type | room)``.
+
+Per query (:meth:`OfflineRetriever.retrieve`):
+
+1. parse the query (:mod:`..query`): floor/level -> hard filter of rooms and nodes; a room phrase ("in the
+   kitchen") matched against room names (exact 1.0, containment 0.9), room types (0.85) and by embedding
+   (cosine >= ``room_phrase_min_sim``) -> those rooms are ranked first; the rest is the object text;
+2. node score ``s(n) = cos(object, text) + lexical_weight * lexical(object, text)`` (max over a viewpoint's
+   items; lexical = share of words in common when one text's words contain the other's);
+3. room score ``R = max_n s(n) + desc_weight * cos(object, description clauses) + prior_weight *
+   sum_t P(t|room) * plaus(object, t) - transit_penalty * P(corridor/stairs/elevator/outside | room)``
+   where ``plaus(object, t)`` is the best cosine of the object with type ``t``'s typical phrases (centred over types),
+   so an object that is nowhere in the map goes to rooms of a plausible type;
+4. the top ``max_rooms`` rooms, in each the top ``max_nodes_per_room`` nodes by ``s(n)`` (a room without nodes is
+   returned as the room itself).
+"""
+import json
+import logging
+import os
+import re
+import tempfile
+import time
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Tuple
+
+from ...map.model import OBJECT
+from .. import room_types as RT
+from ..embedder import Embedder, texts_key
+from ..mapindex import MapIndex, response_nodes, room_type_text
+from ..query import ParsedQuery, accept_room, parse_query
+from ..result import BAD_QUERY, NO_MATCH, SUCCESS, RetrievalResult
+
+log = logging.getLogger("osmag_llm.retrieval")
+
+ALGO_VERSION = "1"   # bump when the texts extracted from a map change (part of the embedding cache key)
+_WORD = re.compile(r"[a-z0-9]+")
+
+
+@dataclass
+class OfflineParams:
+    lexical_weight: float = 0.25
+    desc_weight: float = 0.35
+    prior_weight: float = 1.2
+    transit_penalty: float = 0.15
+    room_phrase_min_sim: float = 0.6
+    room_boost: float = 2.0        # added to rooms named by the query (times the match weight)
+    viewpoint_discount: float = 0.05   # a viewpoint item (VLM list) counts a little less than an object node
+    gate_low: float = 0.6          # best node score at or below which description + prior weigh fully ...
+    gate_high: float = 0.95        # ... and at or above which they weigh gate_floor of that
+    gate_floor: float = 0.25
+
+
+def _stem(w: str) -> str:
+    if len(w) > 4 and w.endswith("ies"):
+        return w[:-3] + "y"
+    if len(w) > 4 and (w.endswith("ches") or w.endswith("shes") or w.endswith("xes") or w.endswith("sses")):
+        return w[:-2]
+    if len(w) > 3 and w.endswith("s") and not w.endswith("ss"):
+        return w[:-1]
+    return w
+
+
+def words(text: str) -> Tuple[str, ...]:
+    return tuple(_stem(w) for w in _WORD.findall(text.lower()))
+
+
+def _clauses(desc: str) -> List[str]:
+    parts = re.split(r"[.;:!?]+|,\s*|\s+and\s+|\s+with\s+", desc)
+    out = []
+    for p in parts:
+        p = " ".join(p.split())
+        if len(p) >= 3 and p.lower() not in out:
+            out.append(p)
+    return out
+
+
+class OfflineRetriever:
+    """Build once per map (embeds the map or loads the cache), then call :meth:`retrieve` per query."""
+
+    name = "offline"
+
+    def __init__(self, ix: MapIndex, embedder: Embedder, cache_dir: Optional[str] = None,
+                 params: Optional[OfflineParams] = None):
+        import numpy as np
+        self._np = np
+        self.ix = ix
+        self.emb = embedder
+        self.p = params or OfflineParams()
+        self.cache_dir = cache_dir
+        self.cache_hit = False
+        t0 = time.monotonic()
+        self._collect()
+        self._embed_all()
+        self._infer_types()
+        self.build_s = time.monotonic() - t0
+
+    # ---- preparation -------------------------------------------------------------------------------------------
+    def _collect(self) -> None:
+        ix = self.ix
+        texts = []  # type: List[str]
+        row = {}  # type: Dict[str, int]
+
+        def rid(t: str) -> int:
+            t = " ".join(t.split())
+            r = row.get(t)
+            if r is None:
+                r = row[t] = len(texts)
+                texts.append(t)
+            return r
+
+        self.rooms = ix.rooms_sorted()
+        self.room_pos = {a.sid: i for i, a in enumerate(self.rooms)}
+        self.nodes = []  # list of SemanticNode
+        node_rows = []  # type: List[List[int]]
+        node_room = []  # type: List[int]
+        for ri, a in enumerate(self.rooms):
+            for s in ix.nodes_in(a):
+                items = [s.label] if s.kind == OBJECT else (list(s.observed) or [s.label])
+                rows = [rid(t) for t in items if t.strip()]
+                if not rows:
+                    continue
+                self.nodes.append(s)
+                node_rows.append(rows)
+                node_room.append(ri)
+        room_rows = []  # type: List[List[int]]
+        self.room_name_row = []  # type: List[int]
+        self.room_desc_row = []  # type: List[int]
+        self.room_content_row = []  # type: List[int]
+        for a in self.rooms:
+            t = room_type_text(a)
+            name_text = a.name if not t or t.lower() == a.name.lower() else "%s (%s)" % (a.name, t)
+            self.room_name_row.append(rid(name_text or t or "room"))
+            rows = [rid(c) for c in _clauses(a.description)] if a.description else []
+            if a.description:
+                rows.append(rid(a.description))
+            room_rows.append(rows)
+            self.room_desc_row.append(rid(a.description) if a.description else -1)
+            labels = []  # type: List[str]
+            for s in ix.nodes_in(a):
+                for it in ([s.label] if s.kind == OBJECT else s.observed):
+                    if it not in labels:
+                        labels.append(it)
+            self.room_content_row.append(rid("a room with " + ", ".join(labels[:40])) if labels else -1)
+        # room-type prototypes
+        self.types = RT.type_names()
+        self.type_rows = []  # type: List[List[int]]
+        self.type_desc_row = []  # type: List[int]
+        for t in self.types:
+            self.type_rows.append([rid(x) for x in RT.ROOM_TYPES[t]["typical"]])
+            self.type_desc_row.append(rid(RT.type_description(t)))
+        self.texts = texts
+        self.node_rows = node_rows
+        self.node_room = node_room
+        self.room_rows = room_rows
+        # lexical index over node texts: word -> rows
+        self.text_words = [words(t) for t in texts]
+        self.word_rows = {}  # type: Dict[str, List[int]]
+        node_text_rows = sorted(set(r for rows in node_rows for r in rows))
+        for r in node_text_rows:
+            for w in set(self.text_words[r]):
+                self.word_rows.setdefault(w, []).append(r)
+        np = self._np
+        # flattened node->row mapping for vectorised max
+        flat = [r for rows in node_rows for r in rows]
+        self._node_flat = np.array(flat, dtype=np.int64)
+        starts = []
+        k = 0
+        for rows in node_rows:
+            starts.append(k)
+            k += len(rows)
+        self._node_starts = np.array(starts, dtype=np.int64)
+        self._node_room = np.array(node_room, dtype=np.int64)
+        self._node_vp_discount = np.array([0.0 if s.kind == OBJECT else self.p.viewpoint_discount
+                                           for s in self.nodes], dtype=np.float32)
+
+    def _cache_path(self) -> Optional[str]:
+        if not self.cache_dir:
+            return None
+        h = (self.ix.map.content_hash or "nohash")[:16]
+        return os.path.join(self.cache_dir, "embeddings", "%s-%s-a%s-%s-%s.npz"
+                            % (h, self.emb.key, ALGO_VERSION, RT.table_hash(), texts_key(self.texts)))
+
+    def _embed_all(self) -> None:
+        np = self._np
+        path = self._cache_path()
+        if path and os.path.isfile(path):
+            try:
+                with np.load(path, allow_pickle=False) as z:
+                    vecs = z["vecs"]
+                    texts = json.loads(str(z["texts"]))
+                if texts == self.texts and vecs.shape == (len(self.texts), self.emb.dim):
+                    self.vecs = vecs.astype(np.float32)
+                    self.cache_hit = True
+                    return
+            except (OSError, ValueError, KeyError) as e:
+                log.warning("offline retriever: ignoring unreadable embedding cache %s: %s", path, e)
+        self.vecs = self.emb.encode(self.texts)
+        if path:
+            try:
+                os.makedirs(os.path.dirname(path), exist_ok=True)
+                fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".npz.tmp")
+                with os.fdopen(fd, "wb") as f:
+                    np.savez(f, vecs=self.vecs, texts=np.array(json.dumps(self.texts)))
+                os.replace(tmp, path)
+            except OSError as e:
+                log.warning("offline retriever: cannot write embedding cache %s: %s", path, e)
+
+    def _infer_types(self) -> None:
+        """``self.ptype``: [rooms, types] = P(type | room)."""
+        np = self._np
+        syn = RT.synonym_index()
+        syn_sorted = sorted(syn, key=lambda s: -len(s))
+        T = len(self.types)
+        tdesc = self.vecs[self.type_desc_row]                         # [T, d]
+        P = np.zeros((len(self.rooms), T), dtype=np.float32)
+        self.room_type_named = []  # type: List[Optional[str]]
+        for i, a in enumerate(self.rooms):
+            named = None
+            for src in ((a.usage or "").replace("_", " ").lower(), (a.name or "").replace("_", " ").lower()):
+                if not src:
+                    continue
+                for s in syn_sorted:
+                    if re.search(r"(?<![a-z])" + re.escape(s) + r"(?![a-z])", src):
+                        named = syn[s]
+                        break
+                if named:
+                    break
+            if named is None and a.area_type == "outside":
+                named = "outside"
+            self.room_type_named.append(named)
+            soft = np.zeros(T, dtype=np.float32)
+            n = 0
+            for r in (self.room_desc_row[i], self.room_content_row[i], self.room_name_row[i]):
+                if r >= 0:
+                    soft += tdesc @ self.vecs[r]
+                    n += 1
+            soft /= max(n, 1)
+            e = np.exp((soft - soft.max()) * 12.0)
+            soft = e / e.sum()
+            if named is not None:
+                hard = np.zeros(T, dtype=np.float32)
+                hard[self.types.index(named)] = 1.0
+                P[i] = 0.75 * hard + 0.25 * soft
+            else:
+                P[i] = soft
+        self.ptype = P
+        self.transit = np.array([sum(P[i, self.types.index(t)] for t in RT.TRANSIT_TYPES)
+                                 for i in range(len(self.rooms))], dtype=np.float32)
+
+    def room_type(self, room_sid: str) -> str:
+        """The most likely type of a room."""
+        i = self.room_pos[room_sid]
+        return self.types[int(self.ptype[i].argmax())]
+
+    # ---- query ------------------------------------------------------------------------------------------------
+    def _lexical(self, qwords: Sequence[str]):
+        """Per text row: share of words in common when one side's words contain the other's (0 otherwise)."""
+        np = self._np
+        lex = np.zeros(len(self.texts), dtype=np.float32)
+        qs = set(qwords)
+        if not qs:
+            return lex
+        cand = set()  # type: set
+        for w in qs:
+            cand.update(self.word_rows.get(w, ()))
+        for r in cand:
+            tw = set(self.text_words[r])
+            if not tw:
+                continue
+            if tw <= qs:
+                lex[r] = len(tw) / float(len(qs))
+            elif qs <= tw:
+                lex[r] = 0.9 * len(qs) / float(len(tw))
+        return lex
+
+    def _match_rooms(self, pq: ParsedQuery, level: Optional[str]) -> Dict[int, float]:
+        """Rooms named by the query's room phrase: room index -> weight (and accept the phrase)."""
+        np = self._np
+        syn = RT.synonym_index()
+        for start, phrase in pq.candidates:
+            p = phrase.lower().strip()
+            pw = " ".join(words(p))
+            hits = {}  # type: Dict[int, float]
+            ptype = syn.get(p) or syn.get(pw)
+            for i, a in enumerate(self.rooms):
+                nm = (a.name or "").lower().strip()
+                nw = " ".join(words(nm))
+                if nm and (nm == p or nw == pw):
+                    hits[i] = 1.0
+                elif nw and (re.search(r"(?<![a-z0-9])" + re.escape(pw) + r"(?![a-z0-9])", nw)
+                             or re.search(r"(?<![a-z0-9])" + re.escape(nw) + r"(?![a-z0-9])", pw)):
+                    hits[i] = max(hits.get(i, 0.0), 0.9)
+                if ptype is not None and (self.room_type_named[i] == ptype
+                                          or (self.room_type_named[i] is None and self.room_type(a.sid) == ptype)):
+                    hits[i] = max(hits.get(i, 0.0), 0.85)
+            if not hits:
+                e = self.emb.encode_one(phrase)
+                sims = self.vecs[self.room_name_row] @ e
+                best = float(sims.max()) if len(sims) else 0.0
+                if best >= self.p.room_phrase_min_sim:
+                    for i in np.nonzero(sims >= max(self.p.room_phrase_min_sim, best - 0.05))[0]:
+                        hits[int(i)] = 0.8 * float(sims[i]) / best
+            if hits:
+                accept_room(pq, start, phrase)
+                return hits
+        return {}
+
+    def resolve_level(self, pq: ParsedQuery) -> Tuple[Optional[str], str]:
+        """``(map level or None, note)``."""
+        if pq.level_text is None:
+            return None, ""
+        if pq.level_text == "basement":
+            neg = [lv for lv in self.ix.levels if _num(lv) is not None and _num(lv) < 0]  # type: ignore[operator]
+            if neg:
+                return max(neg, key=lambda lv: _num(lv)), ""  # type: ignore[arg-type,return-value]
+            return None, "the map has no basement level (levels: %s); floor ignored" % ", ".join(self.ix.levels)
+        lv = self.ix.find_level(pq.level_text)
+        if lv is None and pq.level_kind == "ground":
+            nums = [x for x in self.ix.levels if _num(x) is not None and _num(x) >= 0]  # type: ignore[operator]
+            if nums:
+                lv = min(nums, key=lambda x: _num(x))  # type: ignore[arg-type,return-value]
+        if lv is None:
+            return None, "level %s is not in the map (levels: %s); floor ignored" % (pq.level_text,
+                                                                                     ", ".join(self.ix.levels))
+        return lv, ""
+
+    def retrieve(self, query: str, max_rooms: int = 3, max_nodes: int = 3) -> RetrievalResult:
+        from ..query import BadQuery
+        np = self._np
+        t0 = time.monotonic()
+        res = RetrievalResult(query=query, backend=self.name, mode="offline")
+        try:
+            pq = parse_query(query)
+        except BadQuery as e:
+            res.outcome, res.message = BAD_QUERY, str(e)
+            return res
+        level, note = self.resolve_level(pq)
+        if note:
+            res.warnings.append(note)
+        room_hits = self._match_rooms(pq, level)
+        obj = pq.object
+        e = self.emb.encode_one(obj)
+        sims = self.vecs @ e                                           # [texts]
+        lex = self._lexical(words(obj))
+        tscore = sims + self.p.lexical_weight * lex
+        R = len(self.rooms)
+        nN = len(self.nodes)
+        # node scores: max over each node's rows
+        if nN:
+            node_s = np.maximum.reduceat(tscore[self._node_flat], self._node_starts) - self._node_vp_discount
+        else:
+            node_s = np.zeros(0, dtype=np.float32)
+        node_ok = np.ones(nN, dtype=bool)
+        room_ok = np.ones(R, dtype=bool)
+        if level is not None:
+            room_ok = np.array([self.ix.room_on(a, level) for a in self.rooms], dtype=bool)
+            node_ok = np.array([self.ix.node_level(s) == level or _same(self.ix.node_level(s), level)
+                                for s in self.nodes], dtype=bool)
+            if not room_ok.any():
+                res.warnings.append("no room on level %s; floor ignored" % level)
+                room_ok[:] = True
+                node_ok[:] = True
+                level = None
+        # room evidence
+        node_max = np.full(R, -1.0, dtype=np.float32)
+        if nN:
+            masked = np.where(node_ok, node_s, -1.0).astype(np.float32)
+            np.maximum.at(node_max, self._node_room, masked)
+        has_nodes = node_max > -1.0
+        # rooms without (usable) nodes: their name/description stand in for the node evidence
+        desc = np.zeros(R, dtype=np.float32)
+        for i, rows in enumerate(self.room_rows):
+            if rows:
+                desc[i] = float(sims[rows].max())
+        name_s = sims[self.room_name_row]
+        node_ev = np.where(has_nodes, node_max, np.maximum(desc, name_s) * 0.9)
+        plaus = np.array([float(sims[rows].max()) for rows in self.type_rows], dtype=np.float32)
+        plaus = plaus - plaus.mean()
+        prior = self.ptype @ plaus
+        # the better some node matches the object, the less descriptions and priors matter
+        best = float(node_max[room_ok].max()) if room_ok.any() else 0.0
+        g = min(1.0, max(0.0, (best - self.p.gate_low) / max(1e-6, self.p.gate_high - self.p.gate_low)))
+        gate = 1.0 - (1.0 - self.p.gate_floor) * g
+        score = (node_ev + gate * (self.p.desc_weight * desc + self.p.prior_weight * prior)
+                 - self.p.transit_penalty * self.transit)
+        for i, w in room_hits.items():
+            score[i] += self.p.room_boost * w
+        score = np.where(room_ok, score, -1e9)
+        order = [int(i) for i in np.argsort(-score, kind="stable") if room_ok[int(i)]][:max(1, max_rooms)]
+        if not order:
+            res.outcome, res.message = NO_MATCH, "the map has no rooms"
+            res.latency_s = time.monotonic() - t0
+            return res
+        # nodes per room
+        by_room = {}  # type: Dict[int, List[Tuple[float, int]]]
+        for k in range(nN):
+            if node_ok[k]:
+                by_room.setdefault(int(self._node_room[k]), []).append((float(node_s[k]), k))
+        choices = []
+        for i in order:
+            lst = sorted(by_room.get(i, []), key=lambda t: (-t[0], self.nodes[t[1]].sid))[:max(1, max_nodes)]
+            choices.append((self.rooms[i].sid, [self.nodes[k].sid for _, k in lst]))
+        res.nodes = response_nodes(self.ix, choices)
+        res.reasoning = self._explain(pq, level, room_hits, order, by_room, node_s, prior, score)
+        res.outcome = SUCCESS
+        res.latency_s = time.monotonic() - t0
+        return res
+
+    def _explain(self, pq, level, room_hits, order, by_room, node_s, prior, score) -> str:
+        bits = ["offline: looked for '%s'" % pq.object]
+        if level is not None:
+            bits.append("on level %s" % level)
+        if room_hits:
+            bits.append("in rooms named '%s'" % pq.room_phrase)
+        top = order[0]
+        a = self.rooms[top]
+        best = sorted(by_room.get(top, []), key=lambda t: -t[0])
+        if best and best[0][0] >= 0.75:
+            s = self.nodes[best[0][1]]
+            what = "object node" if s.kind == OBJECT else "viewpoint"
+            bits.append("best match %s %s in %s (%.2f)" % (what, s.sid, a.name, best[0][0]))
+        else:
+            bits.append("no close node match; %s ranked by description and room-type prior (%s)"
+                        % (a.name, self.room_type(a.sid)))
+        return "; ".join(bits)
+
+
+def _num(lv: str) -> Optional[float]:
+    try:
+        return float(lv)
+    except ValueError:
+        return None
+
+
+def _same(a: str, b: str) -> bool:
+    from ...map.levels import same_level
+    return same_level(a, b)

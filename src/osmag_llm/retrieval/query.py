@@ -1,0 +1,150 @@
+"""Parse a free-text query into the object sought and the constraints stated in it (ROS-free, no model needed).
+
+    parse_query("pillow in the living room on floor 0")
+    -> ParsedQuery(object="pillow", level_text="0", room_phrase="living room", ...)
+
+Recognised floor/level phrases (case-insensitive; removed from the object text): ``on floor 2``, ``level -1``,
+``on the 2nd floor``, ``second floor``, ``ground floor`` (-> "0"), ``basement`` (-> the lowest level < 0),
+``2F`` / ``F2`` / ``B1`` (-> "-1").  The level is matched to the map's level strings numerically ("2" == "2.0"); a
+level the map does not have is reported and ignored.
+
+Room phrases: the text after ``in / inside / within / at / from / near / by [the|a|an|my|our]``.  Whether it names a
+room is decided by the caller (:class:`~osmag_llm.retrieval.backends.offline_embedding.OfflineRetriever` matches it
+against room names and types); if it does not, it stays part of the object text ("heat my lunch in a microwave").
+"""
+import re
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+MAX_QUERY_CHARS = 500
+
+ORDINALS = {"first": "1", "second": "2", "third": "3", "fourth": "4", "fifth": "5", "sixth": "6", "seventh": "7",
+            "eighth": "8", "ninth": "9", "tenth": "10"}
+_FLOORWORD = r"(?:floor|level|storey|story|flr|fl)"
+_LEVEL_PATTERNS = [
+    # "on floor 2", "level -1", "floor no. 3"
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?" + _FLOORWORD + r"\.?\s*(?:no\.?\s*|number\s*|#\s*)?"
+                r"(-?\d+(?:\.\d+)?)(?![\w.])", re.I), "num"),
+    # "on the 2nd floor"
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(-?\d+)(?:st|nd|rd|th)\s+" + _FLOORWORD + r"\b", re.I),
+     "num"),
+    # "on the second floor"
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(" + "|".join(ORDINALS) + r")\s+" + _FLOORWORD + r"\b",
+                re.I), "ord"),
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(ground)\s+" + _FLOORWORD + r"\b", re.I), "ground"),
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(basement)\b", re.I), "basement"),
+    # "2F", "F2" (as written in Chinese / Japanese buildings), "B1"
+    (re.compile(r"(?<![\w-])(?:on\s+)?(\d+)\s?f(?![\w])", re.I), "num"),
+    (re.compile(r"(?<![\w-])(?:on\s+)?f(\d+)(?![\w])", re.I), "num"),
+    (re.compile(r"(?<![\w-])(?:on\s+)?b(\d+)(?![\w])", re.I), "neg"),
+]
+_ROOM_PREP = re.compile(r"\b(in|inside|within|at|from|near|by|of)\s+(?:(?:the|a|an|my|our|some)\s+)?", re.I)
+_FILLERS = [
+    r"please", r"can you", r"could you", r"would you", r"help me",
+    r"where can i find", r"where could i find", r"where do i find", r"where would i find", r"where might i find",
+    r"where can i get", r"where is", r"where's", r"where are", r"where", r"is there", r"are there",
+    r"i need to find", r"i need", r"i want", r"i'm looking for", r"i am looking for", r"looking for",
+    r"find me", r"find", r"locate", r"search for", r"look for", r"bring me", r"bring", r"fetch", r"get me", r"get",
+    r"show me", r"go to", r"navigate to", r"take me to",
+]
+_LEAD = re.compile(r"^(?:(?:" + "|".join(_FILLERS) + r")\b[\s,]*)+", re.I)
+_ARTICLE = re.compile(r"^(?:(?:the|a|an|some|my|our|any|one)\s+)+", re.I)
+_TRAIL = re.compile(r"[\s?.!,;:]+$|\s+(?:please|for me|now)$", re.I)
+
+
+class BadQuery(ValueError):
+    """An empty, over-long or otherwise unusable query."""
+
+
+@dataclass
+class ParsedQuery:
+    text: str                                   # the query as given (whitespace-normalised)
+    object: str                                 # what is sought, fillers and constraints removed
+    level_text: Optional[str] = None            # the level as stated ("2", "-1"), before matching the map
+    level_kind: str = ""                        # num | ord | ground | basement | neg
+    level_span: Optional[Tuple[int, int]] = None
+    room_phrase: str = ""                       # candidate room phrase (the caller decides whether it is a room)
+    room_span: Optional[Tuple[int, int]] = None
+    candidates: List[Tuple[int, str]] = field(default_factory=list)  # (start, phrase) of every "in ..." tail
+
+    def object_without_room(self) -> str:
+        """Object text once the room phrase is accepted as a room."""
+        return _clean_object(self._strip(self.room_span)) if self.room_span else self.object
+
+    def _strip(self, span: Optional[Tuple[int, int]]) -> str:
+        t = self._no_level
+        if span:
+            t = t[:span[0]] + " " + t[span[1]:]
+        return t
+
+    _no_level = ""
+
+
+def _clean_object(t: str) -> str:
+    t = " ".join(t.split())
+    for _ in range(3):
+        t = _TRAIL.sub("", t).strip()
+        t = _LEAD.sub("", t).strip()
+        t = _ARTICLE.sub("", t).strip()
+    return t
+
+
+def normalise(query: str) -> str:
+    if query is None:
+        raise BadQuery("the query is empty")
+    if not isinstance(query, str):
+        raise BadQuery("the query must be text, got %s" % type(query).__name__)
+    q = " ".join(query.replace("\x00", " ").split())
+    if not q:
+        raise BadQuery("the query is empty")
+    if len(q) > MAX_QUERY_CHARS:
+        raise BadQuery("the query is %d characters long (limit %d)" % (len(q), MAX_QUERY_CHARS))
+    if not re.search(r"\w", q):
+        raise BadQuery("the query '%s' holds no words" % q)
+    return q
+
+
+def parse_query(query: str) -> ParsedQuery:
+    q = normalise(query)
+    level_text = None
+    level_kind = ""
+    level_span = None
+    rest = q
+    for rx, kind in _LEVEL_PATTERNS:
+        mo = rx.search(rest)
+        if not mo:
+            continue
+        g = mo.group(1).lower()
+        if kind == "ord":
+            level_text = ORDINALS[g]
+        elif kind == "ground":
+            level_text = "0"
+        elif kind == "basement":
+            level_text = "basement"
+        elif kind == "neg":
+            level_text = "-" + str(int(g))
+        else:
+            level_text = g
+        level_kind = kind
+        level_span = (mo.start(), mo.end())
+        rest = rest[:mo.start()] + " " + rest[mo.end():]
+        break
+    rest_n = " ".join(rest.split())
+    cands = []  # type: List[Tuple[int, str]]
+    for mo in _ROOM_PREP.finditer(rest_n):
+        tail = _TRAIL.sub("", rest_n[mo.end():]).strip()
+        if tail:
+            cands.append((mo.start(), tail))
+    pq = ParsedQuery(text=q, object=_clean_object(rest_n) or _clean_object(q) or q, level_text=level_text,
+                     level_kind=level_kind, level_span=level_span, candidates=cands)
+    pq._no_level = rest_n
+    return pq
+
+
+def accept_room(pq: ParsedQuery, start: int, phrase: str) -> None:
+    """Record that the tail starting at ``start`` names a room: it leaves the object text."""
+    pq.room_phrase = phrase
+    pq.room_span = (start, len(pq._no_level))
+    obj = pq.object_without_room()
+    if obj:
+        pq.object = obj
