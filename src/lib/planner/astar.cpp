@@ -1,0 +1,422 @@
+#include "osmag_llm/planner/astar.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace osmag
+{
+namespace nav
+{
+
+const char* planStatusName(PlanStatus s)
+{
+  switch (s)
+  {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoGrid:
+      return "no_grid";
+    case PlanStatus::kStartInvalid:
+      return "start_invalid";
+    case PlanStatus::kGoalInvalid:
+      return "goal_invalid";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kOtherLevel:
+      return "other_level";
+    case PlanStatus::kBadRequest:
+      return "bad_request";
+  }
+  return "?";
+}
+
+double polylineLength(const std::vector<Vec2>& pts)
+{
+  double l = 0.0;
+  for (size_t i = 1; i < pts.size(); ++i)
+    l += distance(pts[i - 1], pts[i]);
+  return l;
+}
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string fmtPoint(const Vec2& p)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "(%.2f, %.2f)", p.x, p.y);
+  return buf;
+}
+
+const double kSqrt2 = std::sqrt(2.0);
+}  // namespace
+
+bool AStar::snap(const Vec2& p, double radius, Cell* out, double* moved, const AreaFilter* filter) const
+{
+  if (!grid_ || !grid_->valid())
+    return false;
+  const GridGeometry& g = grid_->geometry();
+  const Cell c = g.worldToCell(p);
+  if (g.contains(c) && !grid_->blocked(g.index(c)) && (!filter || filter->admits(g.index(c))))
+  {
+    *out = c;
+    *moved = 0.0;
+    return true;
+  }
+  const int rc = static_cast<int>(std::ceil(radius / g.resolution)) + 1;
+  double best = std::numeric_limits<double>::infinity();
+  Cell best_cell;
+  for (int y = std::max(0, c.y - rc); y <= std::min(g.height - 1, c.y + rc); ++y)
+  {
+    for (int x = std::max(0, c.x - rc); x <= std::min(g.width - 1, c.x + rc); ++x)
+    {
+      const int i = g.index(x, y);
+      if (grid_->blocked(i) || (filter && !filter->admits(i)))
+        continue;
+      const double d = distance(g.cellCentre(Cell(x, y)), p);
+      if (d <= radius && d < best)
+      {
+        best = d;
+        best_cell = Cell(x, y);
+      }
+    }
+  }
+  if (!std::isfinite(best))
+    return false;
+  *out = best_cell;
+  *moved = best;
+  return true;
+}
+
+PlanResult AStar::plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt, const AreaFilter* filter)
+{
+  const auto t0 = Clock::now();
+  PlanResult r;
+  if (!grid_ || !grid_->valid())
+  {
+    r.status = PlanStatus::kNoGrid;
+    r.message = "no grid to plan on";
+    return r;
+  }
+  const GridGeometry& g = grid_->geometry();
+  Cell s, e;
+  double ms = 0.0, mg = 0.0;
+  const char* where_s = g.contains(g.worldToCell(start)) ? "" : " (outside the grid)";
+  if (!snap(start, opt.snap_radius, &s, &ms, filter))
+  {
+    r.status = PlanStatus::kStartInvalid;
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "start %s%s is not traversable and no free cell lies within snap_radius %.2f m",
+                  fmtPoint(start).c_str(), where_s, opt.snap_radius);
+    r.message = buf;
+    r.ms = msSince(t0);
+    return r;
+  }
+  const char* where_g = g.contains(g.worldToCell(goal)) ? "" : " (outside the grid)";
+  if (!snap(goal, opt.snap_radius, &e, &mg, filter))
+  {
+    r.status = PlanStatus::kGoalInvalid;
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "goal %s%s is not traversable and no free cell lies within snap_radius %.2f m",
+                  fmtPoint(goal).c_str(), where_g, opt.snap_radius);
+    r.message = buf;
+    r.ms = msSince(t0);
+    return r;
+  }
+  r = planCells(s, e, opt, filter);
+  r.start_snap = ms;
+  r.goal_snap = mg;
+  if (r.status == PlanStatus::kNoPath)
+  {
+    char buf[240];
+    std::snprintf(buf, sizeof(buf), "no path from %s to %s: they are not connected (%zu cells searched)",
+                  fmtPoint(start).c_str(), fmtPoint(goal).c_str(), r.expanded);
+    r.message = buf;
+  }
+  r.ms = msSince(t0);
+  return r;
+}
+
+PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptions& opt, const AreaFilter* filter)
+{
+  const auto t0 = Clock::now();
+  PlanResult r;
+  r.start = start;
+  r.goal = goal;
+  if (!grid_ || !grid_->valid())
+  {
+    r.status = PlanStatus::kNoGrid;
+    r.message = "no grid to plan on";
+    return r;
+  }
+  const GridGeometry& g = grid_->geometry();
+  const CostGrid& cg = *grid_;
+  if (!g.contains(start) || cg.blocked(g.index(start)) || (filter && !filter->admits(g.index(start))))
+  {
+    r.status = PlanStatus::kStartInvalid;
+    r.message = "start cell is not traversable";
+    return r;
+  }
+  if (!g.contains(goal) || cg.blocked(g.index(goal)) || (filter && !filter->admits(g.index(goal))))
+  {
+    r.status = PlanStatus::kGoalInvalid;
+    r.message = "goal cell is not traversable";
+    return r;
+  }
+  const size_t n = g.size();
+  if (g_.size() != n)
+  {
+    g_.assign(n, 0.0f);
+    parent_.assign(n, -1);
+    stamp_.assign(n, 0);
+    generation_ = 0;
+  }
+  if (generation_ >= std::numeric_limits<uint32_t>::max() - 4)
+  {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    generation_ = 0;
+  }
+  generation_ += 2;
+  const uint32_t open = generation_, closed = generation_ + 1;
+
+  const double res = g.resolution;
+  const double w = opt.heuristic_weight;
+  const int gx = goal.x, gy = goal.y;
+  auto h = [&](int x, int y) {
+    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
+    const int mn = std::min(dx, dy), mx = std::max(dx, dy);
+    return w * res * (mx + (kSqrt2 - 1.0) * mn);
+  };
+  auto worse = [](const HeapEntry& a, const HeapEntry& b) {
+    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  };
+  heap_.clear();
+  const int si = g.index(start), gi = g.index(goal);
+  g_[static_cast<size_t>(si)] = 0.0f;
+  parent_[static_cast<size_t>(si)] = -1;
+  stamp_[static_cast<size_t>(si)] = open;
+  heap_.push_back(HeapEntry{static_cast<float>(h(start.x, start.y)), 0.0f, si});
+
+  static const int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static const int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double steps[8] = {res, res, res, res, res * kSqrt2, res * kSqrt2, res * kSqrt2, res * kSqrt2};
+  const int W = g.width, H = g.height;
+  bool found = false;
+  size_t expanded = 0;
+  while (!heap_.empty())
+  {
+    std::pop_heap(heap_.begin(), heap_.end(), worse);
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    const size_t ti = static_cast<size_t>(top.index);
+    if (stamp_[ti] == closed || top.g > g_[ti])
+      continue;
+    stamp_[ti] = closed;
+    ++expanded;
+    if (top.index == gi)
+    {
+      found = true;
+      break;
+    }
+    if (opt.max_expansions && expanded >= opt.max_expansions)
+      break;
+    const int x = top.index % W, y = top.index / W;
+    const double gcur = g_[ti];
+    for (int k = 0; k < 8; ++k)
+    {
+      const int nx = x + dxs[k], ny = y + dys[k];
+      if (nx < 0 || ny < 0 || nx >= W || ny >= H)
+        continue;
+      const int ni = ny * W + nx;
+      const size_t nu = static_cast<size_t>(ni);
+      if (stamp_[nu] == closed || cg.blocked(ni) || (filter && !filter->admits(ni)))
+        continue;
+      if (k >= 4)
+      {
+        const int a = y * W + nx, b = ny * W + x;
+        if (cg.blocked(a) || cg.blocked(b) || (filter && (!filter->admits(a) || !filter->admits(b))))
+          continue;
+      }
+      const double ng = gcur + steps[k] * cg.factor(ni);
+      if (stamp_[nu] != open || ng < g_[nu])
+      {
+        g_[nu] = static_cast<float>(ng);
+        parent_[nu] = top.index;
+        stamp_[nu] = open;
+        heap_.push_back(HeapEntry{static_cast<float>(ng + h(nx, ny)), static_cast<float>(ng), ni});
+        std::push_heap(heap_.begin(), heap_.end(), worse);
+      }
+    }
+  }
+  r.expanded = expanded;
+  if (!found)
+  {
+    r.status = PlanStatus::kNoPath;
+    r.message = "no path: start and goal are not connected";
+    r.ms = msSince(t0);
+    return r;
+  }
+  for (int i = gi; i >= 0; i = parent_[static_cast<size_t>(i)])
+  {
+    r.cells.push_back(g.cellOf(i));
+    if (i == si)
+      break;
+  }
+  std::reverse(r.cells.begin(), r.cells.end());
+  double cost = 0.0, len = 0.0;
+  for (size_t i = 1; i < r.cells.size(); ++i)
+  {
+    const bool diag = r.cells[i].x != r.cells[i - 1].x && r.cells[i].y != r.cells[i - 1].y;
+    const double step = diag ? res * kSqrt2 : res;
+    len += step;
+    cost += step * cg.factor(g.index(r.cells[i]));
+  }
+  r.cost = cost;
+  r.grid_length = len;
+  r.status = PlanStatus::kOk;
+  if (opt.shortcut)
+  {
+    const auto t1 = Clock::now();
+    r.points = shortcut(r.cells, opt.shortcut_max_length);
+    r.shortcut_ms = msSince(t1);
+  }
+  else
+  {
+    r.points.reserve(r.cells.size());
+    for (const Cell& c : r.cells)
+      r.points.push_back(g.cellCentre(c));
+  }
+  r.length = polylineLength(r.points);
+  r.ms = msSince(t0);
+  return r;
+}
+
+// Exact traversal of the cells the segment a -> b passes through (Amanatides & Woo); at an exact corner crossing
+// both side cells are visited. fn(index, length of the segment inside that cell) returns false to stop.
+namespace
+{
+template <class Fn>
+bool traverse(const GridGeometry& g, const Vec2& a, const Vec2& b, Fn fn)
+{
+  const double res = g.resolution;
+  const double ax = (a.x - g.origin_x) / res, ay = (a.y - g.origin_y) / res;
+  const double bx = (b.x - g.origin_x) / res, by = (b.y - g.origin_y) / res;
+  int x = static_cast<int>(std::floor(ax)), y = static_cast<int>(std::floor(ay));
+  const int ex = static_cast<int>(std::floor(bx)), ey = static_cast<int>(std::floor(by));
+  const double dx = bx - ax, dy = by - ay;
+  const double total = std::hypot(dx, dy) * res;
+  const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  double tdx = sx ? std::abs(1.0 / dx) : inf, tdy = sy ? std::abs(1.0 / dy) : inf;
+  double tmx = sx > 0 ? (x + 1 - ax) * tdx : (sx < 0 ? (ax - x) * tdx : inf);
+  double tmy = sy > 0 ? (y + 1 - ay) * tdy : (sy < 0 ? (ay - y) * tdy : inf);
+  double t = 0.0;
+  const int max_steps = std::abs(ex - x) + std::abs(ey - y) + 2;
+  for (int step = 0; step <= max_steps; ++step)
+  {
+    if (!g.contains(x, y))
+      return false;
+    const double tn = std::min(1.0, std::min(tmx, tmy));
+    if (!fn(g.index(x, y), (tn - t) * total))
+      return false;
+    t = tn;
+    if (x == ex && y == ey)
+      return true;
+    if (std::abs(tmx - tmy) < 1e-9)
+    {
+      // through a corner: the two side cells are touched too
+      if (g.contains(x + sx, y) && !fn(g.index(x + sx, y), 0.0))
+        return false;
+      if (g.contains(x, y + sy) && !fn(g.index(x, y + sy), 0.0))
+        return false;
+      x += sx;
+      y += sy;
+      tmx += tdx;
+      tmy += tdy;
+    }
+    else if (tmx < tmy)
+    {
+      x += sx;
+      tmx += tdx;
+    }
+    else
+    {
+      y += sy;
+      tmy += tdy;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+bool AStar::lineTraversable(const Vec2& a, const Vec2& b) const
+{
+  if (!grid_)
+    return false;
+  const CostGrid& cg = *grid_;
+  return traverse(cg.geometry(), a, b, [&](int i, double) { return !cg.blocked(i); });
+}
+
+double AStar::lineCost(const Vec2& a, const Vec2& b) const
+{
+  if (!grid_)
+    return std::numeric_limits<double>::infinity();
+  const CostGrid& cg = *grid_;
+  double c = 0.0;
+  const bool ok = traverse(cg.geometry(), a, b, [&](int i, double len) {
+    if (cg.blocked(i))
+      return false;
+    c += len * cg.factor(i);
+    return true;
+  });
+  return ok ? c : std::numeric_limits<double>::infinity();
+}
+
+std::vector<Vec2> AStar::shortcut(const std::vector<Cell>& cells, double max_length) const
+{
+  std::vector<Vec2> out;
+  if (!grid_ || cells.empty())
+    return out;
+  const GridGeometry& g = grid_->geometry();
+  const size_t n = cells.size();
+  std::vector<Vec2> pts(n);
+  std::vector<double> pc(n, 0.0);  // continuous cost of the grid path up to i: half of each step in each cell
+  for (size_t i = 0; i < n; ++i)
+  {
+    pts[i] = g.cellCentre(cells[i]);
+    if (i > 0)
+    {
+      const double step = distance(pts[i - 1], pts[i]);
+      pc[i] = pc[i - 1] + 0.5 * step * (grid_->factor(g.index(cells[i - 1])) + grid_->factor(g.index(cells[i])));
+    }
+  }
+  out.push_back(pts[0]);
+  size_t anchor = 0;
+  while (anchor + 1 < n)
+  {
+    size_t best = anchor + 1;
+    for (size_t j = anchor + 2; j < n; ++j)
+    {
+      if (max_length > 0.0 && distance(pts[anchor], pts[j]) > max_length)
+        break;
+      const double c = lineCost(pts[anchor], pts[j]);
+      if (!(c <= (pc[j] - pc[anchor]) * (1.0 + 1e-9) + 1e-9))
+        break;
+      best = j;
+    }
+    out.push_back(pts[best]);
+    anchor = best;
+  }
+  return out;
+}
+
+}  // namespace nav
+}  // namespace osmag
