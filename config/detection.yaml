@@ -45,7 +45,7 @@ head:
 
 schedule:
   pan_angles: [0.0, 0.785, -0.785, 1.57, -1.57]   # rad, used when the goal's pan_angles is empty
-  order: nearest                  # nearest (greedy nearest neighbour from the current pan) | given
+  order: nearest                  # nearest (closest to the current pan first) | sweep (least travel) | given
   merge_tolerance: 0.1            # rad: schedule views this close to the look hint's are dropped
 
 detector:

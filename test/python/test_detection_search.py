@@ -71,7 +71,7 @@ def test_default_schedule_nearest_first():
     s = make([])
     r = s.run('cup')
     assert r.outcome == oc.NOT_FOUND and not r.found and r.action_state == 'SUCCEEDED'
-    assert s.head.visited == pytest.approx([0.0, 0.785, 1.57, -0.785, -1.57])
+    assert s.head.visited == pytest.approx([0.0, 0.785, -0.785, 1.57, -1.57])
     assert r.views_checked == 5 and r.views_total == 5
     assert 'not found in 5 views' in r.message
 

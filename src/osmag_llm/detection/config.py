@@ -9,6 +9,8 @@ Values are converted to the type of the default (int <-> float; a list stays a l
 import copy
 import math
 
+from .schedule import ORDERS
+
 DEFAULTS = {
     'action_name': 'detect_object',
     'map_frame': 'map',
@@ -165,8 +167,8 @@ def validate(cfg):
         lim = head[k]
         if len(lim) != 2 or not lim[0] <= lim[1]:
             raise ValueError('head/%s must be [min, max], got %r' % (k, lim))
-    if cfg['schedule']['order'] not in ('nearest', 'given'):
-        raise ValueError('schedule/order %r is not nearest or given' % cfg['schedule']['order'])
+    if cfg['schedule']['order'] not in ORDERS:
+        raise ValueError('schedule/order %r is not one of %s' % (cfg['schedule']['order'], ', '.join(ORDERS)))
     if not cfg['schedule']['pan_angles']:
         raise ValueError('schedule/pan_angles is empty')
     if any(not math.isfinite(a) for a in cfg['schedule']['pan_angles']):

@@ -1,12 +1,22 @@
 """The views of a search: pan angles (head pan, or body yaw offsets) in the order they are
-visited.  Look hint first, then the schedule nearest first: each next view is the unvisited one
-closest to the previous view (greedy nearest neighbour from the current pan), which for the
-default 0, +-45 deg, +-90 deg from pan 0 gives 0, +45, +90, -45, -90."""
+visited.  Look hint first, then the schedule in one of three orders:
+
+``nearest`` (default)
+    by angular distance from the start (the current pan, or the look hint's): the directions
+    closest to where the robot looks come first; the default 0, +-45 deg, +-90 deg from pan 0
+    gives 0, +45, -45, +90, -90.
+``sweep``
+    greedy nearest neighbour (each next view is the unvisited one closest to the previous),
+    less head travel: 0, +45, +90, -45, -90.
+``given``
+    as listed.
+
+Ties go to the larger angle (left on a ROS robot) so the order is deterministic."""
 import math
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
-ORDERS = ('nearest', 'given')
+ORDERS = ('nearest', 'sweep', 'given')
 
 
 @dataclass
@@ -26,14 +36,22 @@ def clamp(value, limits):
     return min(max(value, lo), hi)
 
 
+def _key(pan, ref):
+    return (round(abs(pan - ref), 9), -pan)
+
+
 def order_nearest(pans, start):
-    """Greedy nearest-neighbour order of ``pans`` starting from pan ``start``; ties go to the
-    larger angle (left on a ROS robot) so the order is deterministic."""
+    """``pans`` by angular distance from ``start`` (ties: larger angle first)."""
+    return sorted(pans, key=lambda p: _key(p, start))
+
+
+def order_sweep(pans, start):
+    """Greedy nearest-neighbour order of ``pans`` starting from ``start`` (ties: larger first)."""
     left = list(pans)
     out = []
     cur = start
     while left:
-        best = min(range(len(left)), key=lambda i: (round(abs(left[i] - cur), 9), -left[i]))
+        best = min(range(len(left)), key=lambda i: _key(left[i], cur))
         cur = left.pop(best)
         out.append(cur)
     return out
@@ -45,10 +63,10 @@ def build_schedule(pan_angles, current_pan=0.0, limits=(-math.pi, math.pi), orde
     """The views to visit.
 
     ``pan_angles`` (rad) are clamped to ``limits``; duplicates (closer than
-    ``duplicate_tolerance``) are dropped; ``order`` is ``'nearest'`` (greedy nearest neighbour
-    from ``current_pan``) or ``'given'``.  A ``look_hint`` view comes first (its pan clamped too),
-    and schedule views within ``merge_tolerance`` rad of it are dropped; the rest are ordered
-    nearest first starting from the hint's pan.  Raises ValueError for an unknown order, NaN /
+    ``duplicate_tolerance``) are dropped; ``order``: ``'nearest'``, ``'sweep'`` or ``'given'``
+    (module doc), starting from ``current_pan``.  A ``look_hint`` view comes first (its pan
+    clamped too), schedule views within ``merge_tolerance`` rad of it are dropped, and the rest
+    are ordered starting from the hint's pan.  Raises ValueError for an unknown order, NaN /
     inf angles or inverted limits.
     """
     if order not in ORDERS:
@@ -73,5 +91,7 @@ def build_schedule(pan_angles, current_pan=0.0, limits=(-math.pi, math.pi), orde
         start = hint.pan
     if order == 'nearest':
         pans = order_nearest(pans, start)
+    elif order == 'sweep':
+        pans = order_sweep(pans, start)
     views.extend(View(p, tilt) for p in pans)
     return views

@@ -250,13 +250,10 @@ class GroundTruthVerifier(Verifier):
 
 
 def make_chat(options):
-    """An :class:`osmag_llm.llm.OpenAIChat` from the ``verifier/openai`` (or
-    ``detector/vlm_grounding``) parameters that belong to :class:`osmag_llm.llm.ChatConfig`."""
+    """An :class:`osmag_llm.llm.OpenAIChat` from ``options`` (keys of
+    :class:`osmag_llm.llm.ChatConfig`; an unknown key raises ValueError naming it)."""
     from osmag_llm.llm import ChatConfig, OpenAIChat
-    from dataclasses import fields
-    known = set(f.name for f in fields(ChatConfig))
-    cfg = ChatConfig.from_dict(dict((k, v) for k, v in options.items() if k in known))
-    return OpenAIChat(cfg)
+    return OpenAIChat(ChatConfig.from_dict(dict(options)))
 
 
 _OPENAI_OWN = ('prompt_file', 'min_crop_px', 'max_side_px', 'image_format', 'max_tokens')
