@@ -1,0 +1,118 @@
+// Hierarchical planning on one level (ROS-free): a coarse route over the osmAG passage graph, then grid A*
+// restricted to the areas of that route, with a fallback to full-grid A* when the restricted corridor has no path.
+//
+// Coarse route: Dijkstra over the open doors of the level, a vertex per (door, side crossed into). The start reaches
+// every door of its area (straight line to the door midpoint), a door reaches the other doors of the area it opens
+// into, and the doors of the goal's area reach the goal (straight line). Door-to-door costs inside an area are, with
+// DoorMetric::kGrid (the default), the grid cost between the two doors within that area (a Dijkstra per door over the
+// area's cells, computed once per level; doors an area does not connect inside are not linked), else the straight
+// line between their midpoints. A door is open when a traversable cell lies on its segment, so closed passages and
+// blocked doors are routed around. The corridor handed to A* is every area on a coarse route at most
+// (1 + route_slack) times the best one (forward + backward Dijkstra), so near-ties are all searched.
+#ifndef OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
+#define OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
+
+#include <string>
+#include <vector>
+
+#include "osmag_llm/planner/astar.h"
+#include "osmag_llm/planner/route_graph.h"
+
+namespace osmag
+{
+namespace nav
+{
+
+enum class DoorMetric
+{
+  kStraight,  ///< midpoint to midpoint
+  kGrid,      ///< grid cost inside the area (precomputed per level)
+};
+
+struct HierarchicalOptions
+{
+  bool enabled = true;       ///< false: plain full-grid A*
+  double route_slack = 0.15; ///< corridor = areas of every coarse route <= (1 + route_slack) * the best
+  int corridor_expand = 0;   ///< also admit areas this many doors away from the corridor's areas
+  bool fallback = true;      ///< full-grid A* when the restricted search fails
+  double area_snap = 1.0;    ///< m: a start / goal outside every area takes the label of the nearest area cell
+};
+
+struct CoarseRoute
+{
+  bool ok = false;
+  std::vector<int> areas;  ///< start area, ..., goal area (indices into RouteGraph::areas)
+  std::vector<int> doors;  ///< the doors between them (areas.size() - 1)
+  double length = 0.0;     ///< coarse cost start -> doors -> goal (m, weighted like the grid)
+  std::vector<int> corridor;  ///< every area of a coarse route within the slack (includes `areas`)
+};
+
+struct HierarchicalResult
+{
+  PlanResult plan;          ///< the path (status / message / cells / points / cost / length / expanded)
+  std::string mode;         ///< "full", "same_area", "route", "fallback", "full_no_area"
+  std::string note;         ///< why the fallback ran, ...
+  CoarseRoute route;
+  int start_area = -1;
+  int goal_area = -1;
+  double coarse_ms = 0.0;   ///< coarse route search
+  double total_ms = 0.0;    ///< everything (coarse + restricted + fallback)
+  size_t expanded_total = 0;  ///< cells expanded by every A* run of this call
+};
+
+class HierarchicalPlanner
+{
+public:
+  HierarchicalPlanner() = default;
+
+  /// Binds a level of `graph` to `grid` (both must outlive the planner), labels the cells by area and (kGrid)
+  /// computes the in-area door-to-door costs.
+  void setLevel(const RouteGraph* graph, const std::string& level, const CostGrid* grid,
+                DoorMetric metric = DoorMetric::kGrid);
+  /// Plain A* only (no graph).
+  void setGrid(const CostGrid* grid);
+  /// Re-labels the cells and recomputes the door costs, after the static grid changed. Overlay changes need not:
+  /// doors are checked for blockage at every plan and a blocked corridor falls back to full A*.
+  void relabel();
+  DoorMetric doorMetric() const { return metric_; }
+  /// Cost between doors d1 and d2 inside area `area` (infinity when not connected inside it).
+  double doorCost(int area, int d1, int d2) const;
+  /// Milliseconds spent by the last relabel() (labels + door costs).
+  double setupMs() const { return setup_ms_; }
+
+  const RouteGraph* graph() const { return graph_; }
+  const std::string& level() const { return level_; }
+  const CostGrid* grid() const { return grid_; }
+  const AreaLabels& labels() const { return labels_; }
+  bool hasGraph() const { return graph_ != nullptr; }
+  AStar& astar() { return astar_; }
+
+  HierarchicalResult plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt = PlanOptions(),
+                          const HierarchicalOptions& hopt = HierarchicalOptions());
+
+  /// The coarse route between two points of areas sa and ga on this level (ok false when none).
+  CoarseRoute coarseRoute(const Vec2& start, int sa, const Vec2& goal, int ga, double slack = 0.0) const;
+  /// True when door `d` is on this level and some cell on its segment is traversable.
+  bool doorOpen(int d) const;
+  /// A traversable point in area `a` (nearest such cell centre to the area's centroid); false when none.
+  bool pointInArea(int a, Vec2* out) const;
+
+private:
+  const RouteGraph* graph_ = nullptr;
+  const CostGrid* grid_ = nullptr;
+  std::string level_;
+  void computeDoorCosts();
+
+  AreaLabels labels_;
+  AStar astar_;
+  DoorMetric metric_ = DoorMetric::kGrid;
+  // door_cost_[area]: row-major matrix over graph_->doorsOf(area, level_) (door_slot_ gives the position)
+  std::vector<std::vector<double>> door_cost_;
+  std::vector<std::vector<int>> area_doors_;
+  double setup_ms_ = 0.0;
+};
+
+}  // namespace nav
+}  // namespace osmag
+
+#endif  // OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H

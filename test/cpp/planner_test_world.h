@@ -1,0 +1,118 @@
+// A small hand-made two-level building for the planner tests: a RouteGraph and, per level, a grid drawn the way the
+// rasterizer draws one (areas free, outlines as 0.1 m walls, doors carved through the walls, outside unknown).
+//
+// Level "1" and "2", each: a corridor x 0..20, y 4..6; rooms N1..N4 above it (y 6..10, 5 m wide each) and S1..S4
+// below (y 0..4); every room has a 1 m door onto the corridor at its centre; N1-N2 and N2-N3 have doors between
+// them. A stairs area x 20..23, y 0..10 (levels 1;2, usage stairs) opens onto each corridor at x 20, y 4.5..5.5.
+#ifndef OSMAG_LLM_TEST_PLANNER_TEST_WORLD_H
+#define OSMAG_LLM_TEST_PLANNER_TEST_WORLD_H
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "osmag_llm/planner/nav_grid.h"
+#include "osmag_llm/planner/route_graph.h"
+
+namespace planner_test
+{
+using osmag::nav::NavGrid;
+using osmag::nav::RouteArea;
+using osmag::nav::RouteDoor;
+using osmag::nav::RouteGraph;
+using osmag::nav::Vec2;
+
+inline RouteArea rect(const std::string& name, double x0, double y0, double x1, double y1,
+                      const std::vector<std::string>& levels, const std::string& usage = "")
+{
+  RouteArea a;
+  a.id = "w_" + name;
+  a.name = name;
+  a.area_type = "room";
+  a.usage = usage;
+  a.levels = levels;
+  a.polygon = {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+  return a;
+}
+
+inline int addDoor(RouteGraph& g, int a, int b, Vec2 p, Vec2 q, const std::string& level)
+{
+  RouteDoor d;
+  d.id = "d" + std::to_string(g.doors.size());
+  d.name = g.areas[static_cast<size_t>(a)].name + "-" + g.areas[static_cast<size_t>(b)].name + "@" + level;
+  d.area_a = a;
+  d.area_b = b;
+  d.a = p;
+  d.b = q;
+  d.levels = {level};
+  g.doors.push_back(d);
+  return static_cast<int>(g.doors.size()) - 1;
+}
+
+/// Area indices: per level L (0, 1): corridor 9L, N1..N4 9L+1..9L+4, S1..S4 9L+5..9L+8; stairs 18.
+inline RouteGraph buildingGraph()
+{
+  RouteGraph g;
+  for (int L = 0; L < 2; ++L)
+  {
+    const std::string lv = L == 0 ? "1" : "2";
+    const std::string p = L == 0 ? "" : "2";
+    g.areas.push_back(rect(p + "corridor", 0, 4, 20, 6, {lv}, "corridor"));
+    for (int i = 0; i < 4; ++i)
+      g.areas.push_back(rect(p + "N" + std::to_string(i + 1), 5.0 * i, 6, 5.0 * (i + 1), 10, {lv}));
+    for (int i = 0; i < 4; ++i)
+      g.areas.push_back(rect(p + "S" + std::to_string(i + 1), 5.0 * i, 0, 5.0 * (i + 1), 4, {lv}));
+  }
+  g.areas.push_back(rect("stairs", 20, 0, 23, 10, {"1", "2"}, "stairs"));
+  for (int L = 0; L < 2; ++L)
+  {
+    const std::string lv = L == 0 ? "1" : "2";
+    const int c = 9 * L;
+    for (int i = 0; i < 4; ++i)
+    {
+      const double xm = 5.0 * i + 2.5;
+      addDoor(g, c + 1 + i, c, Vec2(xm - 0.5, 6), Vec2(xm + 0.5, 6), lv);
+      addDoor(g, c + 5 + i, c, Vec2(xm - 0.5, 4), Vec2(xm + 0.5, 4), lv);
+    }
+    addDoor(g, c + 1, c + 2, Vec2(5, 8), Vec2(5, 9), lv);
+    addDoor(g, c + 2, c + 3, Vec2(10, 8), Vec2(10, 9), lv);
+    addDoor(g, c, 18, Vec2(20, 4.5), Vec2(20, 5.5), lv);
+  }
+  g.finalize();
+  return g;
+}
+
+/// The grid of one level: unknown outside, areas free, 0.1 m walls on every outline, doors carved.
+inline NavGrid buildingGrid(const RouteGraph& g, const std::string& level, double res = 0.05)
+{
+  const double ox = -1.0, oy = -1.0;
+  NavGrid grid(static_cast<int>(25.0 / res), static_cast<int>(12.0 / res), res, ox, oy, osmag::nav::kUnknownCell);
+  for (const RouteArea& a : g.areas)
+    if (osmag::nav::onLevel(a.levels, level))
+      grid.fillBox(a.polygon[0].x, a.polygon[0].y, a.polygon[2].x, a.polygon[2].y, osmag::nav::kFreeCell);
+  const double t = 0.05;  // half wall thickness
+  for (const RouteArea& a : g.areas)
+  {
+    if (!osmag::nav::onLevel(a.levels, level))
+      continue;
+    const double x0 = a.polygon[0].x, y0 = a.polygon[0].y, x1 = a.polygon[2].x, y1 = a.polygon[2].y;
+    grid.fillBox(x0 - t, y0 - t, x1 + t, y0 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x0 - t, y1 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x0 - t, y0 - t, x0 + t, y1 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x1 - t, y0 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
+  }
+  for (const RouteDoor& d : g.doors)
+  {
+    if (!osmag::nav::onLevel(d.levels, level))
+      continue;
+    const bool horizontal = std::abs(d.a.y - d.b.y) < 1e-9;
+    const double ex = horizontal ? 0.0 : 0.12, ey = horizontal ? 0.12 : 0.0;  // carve across the wall only
+    grid.fillBox(std::min(d.a.x, d.b.x) - ex, std::min(d.a.y, d.b.y) - ey, std::max(d.a.x, d.b.x) + ex,
+                 std::max(d.a.y, d.b.y) + ey, osmag::nav::kFreeCell);
+  }
+  return grid;
+}
+}  // namespace planner_test
+
+#endif  // OSMAG_LLM_TEST_PLANNER_TEST_WORLD_H
