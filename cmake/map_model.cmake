@@ -1,0 +1,105 @@
+# osmAG map model (C++): library osmag_map, tool osmag_dump, gtests, benchmark, optional fuzzer.
+# Included by the top-level CMakeLists.txt (after catkin_package()).  See docs/cpp_map_model.md.
+#
+# Options:
+#   OSMAG_SANITIZE=ON  AddressSanitizer + UndefinedBehaviorSanitizer for every target of the package
+#   OSMAG_FUZZ=ON      also build the libFuzzer target osmag_fuzz_parser with clang (OSMAG_FUZZ_CLANG, default
+#                      clang++-14 / clang++; Debian: apt-get install clang-14 libclang-rt-14-dev)
+
+option(OSMAG_SANITIZE "Build the whole package with -fsanitize=address,undefined" OFF)
+option(OSMAG_FUZZ "Build the libFuzzer target osmag_fuzz_parser (needs clang)" OFF)
+
+if(OSMAG_SANITIZE)
+  # CMAKE_<LANG>_FLAGS and the linker flags are read when the build system is generated, with the value they
+  # have at the end of this directory: so they reach the targets defined before this fragment too.
+  set(_osmag_san "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined")
+  string(APPEND CMAKE_C_FLAGS " ${_osmag_san}")
+  string(APPEND CMAKE_CXX_FLAGS " ${_osmag_san}")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_MODULE_LINKER_FLAGS " -fsanitize=address,undefined")
+  message(STATUS "osmag_llm: OSMAG_SANITIZE=ON (ASan + UBSan for the whole package)")
+endif()
+
+set(_osmag_map_dir ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/map)
+set(OSMAG_MAP_SOURCES
+  ${_osmag_map_dir}/canonical.cpp
+  ${_osmag_map_dir}/errors.cpp
+  ${_osmag_map_dir}/geo.cpp
+  ${_osmag_map_dir}/geometry.cpp
+  ${_osmag_map_dir}/levels.cpp
+  ${_osmag_map_dir}/loader.cpp
+  ${_osmag_map_dir}/model.cpp
+  ${_osmag_map_dir}/pycompat.cpp
+  ${_osmag_map_dir}/stable_id.cpp
+  ${_osmag_map_dir}/xml_io.cpp)
+
+# Static and position independent: links into executables and into plugin shared libraries alike.
+add_library(osmag_map STATIC ${OSMAG_MAP_SOURCES})
+set_target_properties(osmag_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(osmag_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(osmag_map SYSTEM PUBLIC ${OSMAG_TINYXML2_INCLUDE_DIRS} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
+target_link_libraries(osmag_map PUBLIC ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES})
+target_compile_options(osmag_map PRIVATE -Wall -Wextra)
+
+add_executable(osmag_dump src/tools/osmag_dump.cpp)
+target_link_libraries(osmag_dump osmag_map)
+
+add_executable(osmag_bench_map_parse bench/bench_map_parse.cpp)
+target_link_libraries(osmag_bench_map_parse osmag_map)
+
+install(TARGETS osmag_map
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS osmag_dump osmag_bench_map_parse
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/osmag_llm/map DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/osmag_llm)
+install(FILES include/osmag_llm/osmag_map.h DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/osmag_llm)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(osmag_test_map_model
+    test/cpp/test_map_vectors.cpp
+    test/cpp/test_map_errors.cpp
+    test/cpp/test_map_units.cpp
+    test/cpp/test_map_graph.cpp
+    test/cpp/test_map_main.cpp)
+  if(TARGET osmag_test_map_model)
+    target_link_libraries(osmag_test_map_model osmag_map)
+    target_include_directories(osmag_test_map_model PRIVATE ${_osmag_map_dir})
+    target_compile_definitions(osmag_test_map_model PRIVATE
+      OSMAG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+      OSMAG_SHARED_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared/maps"
+      OSMAG_DEMO_MAP="${CMAKE_CURRENT_SOURCE_DIR}/maps/demo_building.osm")
+  endif()
+endif()
+
+if(OSMAG_FUZZ)
+  # The fuzzer needs clang's libFuzzer runtime; the package itself may be built with gcc, so the target is one
+  # clang command over the library sources (not part of the normal build).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(_osmag_fuzz_cxx_default ${CMAKE_CXX_COMPILER})
+  else()
+    find_program(_osmag_fuzz_cxx_default NAMES clang++-14 clang++)
+  endif()
+  set(OSMAG_FUZZ_CLANG "${_osmag_fuzz_cxx_default}" CACHE FILEPATH "clang++ used for osmag_fuzz_parser")
+  if(NOT OSMAG_FUZZ_CLANG)
+    message(FATAL_ERROR "osmag_llm: OSMAG_FUZZ=ON needs clang++ (Debian: apt-get install clang-14 libclang-rt-14-dev)")
+  endif()
+  set(_osmag_fuzz_out ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/osmag_fuzz_parser)
+  set(_osmag_fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_map_parser.cpp)
+  set(_osmag_fuzz_inc)
+  foreach(_d ${CMAKE_CURRENT_SOURCE_DIR}/include ${_osmag_map_dir} ${OSMAG_TINYXML2_INCLUDE_DIRS}
+             ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
+    list(APPEND _osmag_fuzz_inc -I${_d})
+  endforeach()
+  add_custom_command(OUTPUT ${_osmag_fuzz_out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
+    COMMAND ${OSMAG_FUZZ_CLANG} -std=c++14 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=undefined ${_osmag_fuzz_inc} ${_osmag_fuzz_src} ${OSMAG_MAP_SOURCES}
+            ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES} -o ${_osmag_fuzz_out}
+    DEPENDS ${_osmag_fuzz_src} ${OSMAG_MAP_SOURCES}
+    COMMENT "clang libFuzzer target osmag_fuzz_parser"
+    VERBATIM)
+  add_custom_target(osmag_fuzz_parser ALL DEPENDS ${_osmag_fuzz_out})
+  message(STATUS "osmag_llm: OSMAG_FUZZ=ON, osmag_fuzz_parser built with ${OSMAG_FUZZ_CLANG}")
+endif()

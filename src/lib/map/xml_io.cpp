@@ -1,0 +1,864 @@
+#include "xml_io.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <tinyxml2.h>
+
+#include "osmag_llm/map/errors.h"
+#include "pycompat.h"
+
+namespace osmag
+{
+namespace detail
+{
+
+const std::string* XmlElement::get(const char* key) const
+{
+  for (const auto& kv : attrs)
+    if (kv.first == key)
+      return &kv.second;
+  return nullptr;
+}
+
+// ============================================================================================== file reading
+std::string readFileLimited(const std::string& path, std::size_t max_bytes)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw MapError(std::string("cannot read file: ") + std::strerror(errno), path);
+  if (static_cast<unsigned long long>(st.st_size) > static_cast<unsigned long long>(max_bytes))
+    throw MapError("file is " + std::to_string(static_cast<long long>(st.st_size)) + " bytes, over the limit of " +
+                       std::to_string(static_cast<unsigned long long>(max_bytes)) + " bytes (max_bytes)",
+                   path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw MapError(std::string("cannot read file: ") + std::strerror(errno), path);
+  std::string data;
+  data.reserve(static_cast<size_t>(st.st_size));
+  char buf[65536];
+  while (true)
+  {
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n < 0)
+    {
+      if (errno == EINTR)
+        continue;
+      const int e = errno;
+      ::close(fd);
+      throw MapError(std::string("cannot read file: ") + std::strerror(e), path);
+    }
+    if (n == 0)
+      break;
+    data.append(buf, static_cast<size_t>(n));
+    if (data.size() > max_bytes)  // grew while we read it
+    {
+      ::close(fd);
+      throw MapError("file is over the limit of " + std::to_string(static_cast<unsigned long long>(max_bytes)) +
+                         " bytes (max_bytes)",
+                     path);
+    }
+  }
+  ::close(fd);
+  return data;
+}
+
+// ============================================================================================== pre-scan
+namespace
+{
+
+const char* const kNotWellFormed = "not well-formed XML: ";
+const char* const kEsc = "\xEE\x80\x80";  // U+E000, escape of the pre-scan in attribute values
+
+/// Undo the pre-scan's escapes in an attribute value after XML's white-space normalisation of literal ones.
+std::string decodeAttr(const char* v)
+{
+  std::string out;
+  for (const char* p = v; *p; ++p)
+  {
+    const char c = *p;
+    if (c == '\t' || c == '\n' || c == '\r')
+    {
+      out += ' ';
+    }
+    else if (c == '\xEE' && p[1] == '\x80' && p[2] == '\x80' && p[3])
+    {
+      const char n = p[3];
+      if (n == 't')
+        out += '\t';
+      else if (n == 'n')
+        out += '\n';
+      else if (n == 'r')
+        out += '\r';
+      else
+        out += kEsc;  // U+E000 U+E000
+      p += n == '\xEE' ? 5 : 3;
+    }
+    else
+    {
+      out += c;
+    }
+  }
+  return out;
+}
+
+bool isXmlSpace(char c)
+{
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
+
+bool isNameStart(char c)
+{
+  const unsigned char u = static_cast<unsigned char>(c);
+  return u >= 0x80 || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || c == ':';
+}
+
+bool isNameChar(char c)
+{
+  return isNameStart(c) || (c >= '0' && c <= '9') || c == '.' || c == '-';
+}
+
+bool validXmlChar(unsigned long v)
+{
+  return v == 0x9 || v == 0xA || v == 0xD || (v >= 0x20 && v <= 0xD7FF) || (v >= 0xE000 && v <= 0xFFFD) ||
+         (v >= 0x10000 && v <= 0x10FFFF);
+}
+
+void appendUtf8(std::string* out, unsigned long cp)
+{
+  if (cp < 0x80)
+  {
+    out->push_back(static_cast<char>(cp));
+  }
+  else if (cp < 0x800)
+  {
+    out->push_back(static_cast<char>(0xC0 | (cp >> 6)));
+    out->push_back(static_cast<char>(0x80 | (cp & 0x3F)));
+  }
+  else if (cp < 0x10000)
+  {
+    out->push_back(static_cast<char>(0xE0 | (cp >> 12)));
+    out->push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | (cp & 0x3F)));
+  }
+  else
+  {
+    out->push_back(static_cast<char>(0xF0 | (cp >> 18)));
+    out->push_back(static_cast<char>(0x80 | ((cp >> 12) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | (cp & 0x3F)));
+  }
+}
+
+// windows-1252 0x80..0x9F (0 = undefined)
+const unsigned short kCp1252[32] = { 0x20AC, 0,      0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+                                     0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0,      0x017D, 0,
+                                     0,      0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+                                     0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0,      0x017E, 0x0178 };
+
+/// Tokenizes the document once: validates what tinyxml2 lets through, records the line of every start tag's end
+/// (document order) and writes the text tinyxml2 is to parse (attribute white space normalised, character
+/// references replaced by their characters or a canonical form tinyxml2 decodes exactly).
+class PreScan
+{
+public:
+  PreScan(const std::string& s, size_t start, const std::string& path) : s_(s), pos_(start), path_(path)
+  {
+    out_.reserve(s.size() + 16);
+    out_.append(s, 0, start);
+    copied_ = start;
+  }
+
+  void run();
+
+  std::string out_;
+  std::vector<int> start_lines_;
+
+private:
+  const std::string& s_;
+  size_t pos_;
+  const std::string& path_;
+  size_t copied_;
+  size_t line_pos_ = 0;
+  int line_ = 1;
+  int depth_ = 0;
+  bool root_started_ = false;
+  bool root_done_ = false;
+  std::vector<std::pair<std::string, int>> open_;  // name, line
+
+  int lineAt(size_t p)
+  {
+    if (p < line_pos_)
+    {
+      line_pos_ = 0;
+      line_ = 1;
+    }
+    const size_t end = p < s_.size() ? p : s_.size();
+    for (size_t i = line_pos_; i < end; ++i)
+      if (s_[i] == '\n')
+        ++line_;
+    line_pos_ = end;
+    return line_;
+  }
+
+  [[noreturn]] void fail(const std::string& msg, size_t at)
+  {
+    throw MapError(kNotWellFormed + msg, path_, lineAt(at));
+  }
+
+  bool startsWith(const char* lit) const
+  {
+    return s_.compare(pos_, std::strlen(lit), lit) == 0;
+  }
+
+  /// Copy s_[copied_, upto) to out_ and continue after `resume`.
+  void flushTo(size_t upto, size_t resume)
+  {
+    out_.append(s_, copied_, upto - copied_);
+    copied_ = resume;
+  }
+
+  size_t readName(size_t p) const
+  {
+    if (p >= s_.size() || !isNameStart(s_[p]))
+      return p;
+    ++p;
+    while (p < s_.size() && isNameChar(s_[p]))
+      ++p;
+    return p;
+  }
+
+  size_t skipSpace(size_t p) const
+  {
+    while (p < s_.size() && isXmlSpace(s_[p]))
+      ++p;
+    return p;
+  }
+
+  /// A reference at s_[p] == '&': validates it, writes its replacement, returns the position after it.
+  size_t reference(size_t p, bool in_attr);
+  void comment();
+  void cdata();
+  void pi();
+  void endTag();
+  void startTag();
+  void text();
+};
+
+size_t PreScan::reference(size_t p, bool in_attr)
+{
+  const size_t amp = p;
+  ++p;
+  if (p < s_.size() && s_[p] == '#')
+  {
+    ++p;
+    bool hex = false;
+    if (p < s_.size() && s_[p] == 'x')
+    {
+      hex = true;
+      ++p;
+    }
+    unsigned long v = 0;
+    size_t nd = 0;
+    while (p < s_.size())
+    {
+      const char c = s_[p];
+      int d;
+      if (c >= '0' && c <= '9')
+        d = c - '0';
+      else if (hex && c >= 'a' && c <= 'f')
+        d = c - 'a' + 10;
+      else if (hex && c >= 'A' && c <= 'F')
+        d = c - 'A' + 10;
+      else
+        break;
+      v = v * (hex ? 16 : 10) + static_cast<unsigned long>(d);
+      if (v > 0x10FFFF)
+        v = 0x110000;  // saturate
+      ++nd;
+      ++p;
+    }
+    if (p >= s_.size() || s_[p] != ';')
+      fail("xmlParseCharRef: invalid xmlChar value " + std::to_string(nd ? v : 0), p);
+    ++p;
+    if (nd == 0 || !validXmlChar(v))
+      fail("xmlParseCharRef: invalid xmlChar value " + std::to_string(nd ? v : 0), p);
+    if (!in_attr)
+      return p;  // text content is never read: validated only
+    // In attribute values every character reference becomes its character, so that tinyxml2 never decodes one.
+    // '\t' '\n' '\r' must survive the white-space normalisation of literal ones (XML: literal -> space):
+    // they are written as U+E000 + 't' / 'n' / 'r', and a real U+E000 as U+E000 U+E000 (see decodeAttr).
+    flushTo(amp, p);
+    switch (v)
+    {
+      case '\t':
+        out_ += kEsc;
+        out_ += 't';
+        break;
+      case '\n':
+        out_ += kEsc;
+        out_ += 'n';
+        break;
+      case '\r':
+        out_ += kEsc;
+        out_ += 'r';
+        break;
+      case 0xE000:
+        out_ += kEsc;
+        out_ += kEsc;
+        break;
+      case '<':
+        out_ += "&lt;";
+        break;
+      case '&':
+        out_ += "&amp;";
+        break;
+      case '"':
+        out_ += "&quot;";
+        break;
+      case '\'':
+        out_ += "&apos;";
+        break;
+      default:
+        appendUtf8(&out_, v);
+    }
+    return p;
+  }
+  const size_t e = readName(p);
+  if (e == p)
+    fail("xmlParseEntityRef: no name", p);
+  const std::string name = s_.substr(p, e - p);
+  if (e >= s_.size() || s_[e] != ';')
+    fail("EntityRef: expecting ';'", e);
+  if (name != "amp" && name != "lt" && name != "gt" && name != "quot" && name != "apos")
+    fail("Entity '" + name + "' not defined", e + 1);
+  return e + 1;  // copied as is
+}
+
+void PreScan::comment()
+{
+  const size_t body = pos_ + 4;
+  const size_t end = s_.find("-->", body);
+  if (end == std::string::npos)
+    fail("Comment not terminated", pos_);
+  const size_t dd = s_.find("--", body);
+  if (dd < end || (end > body && s_[end - 1] == '-'))
+    fail("Double hyphen within comment", dd < end ? dd : end - 1);
+  pos_ = end + 3;
+}
+
+void PreScan::cdata()
+{
+  if (depth_ == 0)
+    fail("StartTag: invalid element name", pos_ + 1);
+  const size_t end = s_.find("]]>", pos_ + 9);
+  if (end == std::string::npos)
+    fail("CData section not finished", pos_);
+  pos_ = end + 3;
+}
+
+void PreScan::pi()
+{
+  const size_t t = pos_ + 2;
+  const size_t e = readName(t);
+  if (e == t)
+    fail("xmlParsePI : no target name", t);
+  std::string target = s_.substr(t, e - t);
+  for (char& c : target)
+    if (c >= 'A' && c <= 'Z')
+      c = static_cast<char>(c - 'A' + 'a');
+  if (target == "xml")
+    fail("XML declaration allowed only at the start of the document", e);
+  if (e < s_.size() && !isXmlSpace(s_[e]) && s_.compare(e, 2, "?>") != 0)
+    fail("ParsePI: PI " + s_.substr(t, e - t) + " space expected", e);
+  const size_t end = s_.find("?>", e);
+  if (end == std::string::npos)
+    fail("ParsePI: PI " + s_.substr(t, e - t) + " never end ...", pos_);
+  // tinyxml2 takes every PI for an XML declaration and refuses it after the prolog: drop it, keep its lines
+  flushTo(pos_, end + 2);
+  for (size_t k = pos_; k < end; ++k)
+    if (s_[k] == '\n')
+      out_ += '\n';
+  pos_ = end + 2;
+}
+
+void PreScan::endTag()
+{
+  const size_t n0 = pos_ + 2;
+  const size_t n1 = readName(n0);
+  if (n1 == n0)
+    fail("StartTag: invalid element name", n0);
+  const std::string name = s_.substr(n0, n1 - n0);
+  const size_t p = skipSpace(n1);
+  if (p >= s_.size() || s_[p] != '>')
+    fail("expected '>'", p);
+  if (open_.empty())
+    fail("StartTag: invalid element name", pos_ + 1);
+  if (open_.back().first != name)
+    fail("Opening and ending tag mismatch: " + open_.back().first + " line " + std::to_string(open_.back().second) +
+             " and " + name,
+         p);
+  open_.pop_back();
+  --depth_;
+  if (depth_ == 0)
+    root_done_ = true;
+  pos_ = p + 1;
+}
+
+void PreScan::startTag()
+{
+  if (root_done_)
+    fail("Extra content at the end of the document", pos_);
+  const size_t n0 = pos_ + 1;
+  const size_t n1 = readName(n0);
+  if (n1 == n0)
+    fail("StartTag: invalid element name", n0);
+  const std::string name = s_.substr(n0, n1 - n0);
+  std::set<std::string> seen;
+  size_t p = n1;
+  bool empty = false;
+  while (true)
+  {
+    const size_t q = skipSpace(p);
+    if (q >= s_.size())
+      fail("Couldn't find end of Start Tag " + name, q);
+    if (s_[q] == '>')
+    {
+      p = q + 1;
+      break;
+    }
+    if (s_[q] == '/')
+    {
+      if (q + 1 < s_.size() && s_[q + 1] == '>')
+      {
+        p = q + 2;
+        empty = true;
+        break;
+      }
+      fail("Couldn't find end of Start Tag " + name, q);
+    }
+    if (q == p)
+      fail("attributes construct error", q);
+    const size_t a1 = readName(q);
+    if (a1 == q)
+      fail("error parsing attribute name", q);
+    const std::string attr = s_.substr(q, a1 - q);
+    size_t r = skipSpace(a1);
+    if (r >= s_.size() || s_[r] != '=')
+      fail("Specification mandates value for attribute " + attr, r);
+    r = skipSpace(r + 1);
+    if (r >= s_.size() || (s_[r] != '"' && s_[r] != '\''))
+      fail("AttValue: \" or ' expected", r);
+    const char quote = s_[r];
+    ++r;
+    while (true)
+    {
+      if (r >= s_.size())
+        fail("AttValue: ' expected", r);
+      const char c = s_[r];
+      if (c == quote)
+        break;
+      if (c == '<')
+        fail("Unescaped '<' not allowed in attributes values", r);
+      if (c == '&')
+      {
+        r = reference(r, true);
+        continue;
+      }
+      if (c == '\xEE' && s_.compare(r, 3, kEsc) == 0)
+      {
+        flushTo(r, r + 3);
+        out_ += kEsc;
+        out_ += kEsc;
+        r += 3;
+        continue;
+      }
+      ++r;
+    }
+    if (!seen.insert(attr).second)
+      fail("Attribute " + attr + " redefined", r);
+    p = r + 1;
+  }
+  start_lines_.push_back(lineAt(p - 1));
+  root_started_ = true;
+  if (!empty)
+  {
+    ++depth_;
+    if (depth_ > kMaxElementDepth)
+      fail("Excessive depth in document: " + std::to_string(kMaxElementDepth) + " (osmAG maps need 3)", p - 1);
+    open_.emplace_back(name, lineAt(p - 1));
+  }
+  else if (depth_ == 0)
+  {
+    root_done_ = true;
+  }
+  pos_ = p;
+}
+
+void PreScan::text()
+{
+  if (depth_ == 0)
+  {
+    if (isXmlSpace(s_[pos_]))
+    {
+      ++pos_;
+      return;
+    }
+    fail(root_started_ ? "Extra content at the end of the document" : "Start tag expected, '<' not found", pos_);
+  }
+  while (pos_ < s_.size() && s_[pos_] != '<')
+  {
+    const char c = s_[pos_];
+    if (c == '&')
+    {
+      pos_ = reference(pos_, false);
+      continue;
+    }
+    if (c == ']' && s_.compare(pos_, 3, "]]>") == 0)
+      fail("Sequence ']]>' not allowed in content", pos_);
+    ++pos_;
+  }
+}
+
+void PreScan::run()
+{
+  while (pos_ < s_.size())
+  {
+    if (s_[pos_] != '<')
+    {
+      text();
+      continue;
+    }
+    if (startsWith("<!--"))
+      comment();
+    else if (startsWith("<![CDATA["))
+      cdata();
+    else if (startsWith("<!DOCTYPE"))
+      throw MapError("DOCTYPE/DTD is not allowed in osmAG files (entities are never expanded)", path_, 1,
+                     "<!DOCTYPE>");
+    else if (startsWith("<!"))
+      fail("StartTag: invalid element name", pos_ + 1);
+    else if (startsWith("<?"))
+      pi();
+    else if (startsWith("</"))
+      endTag();
+    else
+      startTag();
+  }
+  flushTo(s_.size(), s_.size());
+  if (!root_started_)
+    fail("Start tag expected, '<' not found", s_.size());
+  if (!open_.empty())
+    fail("Premature end of data in tag " + open_.back().first + " line " + std::to_string(open_.back().second),
+         s_.size());
+}
+
+std::string lower(std::string v)
+{
+  for (char& c : v)
+    if (c >= 'A' && c <= 'Z')
+      c = static_cast<char>(c - 'A' + 'a');
+  return v;
+}
+
+/// The value of pseudo-attribute `key` in an XML declaration body, "" when absent.
+bool declValue(const std::string& decl, const char* key, std::string* value)
+{
+  const size_t klen = std::strlen(key);
+  size_t p = 0;
+  while ((p = decl.find(key, p)) != std::string::npos)
+  {
+    if (p > 0 && !isXmlSpace(decl[p - 1]))
+    {
+      p += klen;
+      continue;
+    }
+    size_t q = p + klen;
+    while (q < decl.size() && isXmlSpace(decl[q]))
+      ++q;
+    if (q >= decl.size() || decl[q] != '=')
+    {
+      p += klen;
+      continue;
+    }
+    ++q;
+    while (q < decl.size() && isXmlSpace(decl[q]))
+      ++q;
+    if (q >= decl.size() || (decl[q] != '"' && decl[q] != '\''))
+      return false;
+    const size_t e = decl.find(decl[q], q + 1);
+    if (e == std::string::npos)
+      return false;
+    *value = decl.substr(q + 1, e - q - 1);
+    return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------- namespaces
+class Converter
+{
+public:
+  Converter(const std::vector<int>& lines, const std::string& path) : lines_(lines), path_(path) {}
+
+  void convert(const tinyxml2::XMLElement* el, XmlElement* out)
+  {
+    const size_t idx = next_++;
+    out->line = idx < lines_.size() ? lines_[idx] : 0;
+    const size_t mark = ns_.size();
+    bool prefixed_attr = false;
+    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
+    {
+      const char* n = a->Name();
+      if (std::strcmp(n, "xmlns") == 0)
+        ns_.emplace_back(std::string(), decodeAttr(a->Value()));
+      else if (std::strncmp(n, "xmlns:", 6) == 0)
+        ns_.emplace_back(std::string(n + 6), decodeAttr(a->Value()));
+      else if (std::strchr(n, ':'))
+        prefixed_attr = true;
+    }
+    const std::string raw = el->Name();
+    std::string prefix, local;
+    if (split(raw, &prefix, &local, out->line))
+    {
+      const std::string* uri = lookup(prefix);
+      if (!uri || uri->empty())
+        throw MapError(std::string(kNotWellFormed) + "Namespace prefix " + prefix + " on " + local +
+                           " is not defined",
+                       path_, out->line);
+      out->name = "{" + *uri + "}" + local;
+    }
+    else
+    {
+      const std::string* uri = lookup("");
+      out->name = uri && !uri->empty() ? "{" + *uri + "}" + local : local;
+    }
+    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
+    {
+      const char* n = a->Name();
+      if (std::strcmp(n, "xmlns") == 0 || std::strncmp(n, "xmlns:", 6) == 0)
+        continue;
+      if (!prefixed_attr || !std::strchr(n, ':'))
+      {
+        out->attrs.emplace_back(n, decodeAttr(a->Value()));
+        continue;
+      }
+      std::string aprefix, alocal;
+      split(n, &aprefix, &alocal, out->line);
+      const std::string* uri = lookup(aprefix);
+      if (!uri || uri->empty())
+        throw MapError(std::string(kNotWellFormed) + "Namespace prefix " + aprefix + " for " + alocal + " on " +
+                           local + " is not defined",
+                       path_, out->line);
+      const std::string full = "{" + *uri + "}" + alocal;
+      for (const auto& kv : out->attrs)
+        if (kv.first == full)
+          throw MapError(std::string(kNotWellFormed) + "Namespaced Attribute " + alocal + " in '" + *uri +
+                             "' redefined",
+                         path_, out->line);
+      out->attrs.emplace_back(full, decodeAttr(a->Value()));
+    }
+    for (const tinyxml2::XMLElement* c = el->FirstChildElement(); c; c = c->NextSiblingElement())
+    {
+      out->children.emplace_back();
+      convert(c, &out->children.back());
+    }
+    ns_.resize(mark);
+  }
+
+  size_t count() const { return next_; }
+
+private:
+  const std::string* lookup(const std::string& prefix) const
+  {
+    for (size_t i = ns_.size(); i-- > 0;)
+      if (ns_[i].first == prefix)
+        return &ns_[i].second;
+    static const std::string kXml = "http://www.w3.org/XML/1998/namespace";
+    return prefix == "xml" ? &kXml : nullptr;
+  }
+
+  bool split(const std::string& raw, std::string* prefix, std::string* local, int line)
+  {
+    const size_t c = raw.find(':');
+    if (c == std::string::npos)
+    {
+      *local = raw;
+      return false;
+    }
+    *prefix = raw.substr(0, c);
+    *local = raw.substr(c + 1);
+    if (prefix->empty() || local->empty() || local->find(':') != std::string::npos)
+      throw MapError(std::string(kNotWellFormed) + "Failed to parse QName '" + raw + "'", path_, line);
+    return true;
+  }
+
+  const std::vector<int>& lines_;
+  const std::string& path_;
+  size_t next_ = 0;
+  std::vector<std::pair<std::string, std::string>> ns_;
+};
+
+}  // namespace
+
+XmlElement parseXml(const std::string& input, const std::string& path)
+{
+  if (input.find_first_not_of(" \t\n\r\v\f") == std::string::npos)
+    throw MapError("empty file", path);
+  {
+    // _refuse_doctype: a DOCTYPE before the first "<osm" (any case), on the raw bytes, before parsing
+    const size_t osm = input.find("<osm");
+    const size_t head = osm == std::string::npos ? input.size() : osm;
+    for (size_t i = 0; i + 9 <= head; ++i)
+    {
+      if (input[i] != '<' || input[i + 1] != '!')
+        continue;
+      static const char kDoctype[] = "DOCTYPE";
+      bool match = true;
+      for (size_t k = 0; k < 7 && match; ++k)
+      {
+        char c = input[i + 2 + k];
+        if (c >= 'a' && c <= 'z')
+          c = static_cast<char>(c - 'a' + 'A');
+        match = c == kDoctype[k];
+      }
+      if (match)
+      {
+        int line = 1;
+        for (size_t k = 0; k < i; ++k)
+          line += input[k] == '\n';
+        throw MapError("DOCTYPE/DTD is not allowed in osmAG files (entities are never expanded)", path, line,
+                       "<!DOCTYPE>");
+      }
+    }
+  }
+
+  // ---- encoding: UTF-8 (with or without BOM), US-ASCII, ISO-8859-1, windows-1252
+  const std::string* data = &input;
+  std::string converted;
+  size_t start = 0;
+  if (input.size() >= 2 && ((input[0] == '\xFE' && input[1] == '\xFF') || (input[0] == '\xFF' && input[1] == '\xFE')))
+    throw MapError("unsupported encoding UTF-16 (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or "
+                   "windows-1252)",
+                   path, 1);
+  if (input.size() >= 2 && (input[0] == '\0' || input[1] == '\0'))
+    throw MapError("unsupported encoding UTF-16/UTF-32 (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or "
+                   "windows-1252)",
+                   path, 1);
+  if (input.compare(0, 3, "\xEF\xBB\xBF") == 0)
+    start = 3;
+  if (input.compare(start, 5, "<?xml") == 0 && input.size() > start + 5 &&
+      (isXmlSpace(input[start + 5]) || input[start + 5] == '?'))
+  {
+    const size_t end = input.find("?>", start);
+    if (end == std::string::npos)
+      throw MapError(std::string(kNotWellFormed) + "parsing XML declaration: '?>' expected", path, 1);
+    const std::string decl = input.substr(start + 5, end - start - 5);
+    std::string version, enc;
+    if (!declValue(decl, "version", &version))
+      throw MapError(std::string(kNotWellFormed) + "Malformed declaration expecting version", path, 1);
+    if (declValue(decl, "encoding", &enc))
+    {
+      const std::string e = lower(enc);
+      const bool latin1 = e == "iso-8859-1" || e == "iso8859-1" || e == "iso_8859-1" || e == "latin1" ||
+                          e == "latin-1" || e == "l1";
+      const bool cp1252 = e == "windows-1252" || e == "cp1252";
+      if (latin1 || cp1252)
+      {
+        if (start)
+          throw MapError(std::string(kNotWellFormed) + "Document labelled " + enc + " but has a UTF-8 BOM", path, 1);
+        converted.reserve(input.size() + input.size() / 8);
+        for (size_t i = 0; i < input.size(); ++i)
+        {
+          const unsigned char c = static_cast<unsigned char>(input[i]);
+          if (c < 0x80)
+            converted.push_back(static_cast<char>(c));
+          else if (cp1252 && c < 0xA0)
+          {
+            if (!kCp1252[c - 0x80])
+              throw MapError(std::string(kNotWellFormed) + "byte 0x" + "89ABCDEF"[(c >> 4) - 8] +
+                                 "0123456789ABCDEF"[c & 15] + " is undefined in windows-1252",
+                             path, 1);
+            appendUtf8(&converted, kCp1252[c - 0x80]);
+          }
+          else
+            appendUtf8(&converted, c);
+        }
+        data = &converted;
+      }
+      else if (e != "utf-8" && e != "utf8" && e != "us-ascii" && e != "ascii")
+      {
+        throw MapError("unsupported encoding '" + enc +
+                           "' (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or windows-1252)",
+                       path, 1, "<?xml?>");
+      }
+    }
+  }
+  const std::string& s = *data;
+
+  // ---- characters
+  size_t bad = 0;
+  if (!py::validUtf8(s, &bad))
+  {
+    int line = 1;
+    for (size_t i = 0; i < bad; ++i)
+      line += s[i] == '\n';
+    throw MapError(std::string(kNotWellFormed) + "Input is not proper UTF-8, indicate encoding !", path, line);
+  }
+  for (size_t i = 0; i < s.size(); ++i)
+  {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const bool ctrl = c < 0x20 && c != '\t' && c != '\n' && c != '\r';
+    const bool nonchar = c == 0xEF && i + 2 < s.size() && s[i + 1] == '\xBF' && (s[i + 2] == '\xBE' || s[i + 2] == '\xBF');
+    if (ctrl || nonchar)
+    {
+      int line = 1;
+      for (size_t k = 0; k < i; ++k)
+        line += s[k] == '\n';
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "invalid character value 0x%X", ctrl ? c : (s[i + 2] == '\xBE' ? 0xFFFE : 0xFFFF));
+      throw MapError(std::string(kNotWellFormed) + buf, path, line);
+    }
+  }
+
+  // ---- lexical pre-scan (skipping the declaration, already checked)
+  size_t body = start;
+  if (s.compare(start, 5, "<?xml") == 0 && s.size() > start + 5 && (isXmlSpace(s[start + 5]) || s[start + 5] == '?'))
+    body = s.find("?>", start) + 2;
+  PreScan scan(s, body, path);
+  scan.run();
+
+  // ---- tree
+  tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
+  if (doc.Parse(scan.out_.data(), scan.out_.size()) != tinyxml2::XML_SUCCESS)
+  {
+    // the rewritten text keeps every line break of the input: tinyxml2's line is the input's
+    throw MapError(std::string(kNotWellFormed) + (doc.ErrorStr() ? doc.ErrorStr() : doc.ErrorName()), path,
+                   doc.ErrorLineNum());
+  }
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root || root->NextSiblingElement())
+    throw MapError(std::string(kNotWellFormed) + "expected exactly one root element", path,
+                   scan.start_lines_.empty() ? 0 : scan.start_lines_.front());
+  XmlElement out;
+  Converter conv(scan.start_lines_, path);
+  conv.convert(root, &out);
+  if (conv.count() != scan.start_lines_.size())
+    throw MapError(std::string(kNotWellFormed) + "element structure not understood (" +
+                       std::to_string(conv.count()) + " elements parsed, " +
+                       std::to_string(scan.start_lines_.size()) + " start tags seen)",
+                   path, 0);
+  if (out.name != "osm")
+    throw MapError("root element is <" + out.name + ">, expected <osm>", path, out.line, "<" + out.name + ">");
+  return out;
+}
+
+}  // namespace detail
+}  // namespace osmag

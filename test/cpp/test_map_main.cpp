@@ -1,0 +1,8 @@
+// main() of the map model gtests (catkin_add_gtest links gtest without gtest_main).
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
