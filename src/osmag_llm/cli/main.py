@@ -150,6 +150,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--pairs", help="file with one 'map_x map_y osmag_x osmag_y' per line ('#' comments)")
     sp.add_argument("--scale", action="store_true", help="also estimate a scale factor")
     sp.set_defaults(fn=cmd_align)
+    from ..retrieval.cli import add_parser as add_retrieve_parser
+    add_retrieve_parser(sub)
     for name in NATIVE:
         s = sub.add_parser(name, help="(C++) see `osmag %s --help`" % name, add_help=False)
         s.set_defaults(native=name)

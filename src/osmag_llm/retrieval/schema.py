@@ -33,15 +33,14 @@ ROOM_SCHEMA = {
     "type": "object",
     "properties": {
         "room_id": {"type": "string", "minLength": 1},
-        "nodes": {"type": "array", "items": NODE_ITEM_SCHEMA},
+        "nodes": {"type": "array"},         # items: node ids (str) or {"id": ...}; others are dropped one by one
     },
     "required": ["room_id"],
 }
 ANSWER_SCHEMA = {
     "type": "object",
     "properties": {
-        "reasoning": {"type": "string"},
-        "rooms": {"type": "array"},
+        "rooms": {"type": "array"},         # entries are checked one by one against ROOM_SCHEMA
     },
     "required": ["rooms"],
 }
@@ -175,6 +174,7 @@ def validate_answer(text: str, ix: MapIndex, max_rooms: int, max_nodes: int,
         for raw in item.get("nodes", []) or []:
             nid = _node_ref(raw)
             if not nid:
+                notes.append("rooms[%d]: node entry %r dropped (not an id)" % (i, raw))
                 continue
             if nid == a.sid or (nid in ix.room_by_sid and nid != a.sid):
                 continue  # the room itself (or another room's id given as a node): the room entry stands
@@ -214,7 +214,7 @@ def validate_answer(text: str, ix: MapIndex, max_rooms: int, max_nodes: int,
     rooms = []
     for sid in order[:max_rooms]:
         lst = nodes_of[sid]
-        if len(lst) > max_nodes:
+        if max_nodes > 0 and len(lst) > max_nodes:
             notes.append("room %s cut to %d nodes (answer had %d)" % (sid, max_nodes, len(lst)))
         rooms.append(RoomChoice(sid, lst[:max_nodes]))
     return ParsedAnswer(rooms, reasoning, notes)

@@ -1,0 +1,32 @@
+# Settings of the retrieval part (docs/retrieval.md): loaded by launch/retrieval.launch as the
+# retrieval_server's private parameters, and by `osmag retrieve --config config/retrieval.yaml`.
+backend: offline            # offline | openai
+mode: auto                  # one_stage | two_stage | auto (LLM backend only)
+token_budget: 6000          # auto: two-stage when the one-stage prompt has more tokens than this
+max_rooms: 3
+max_nodes_per_room: 3
+prompt_dir: ""              # "" = the package's config/prompts
+model_dir: ""               # "" = $OSMAG_MODEL_DIR, else .ws/models/all-MiniLM-L6-v2
+cache_dir: ""               # "" = $OSMAG_CACHE_DIR, else ~/.cache/osmag_llm; "none" = memory only
+response_cache: true
+fallback: true              # answer with the offline retriever when the LLM fails
+max_output_tokens: 600
+chat:                       # any OpenAI-compatible server (recipes in docs/retrieval.md)
+  base_url: https://api.openai.com/v1
+  model: gpt-4o-mini
+  api_key_env: OPENAI_API_KEY   # the NAME of the environment variable holding the key
+  temperature: 0.0
+  timeout_s: 30.0
+  max_retries: 2
+  response_format: auto     # json_schema | json_object | text | auto
+offline:                    # offline retriever weights (see osmag_llm/retrieval/backends/offline_embedding.py)
+  lexical_weight: 0.25
+  desc_weight: 0.35
+  prior_weight: 1.2
+  transit_penalty: 0.15
+  room_phrase_min_sim: 0.6
+  room_boost: 2.0
+  viewpoint_discount: 0.05
+  gate_low: 0.6
+  gate_high: 0.95
+  gate_floor: 0.25

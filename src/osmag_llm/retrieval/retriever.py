@@ -1,0 +1,179 @@
+"""The retrieval orchestrator: query -> ranked response nodes, whatever the backend (ROS-free).
+
+    from osmag_llm.retrieval import Retriever, RetrievalConfig
+    r = Retriever("maps/demo_building.osm", RetrievalConfig(backend="offline"))
+    res = r.retrieve("pillow in the lounge on floor 1")
+    for n in res.nodes: print(n.rank, n.room_name, n.kind, n.node_id, n.label)
+
+Flow of :meth:`Retriever.retrieve`: check the query (BAD_QUERY) -> response cache -> backend.  ``openai``: one- or
+two-stage (``mode``; ``auto`` = two-stage when the one-stage prompt exceeds ``token_budget``), validated answers,
+one retry; when it fails and ``fallback`` is on, the offline retriever answers and ``fallback_used`` /
+``message`` say so.  Errors never raise: they come back as an outcome (BACKEND_ERROR, BAD_QUERY, NO_MATCH) with a
+one-line message.  Constructing a Retriever raises :class:`~osmag_llm.map.MapError` for an unusable map and
+:class:`~.config.ConfigError` / :class:`~.prompt.PromptError` for bad settings.
+"""
+import logging
+import threading
+import time
+from typing import Optional, Union
+
+from ..map import OsmagMap, load_map
+from .cache import ResponseCache, cache_key
+from .config import RetrievalConfig
+from .embedder import Embedder, ModelDirError, default_model_dir
+from .mapindex import MapIndex, response_nodes
+from .prompt import PromptSet
+from .query import BadQuery, normalise
+from .result import BACKEND_ERROR, BAD_QUERY, MODES, NO_MATCH, SUCCESS, RetrievalResult
+
+log = logging.getLogger("osmag_llm.retrieval")
+
+
+class Retriever:
+    def __init__(self, map_or_path: Union[str, OsmagMap], config: Optional[RetrievalConfig] = None):
+        self.cfg = config or RetrievalConfig()
+        self.cfg.check()
+        self.map = load_map(map_or_path) if isinstance(map_or_path, str) else map_or_path
+        self.ix = MapIndex(self.map)
+        self.prompts = PromptSet.load(self.cfg.prompt_dir or None)
+        self.cache = ResponseCache(self.cfg.resolved_cache_dir()) if self.cfg.response_cache else None
+        self._offline = None
+        self._offline_error = None  # type: Optional[str]
+        self._llm = None
+        self._lock = threading.Lock()
+        self.model_dir = self.cfg.model_dir or default_model_dir()
+
+    # ---- backends (built lazily: a cache hit needs neither) ----------------------------------------------------
+    def offline(self):
+        """The offline retriever (raises :class:`ModelDirError` when the model dir / runtime is unusable)."""
+        with self._lock:
+            if self._offline is None:
+                if self._offline_error:
+                    raise ModelDirError(self._offline_error)
+                from .backends.offline_embedding import OfflineRetriever
+                try:
+                    emb = Embedder(self.model_dir)
+                    self._offline = OfflineRetriever(self.ix, emb, self.cfg.resolved_cache_dir(), self.cfg.offline)
+                except ModelDirError as e:
+                    self._offline_error = str(e)
+                    raise
+                log.info("offline retriever ready: %d rooms, %d nodes, %d texts (%s, %.2f s)",
+                         len(self._offline.rooms), len(self._offline.nodes), len(self._offline.texts),
+                         "embedding cache hit" if self._offline.cache_hit else "embedded", self._offline.build_s)
+            return self._offline
+
+    def llm(self):
+        with self._lock:
+            if self._llm is None:
+                from ..llm.openai_chat import OpenAIChat
+                from .backends.openai_backend import OpenAIBackend
+                self._llm = OpenAIBackend(self.ix, OpenAIChat(self.cfg.chat), self.prompts,
+                                          self.cfg.max_output_tokens)
+            return self._llm
+
+    def warm_up(self) -> None:
+        """Build the offline retriever now (embeds the map or loads its cache) instead of at the first query."""
+        self.offline()
+
+    def backend_id(self) -> str:
+        if self.cfg.backend == "offline":
+            o = self.cfg.offline
+            return "offline:%s:%s" % (self.model_dir, ",".join("%g" % v for v in vars(o).values()))
+        c = self.cfg.chat
+        return "openai:%s@%s:t%g:%s" % (c.model, c.base_url, c.temperature, c.response_format)
+
+    # ---- the query ---------------------------------------------------------------------------------------------
+    def retrieve(self, query: str, mode: str = "", max_rooms: int = 0, max_nodes: int = 0) -> RetrievalResult:
+        t0 = time.monotonic()
+        max_rooms = int(max_rooms or self.cfg.max_rooms)
+        max_nodes = int(max_nodes or self.cfg.max_nodes_per_room)
+        res = RetrievalResult(query=query if isinstance(query, str) else "")
+        try:
+            q = normalise(query)
+        except BadQuery as e:
+            res.outcome, res.message = BAD_QUERY, str(e)
+            res.latency_s = time.monotonic() - t0
+            return res
+        mode = (mode or self.cfg.mode).strip()
+        if mode not in MODES:
+            res.outcome = BAD_QUERY
+            res.message = "mode must be one of %s (or empty for the default), got '%s'" % ("|".join(MODES), mode)
+            res.latency_s = time.monotonic() - t0
+            return res
+        if not 1 <= max_rooms <= 50 or not 1 <= max_nodes <= 50:
+            res.outcome, res.message = BAD_QUERY, "max_rooms and max_nodes_per_room must be in 1..50 (0 = default)"
+            res.latency_s = time.monotonic() - t0
+            return res
+        key = None
+        if self.cache is not None:
+            key = cache_key(q, self.map.content_hash, self.backend_id(), self.prompts.version,
+                            mode if self.cfg.backend != "offline" else "offline", max_rooms, max_nodes)
+            hit = self.cache.get(key)
+            if hit is not None:
+                hit.cached = True
+                hit.tokens_in = hit.tokens_out = 0
+                hit.latency_s = time.monotonic() - t0
+                hit.message = (hit.message + "; " if hit.message else "") + "cached answer"
+                return hit
+        if self.cfg.backend == "offline":
+            res = self._offline_answer(q, max_rooms, max_nodes)
+        else:
+            res = self._llm_answer(q, mode, max_rooms, max_nodes)
+        res.query = q
+        res.latency_s = time.monotonic() - t0
+        if key is not None and self.cache is not None:
+            self.cache.put(key, res)
+        return res
+
+    def _offline_answer(self, q: str, max_rooms: int, max_nodes: int) -> RetrievalResult:
+        try:
+            off = self.offline()
+        except ModelDirError as e:
+            return RetrievalResult(query=q, backend="offline", outcome=BACKEND_ERROR,
+                                   message="offline retriever unavailable: %s" % e)
+        r = off.retrieve(q, max_rooms, max_nodes)
+        if r.outcome == SUCCESS and not r.message:
+            r.message = "; ".join(r.warnings)
+        return r
+
+    def _llm_answer(self, q: str, mode: str, max_rooms: int, max_nodes: int) -> RetrievalResult:
+        from .backends.openai_backend import LLMFailed
+        from .two_stage import choose_mode, two_stage
+        be = self.llm()
+        res = RetrievalResult(query=q, backend=be.name)
+        try:
+            used, counted = choose_mode(be, mode, q, max_rooms, max_nodes, self.cfg.token_budget)
+            res.mode = used
+            if used == "two_stage":
+                ans, usage = two_stage(be, q, max_rooms, max_nodes)
+            else:
+                ans, usage = be.one_stage(q, max_rooms, max_nodes)
+        except LLMFailed as e:
+            res.tokens_in, res.tokens_out = e.usage.tokens_in, e.usage.tokens_out
+            return self._fallback(res, q, str(e), max_rooms, max_nodes)
+        res.nodes = response_nodes(self.ix, [(r.room_sid, r.node_sids) for r in ans.rooms])
+        res.reasoning = ans.reasoning
+        res.tokens_in, res.tokens_out = usage.tokens_in, usage.tokens_out
+        res.prompt_tokens_estimated = usage.prompt_tokens_counted
+        res.warnings = list(usage.notes)
+        res.outcome = SUCCESS if res.nodes else NO_MATCH
+        res.message = "; ".join(usage.notes[:5])
+        return res
+
+    def _fallback(self, res: RetrievalResult, q: str, why: str, max_rooms: int, max_nodes: int) -> RetrievalResult:
+        log.warning("retrieval: LLM backend failed (%s)%s", why, "; falling back to offline" if self.cfg.fallback
+                    else "")
+        if not self.cfg.fallback:
+            res.outcome, res.message = BACKEND_ERROR, "LLM backend failed: %s" % why
+            return res
+        try:
+            off = self.offline().retrieve(q, max_rooms, max_nodes)
+        except ModelDirError as e:
+            res.outcome = BACKEND_ERROR
+            res.message = "LLM backend failed: %s; offline fallback unavailable: %s" % (why, e)
+            return res
+        off.fallback_used = True
+        off.tokens_in, off.tokens_out = res.tokens_in, res.tokens_out
+        off.mode = "offline"
+        off.message = "LLM backend failed (%s); answered by the offline retriever" % why
+        return off
