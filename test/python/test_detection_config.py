@@ -75,10 +75,11 @@ def test_bad_parameters_are_named(over, match):
 
 def test_outcomes_and_action_states():
     assert (oc.SUCCESS, oc.NOT_FOUND, oc.CAMERA_TIMEOUT, oc.HEAD_ERROR, oc.DETECTOR_ERROR, oc.VERIFIER_ERROR,
-            oc.PREEMPTED, oc.TIMEOUT, oc.TF_ERROR) == tuple(range(9))
+            oc.PREEMPTED, oc.TIMEOUT, oc.TF_ERROR, oc.CAMERA_ERROR) == tuple(range(10))
     assert oc.action_state(oc.SUCCESS) == oc.action_state(oc.NOT_FOUND) == 'SUCCEEDED'
     assert oc.action_state(oc.PREEMPTED) == 'PREEMPTED'
-    for code in (oc.CAMERA_TIMEOUT, oc.HEAD_ERROR, oc.DETECTOR_ERROR, oc.VERIFIER_ERROR, oc.TIMEOUT, oc.TF_ERROR):
+    for code in (oc.CAMERA_TIMEOUT, oc.HEAD_ERROR, oc.DETECTOR_ERROR, oc.VERIFIER_ERROR, oc.TIMEOUT, oc.TF_ERROR,
+                 oc.CAMERA_ERROR):
         assert oc.action_state(code) == 'ABORTED'
     assert oc.name(oc.TF_ERROR) == 'TF_ERROR' and oc.name(42) == 'UNKNOWN(42)'
     assert oc.CameraTimeout('x').outcome == oc.CAMERA_TIMEOUT and oc.DetectionFailure('x', oc.TIMEOUT).outcome == 7

@@ -161,3 +161,38 @@ def test_box_position():
     assert p == (70.0, 50.0, 2.5)
     assert box_position(np.full((100, 100), np.nan, np.float32), Box(0, 0, 10, 10), K) is None
     assert math.isfinite(p[2])
+
+
+# ------------------------------------------------------------------ settling
+def test_settle_needs_near_slow_and_held():
+    from osmag_llm.detection.settle import SettleDetector
+    s = SettleDetector(tolerance=0.05, max_velocity=0.1, hold_s=0.2)
+    assert not s.update(0.0, [0.5], [1.0])
+    assert not s.update(0.1, [0.01], [0.5])        # near but fast
+    assert not s.update(0.2, [0.01], [0.0])        # starts holding
+    assert not s.update(0.3, [0.01], [0.0])
+    assert s.update(0.4, [0.01], [0.0]) and s.settled_at == 0.4
+    s.reset()
+    # velocity from positions when joint_states carry none; a jitter never settles
+    t, settled = 0.0, False
+    for i in range(40):
+        t += 0.05
+        settled = settled or s.update(t, [0.04 if i % 2 else -0.04])
+    assert not settled
+    s.reset()
+    assert not s.update(0.0, [0.0, 0.0])
+    assert not s.update(0.1, [0.0, 0.0])
+    assert s.update(0.3, [0.001, 0.0])
+
+
+def test_debug_image_draws_boxes_by_status():
+    from osmag_llm.detection.boxes import Detection
+    from osmag_llm.detection.debug_draw import COLOURS, draw
+    from osmag_llm.detection.result import Candidate
+    img = np.zeros((200, 400, 3), np.uint8)
+    cands = [Candidate(1, Detection('cup', 0.9, Box(10, 10, 100, 50)), 'accepted'),
+             Candidate(1, Detection('cup', 0.5, Box(200, 100, 50, 50)), 'rejected')]
+    out = draw(img, cands, max_side_px=200, title='view 1')
+    assert out.shape == (100, 200, 3) and not img.any()
+    assert tuple(out[20, 5]) == COLOURS['accepted']          # left edge of the first box (scaled by 0.5)
+    assert tuple(out[60, 100]) == COLOURS['rejected']

@@ -18,6 +18,7 @@ VERIFIER_ERROR = 5
 PREEMPTED = 6
 TIMEOUT = 7
 TF_ERROR = 8
+CAMERA_ERROR = 9
 
 NAMES = {
     SUCCESS: 'SUCCESS',
@@ -29,6 +30,7 @@ NAMES = {
     PREEMPTED: 'PREEMPTED',
     TIMEOUT: 'TIMEOUT',
     TF_ERROR: 'TF_ERROR',
+    CAMERA_ERROR: 'CAMERA_ERROR',
 }
 
 # actionlib terminal states (names of actionlib_msgs/GoalStatus constants)
@@ -68,6 +70,10 @@ class DetectionFailure(Exception):
 
 class CameraTimeout(DetectionFailure):
     outcome = CAMERA_TIMEOUT
+
+
+class CameraError(DetectionFailure):
+    outcome = CAMERA_ERROR
 
 
 class HeadError(DetectionFailure):
