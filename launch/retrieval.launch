@@ -1,7 +1,7 @@
 <!-- Object retrieval service (docs/retrieval.md):
        roslaunch osmag_llm retrieval.launch map_file:=$(rospack find osmag_llm)/maps/demo_building.osm
        roslaunch osmag_llm retrieval.launch backend:=openai base_url:=http://localhost:8000/v1 model:=Qwen2.5-7B-Instruct
-     Serves retrieve_nodes (osmag_llm/RetrieveNodes); publishes retrieval_server/markers for rviz. -->
+     Serves retrieve_nodes (osmag_llm/RetrieveNodes); publishes retrieval_server/answer_markers for rviz. -->
 <launch>
   <arg name="map_file" default="$(find osmag_llm)/maps/demo_building.osm"/>
   <arg name="config_file" default="$(find osmag_llm)/config/retrieval.yaml"/>

@@ -72,10 +72,10 @@ class RetrievalServerTest(unittest.TestCase):
             if len(msg.markers) > 1:
                 got.append(msg)
                 ev.set()
-        sub = rospy.Subscriber('retrieval_server/markers', MarkerArray, cb)
+        sub = rospy.Subscriber('retrieval_server/answer_markers', MarkerArray, cb)
         try:
             self._call('sofa')
-            self.assertTrue(ev.wait(20.0), 'no MarkerArray on retrieval_server/markers')
+            self.assertTrue(ev.wait(20.0), 'no MarkerArray on retrieval_server/answer_markers')
             texts = [m.text for m in got[-1].markers if m.text]
             self.assertTrue(any('sofa' in t for t in texts), texts)
         finally:

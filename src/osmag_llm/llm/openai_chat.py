@@ -14,7 +14,7 @@ Behaviour:
   :class:`ChatHTTPError` naming the variable).
 - ``response_format``: ``json_schema`` (or ``auto``) sends the schema as OpenAI structured output when one is given;
   when the server rejects it with HTTP 400 the client downgrades to ``json_object``, then to plain text, and remembers
-  the level that worked.  ``json_object`` starts at that level; ``text`` never sends ``response_format``.
+  the level once a downgraded request succeeded (any 400 counts as a rejection; after plain text it is raised).  ``json_object`` starts at that level; ``text`` never sends ``response_format``.
 - Timeouts, connection errors, HTTP 429 and 5xx are retried ``max_retries`` times with exponential backoff
   (``retry_backoff_s * 2**n``); other HTTP errors are raised at once.
 """
@@ -213,7 +213,6 @@ class OpenAIChat:
                     log.warning("chat: %s rejected response_format=%s (HTTP 400: %s); retrying with %s",
                                 self._describe(), level, self._short(e), nxt)
                     level = nxt
-                    self._format = nxt
                     continue
                 if status in (401, 403):
                     raise ChatHTTPError("chat: %s refused the request (HTTP %d); check the API key in $%s"
@@ -232,7 +231,10 @@ class OpenAIChat:
                 raise ChatBadResponse("chat: %s sent an unusable body: %s: %s"
                                       % (self._describe(), type(e).__name__, self._short(e))) from None
             else:
-                return self._reply(resp, t0, level, attempts)
+                reply = self._reply(resp, t0, level, attempts)
+                if level != self._start_level(json_schema):
+                    self._format = level    # remember a downgrade that worked
+                return reply
             if retries_left <= 0:
                 raise err from None
             retries_left -= 1

@@ -97,9 +97,12 @@ class Embedder:
         self._tok.no_padding()
         self._tok.enable_truncation(max_length)
         so = ort.SessionOptions()
-        n = threads or int(os.environ.get("OSMAG_EMBED_THREADS", "0") or 0) or min(2, os.cpu_count() or 1)
+        # One thread by default: queries are a few tokens, and on a busy robot computer (or CI) onnxruntime's
+        # spinning worker threads cost more than they bring.  $OSMAG_EMBED_THREADS raises it (map embedding).
+        n = threads or int(os.environ.get("OSMAG_EMBED_THREADS", "0") or 0) or 1
         so.intra_op_num_threads = n
         so.inter_op_num_threads = 1
+        so.add_session_config_entry("session.intra_op.allow_spinning", "0")
         so.log_severity_level = 3
         try:
             self._sess = ort.InferenceSession(mpath, so, providers=["CPUExecutionProvider"])

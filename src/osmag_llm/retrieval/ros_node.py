@@ -128,7 +128,7 @@ class RetrievalServer:
                 if cfg.backend == "offline":
                     raise _Fatal("offline retriever unavailable: %s" % e)
                 rospy.logwarn("retrieval_server: no offline fallback: %s", e)
-        self.pub = rospy.Publisher("~markers", MarkerArray, queue_size=1, latch=True)
+        self.pub = rospy.Publisher("~answer_markers", MarkerArray, queue_size=1, latch=True)
         self.srv = rospy.Service("retrieve_nodes", RetrieveNodes, self.handle)
         rospy.loginfo("retrieval_server: %s, backend %s, mode %s; %d rooms, %d semantic nodes; serving %s",
                       map_file, cfg.backend, cfg.mode, len(self.retriever.ix.rooms),

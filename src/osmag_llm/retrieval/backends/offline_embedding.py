@@ -150,7 +150,7 @@ class OfflineRetriever:
                 for it in ([s.label] if s.kind == OBJECT else s.observed):
                     if it not in labels:
                         labels.append(it)
-            self.room_content_row.append(rid("a room with " + ", ".join(labels[:40])) if labels else -1)
+            self.room_content_row.append(rid("a room with " + ", ".join(labels[:24])) if labels else -1)
         # room-type prototypes
         self.types = RT.type_names()
         self.type_rows = []  # type: List[List[int]]
