@@ -17,6 +17,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from osmag_llm.msg import DetectObjectAction, DetectObjectGoal, DetectObjectResult
 from sensor_msgs.msg import Image
+from trajectory_msgs.msg import JointTrajectory
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import detection_fake_world as world  # noqa: E402
@@ -59,9 +60,19 @@ class DetectionTest(unittest.TestCase):
         cls.cup = [o for o in world.objects_in_map(rospy.get_param('/fake_world')) if o['label'] == 'cup'][0]
         cls.debug = []
         cls.depth_encodings = set()
+        cls.trajectories = []
         cls._subs = [rospy.Subscriber('/detection_server/debug_image', Image, cls.debug.append),
                      rospy.Subscriber('/head_camera/depth_registered/image_raw', Image,
-                                      lambda m: cls.depth_encodings.add(m.encoding))]
+                                      lambda m: cls.depth_encodings.add(m.encoding)),
+                     rospy.Subscriber('/head_controller/command', JointTrajectory, cls.trajectories.append)]
+        interface = rospy.get_param('~head_interface', 'auto')
+        if interface == 'auto':
+            try:
+                import control_msgs.msg  # noqa: F401
+                interface = 'point_head'
+            except ImportError:
+                interface = 'trajectory'
+        cls.interface = interface
 
     def setUp(self):
         rospy.set_param('/fake_head/mode', 'normal')
@@ -99,6 +110,10 @@ class DetectionTest(unittest.TestCase):
         while not self.debug and time.time() < deadline:
             time.sleep(0.05)
         self.assertTrue(self.debug, 'no ~debug_image')
+        if self.interface == 'point_head':   # the head was moved through the PointHead action only
+            self.assertEqual(len(self.trajectories), 0)
+        else:
+            self.assertGreaterEqual(len(self.trajectories), 3)
 
     def test_look_hint_first(self):
         state, res = self.main.run('cup', [0.0, -0.7], hint=('map', self.cup['position']))

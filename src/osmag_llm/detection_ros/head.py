@@ -223,7 +223,7 @@ class PointHeadHead(_RosHead):
                 raise oc.Preempted('stopped while pointing the head')
             if time.monotonic() >= deadline:
                 self._client.cancel_goal()
-                raise oc.HeadError('PointHead did not reach the target within %.1f s' % timeout_s)
+                raise oc.HeadError('the head did not reach and settle at the PointHead target within %.1f s' % timeout_s)
             time.sleep(0.02)
         if state != actionlib.GoalStatus.SUCCEEDED:
             raise oc.HeadError('PointHead goal ended %s: %s' % (actionlib.GoalStatus.to_string(state),
