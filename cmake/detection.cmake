@@ -11,6 +11,7 @@ install(FILES launch/detection.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINA
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/detection.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
   add_rostest(test/rostest/detection_16uc1.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
+  add_rostest(test/rostest/detection_base.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
   if(OSMAG_HAVE_CONTROL_MSGS)
     add_rostest(test/rostest/detection_point_head.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
   endif()

@@ -6,6 +6,8 @@ control_msgs is importable) serves head_controller/point_head.
 
 Parameters read every cycle (the test changes them): ~mode normal | stuck (never moves) |
 jitter (oscillates around the target, never settles), ~speed (rad/s).
+~base_mode (read at start): the robot turns in place following /cmd_vel (odom -> base_link is
+then published at 50 Hz with the integrated yaw; the head stays where it is commanded).
 """
 import math
 import threading
@@ -45,14 +47,21 @@ class FakeHead(object):
         self.vel = [0.0, 0.0]
         self.target = [0.0, 0.0]
         self.t = 0.0
+        self.base_mode = bool(rospy.get_param('~base_mode', False))
+        self.robot = (float(r.get('x', 0)), float(r.get('y', 0)))
+        self.yaw = float(r.get('yaw', 0))
+        self.yaw_rate = 0.0
         self.static = tf2_ros.StaticTransformBroadcaster()
         now = rospy.Time.now()
-        self.static.sendTransform([
-            tf_msg('map', 'odom', (0.0, 0.0, 0.0), (0, 0, 0, 1), now),
-            tf_msg('odom', 'base_link', (float(r.get('x', 0)), float(r.get('y', 0)), 0.0),
-                   quat(0, 0, float(r.get('yaw', 0))), now),
-            tf_msg('head_tilt_link', 'head_camera_rgb_optical_frame', (0.05, 0.0, 0.0),
-                   quat(-math.pi / 2, 0, -math.pi / 2), now)])
+        static = [tf_msg('map', 'odom', (0.0, 0.0, 0.0), (0, 0, 0, 1), now),
+                  tf_msg('head_tilt_link', 'head_camera_rgb_optical_frame', (0.05, 0.0, 0.0),
+                         quat(-math.pi / 2, 0, -math.pi / 2), now)]
+        if not self.base_mode:
+            static.append(tf_msg('odom', 'base_link', self.robot + (0.0,), quat(0, 0, self.yaw), now))
+        self.static.sendTransform(static)
+        if self.base_mode:
+            from geometry_msgs.msg import Twist
+            rospy.Subscriber('/cmd_vel', Twist, self.on_cmd_vel, queue_size=5)
         self.tfb = tf2_ros.TransformBroadcaster()
         self.js = rospy.Publisher('/joint_states', JointState, queue_size=10)
         rospy.Subscriber('/head_controller/command', JointTrajectory, self.on_command, queue_size=5)
@@ -69,6 +78,10 @@ class FakeHead(object):
                     self.target[0] = p
                 elif name == 'head_tilt_joint':
                     self.target[1] = p
+
+    def on_cmd_vel(self, msg):
+        with self.lock:
+            self.yaw_rate = max(-2.0, min(2.0, msg.angular.z))
 
     def start_point_head(self):
         try:
@@ -121,6 +134,7 @@ class FakeHead(object):
                     err = self.target[i] - self.pos[i]
                     self.pos[i] += max(-speed * dt, min(speed * dt, err))
                 self.vel[i] = (self.pos[i] - old) / dt
+            self.yaw += self.yaw_rate * dt
             return list(self.pos), list(self.vel)
 
     def spin(self):
@@ -134,9 +148,13 @@ class FakeHead(object):
             js.name = ['head_pan_joint', 'head_tilt_joint']
             js.position, js.velocity = pos, vel
             self.js.publish(js)
-            self.tfb.sendTransform([
-                tf_msg('base_link', 'head_pan_link', (0.0, 0.0, HEAD_HEIGHT), quat(0, 0, pos[0]), now),
-                tf_msg('head_pan_link', 'head_tilt_link', (0.0, 0.0, 0.0), quat(0, pos[1], 0), now)])
+            tfs = [tf_msg('base_link', 'head_pan_link', (0.0, 0.0, HEAD_HEIGHT), quat(0, 0, pos[0]), now),
+                   tf_msg('head_pan_link', 'head_tilt_link', (0.0, 0.0, 0.0), quat(0, pos[1], 0), now)]
+            if self.base_mode:
+                with self.lock:
+                    yaw = self.yaw
+                tfs.append(tf_msg('odom', 'base_link', self.robot + (0.0,), quat(0, 0, yaw), now))
+            self.tfb.sendTransform(tfs)
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
