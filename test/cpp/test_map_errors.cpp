@@ -123,7 +123,13 @@ TEST(HardErrors, XmlLevel)
   expectError("<osm><!-- a -- b --></osm>", "Double hyphen", 1, "");
   expectError(" <?xml version='1.0'?><osm/>", "XML declaration allowed only at the start", 1, "");
   expectError("<?xml encoding='UTF-8'?><osm/>", "expecting version", 1, "");
-  expectError("<?xml version='1.0' encoding='EBCDIC'?><osm/>", "unsupported encoding 'EBCDIC'", 1, "<?xml?>");
+  expectError("<?xml version='1.0' encoding='EBCDIC'?><osm/>", "Unsupported encoding EBCDIC", 1, "<?xml?>");
+  expectError("<?xml version='2.0'?><osm/>", "Unsupported version '2.0'", 1, "");
+  expectError("<?xml version='1.0' foo='x'?><osm/>", "'?>' expected", 1, "");
+  expectError("<?xml version='1.0' encoding='ascii'?><osm a='\xC3\xA9'/>", "US-ASCII", 1, "");
+  expectError("<osm xmlns:p=''/>", "Empty XML namespace", 1, "");
+  expectError("<osm xmlns:a:b='u'/>", "Failed to parse QName", 1, "");
+  expectError("<osm/>\n<!DOCTYPE x>", "not well-formed XML", 2, "");
   expectError("<x:osm/>", "Namespace prefix x on osm is not defined", 1, "");
   expectError("<osm xmlns='urn:x'/>", "root element is <{urn:x}osm>, expected <osm>", 1, "<{urn:x}osm>");
   expectError("\n<gpx/>", "root element is <gpx>, expected <osm>", 2, "<gpx>");

@@ -540,7 +540,7 @@ void PreScan::run()
       comment();
     else if (startsWith("<![CDATA["))
       cdata();
-    else if (startsWith("<!DOCTYPE"))
+    else if (startsWith("<!DOCTYPE") && !root_started_)  // after the root: a syntax error, as libxml2
       throw MapError("DOCTYPE/DTD is not allowed in osmAG files (entities are never expanded)", path_, 1,
                      "<!DOCTYPE>");
     else if (startsWith("<!"))
@@ -568,41 +568,95 @@ std::string lower(std::string v)
   return v;
 }
 
-/// The value of pseudo-attribute `key` in an XML declaration body, "" when absent.
-bool declValue(const std::string& decl, const char* key, std::string* value)
+/// The XML declaration at s[start] ("<?xml" + blank or '?'), parsed as strictly as libxml2: version first
+/// ("1." digits), then optionally encoding (an EncName), then standalone (yes | no), then "?>".  Returns the
+/// position after "?>" and the encoding ("" when none).  Line numbers: the declaration must be on the first lines.
+size_t parseDeclaration(const std::string& s, size_t start, std::string* encoding, const std::string& path)
 {
-  const size_t klen = std::strlen(key);
-  size_t p = 0;
-  while ((p = decl.find(key, p)) != std::string::npos)
-  {
-    if (p > 0 && !isXmlSpace(decl[p - 1]))
-    {
-      p += klen;
-      continue;
-    }
-    size_t q = p + klen;
-    while (q < decl.size() && isXmlSpace(decl[q]))
-      ++q;
-    if (q >= decl.size() || decl[q] != '=')
-    {
-      p += klen;
-      continue;
-    }
-    ++q;
-    while (q < decl.size() && isXmlSpace(decl[q]))
-      ++q;
-    if (q >= decl.size() || (decl[q] != '"' && decl[q] != '\''))
-      return false;
-    const size_t e = decl.find(decl[q], q + 1);
+  size_t p = start + 5;
+  auto lineAt = [&](size_t q) {
+    int line = 1;
+    for (size_t k = 0; k < q && k < s.size(); ++k)
+      line += s[k] == '\n';
+    return line;
+  };
+  auto fail = [&](const std::string& msg, size_t q) {
+    throw MapError(std::string(kNotWellFormed) + msg, path, lineAt(q));
+  };
+  auto blanks = [&]() {
+    const size_t q = p;
+    while (p < s.size() && isXmlSpace(s[p]))
+      ++p;
+    return p > q;
+  };
+  // Eq and a quoted value; returns the value
+  auto quoted = [&](const char* what) {
+    blanks();
+    if (p >= s.size() || s[p] != '=')
+      fail(std::string("Malformed declaration expecting ") + what, p);
+    ++p;
+    blanks();
+    if (p >= s.size() || (s[p] != '"' && s[p] != '\''))
+      fail(std::string("Malformed declaration expecting ") + what, p);
+    const char q = s[p++];
+    const size_t e = s.find(q, p);
     if (e == std::string::npos)
-      return false;
-    *value = decl.substr(q + 1, e - q - 1);
-    return true;
+      fail("String not closed expecting \" or '", s.size());
+    const std::string v = s.substr(p, e - p);
+    p = e + 1;
+    return v;
+  };
+  bool sp = blanks();
+  if (s.compare(p, 7, "version") != 0)
+    fail("Malformed declaration expecting version", p);
+  if (!sp)
+    fail("Blank needed after '<?xml'", p);
+  p += 7;
+  const std::string version = quoted("version");
+  {
+    // VersionNum: '1.' [0-9]*  (libxml2: another leading digit is an unsupported version, anything else an error)
+    const bool shape = version.size() >= 2 && version[0] >= '0' && version[0] <= '9' && version[1] == '.' &&
+                       version.find_first_not_of("0123456789", 2) == std::string::npos;
+    if (!shape)
+      fail("String not closed expecting \" or '", p);
+    if (version[0] != '1')
+      fail("Unsupported version '" + version + "'", p);
   }
-  return false;
+  encoding->clear();
+  sp = blanks();
+  if (s.compare(p, 8, "encoding") == 0)
+  {
+    if (!sp)
+      fail("Blank needed here", p);
+    p += 8;
+    *encoding = quoted("encoding");
+    const std::string& e = *encoding;
+    bool ok = !e.empty() && ((e[0] >= 'A' && e[0] <= 'Z') || (e[0] >= 'a' && e[0] <= 'z'));
+    for (size_t k = 1; ok && k < e.size(); ++k)
+      ok = (e[k] >= 'A' && e[k] <= 'Z') || (e[k] >= 'a' && e[k] <= 'z') || (e[k] >= '0' && e[k] <= '9') ||
+           e[k] == '.' || e[k] == '_' || e[k] == '-';
+    if (!ok)
+      fail("Invalid XML encoding name", p);
+    sp = blanks();
+  }
+  if (s.compare(p, 10, "standalone") == 0)
+  {
+    if (!sp)
+      fail("Blank needed here", p);
+    p += 10;
+    const std::string v = quoted("standalone");
+    if (v != "yes" && v != "no")
+      fail("standalone accepts only 'yes' or 'no'", p);
+    blanks();
+  }
+  if (s.compare(p, 2, "?>") != 0)
+    fail("parsing XML declaration: '?>' expected", p);
+  return p + 2;
 }
 
 // ---------------------------------------------------------------------------------------------- namespaces
+const char* const kXmlUri = "http://www.w3.org/XML/1998/namespace";
+
 class Converter
 {
 public:
@@ -618,11 +672,27 @@ public:
     {
       const char* n = a->Name();
       if (std::strcmp(n, "xmlns") == 0)
+      {
         ns_.emplace_back(std::string(), decodeAttr(a->Value()));
+      }
       else if (std::strncmp(n, "xmlns:", 6) == 0)
-        ns_.emplace_back(std::string(n + 6), decodeAttr(a->Value()));
+      {
+        std::string xp, xl;
+        split(n, &xp, &xl, out->line);  // "xmlns:" / "xmlns:a:b" are not QNames
+        const std::string uri = decodeAttr(a->Value());
+        if (uri.empty())
+          throw MapError(std::string(kNotWellFormed) + n + ": Empty XML namespace is not allowed", path_, out->line);
+        if (xl == "xmlns")
+          throw MapError(std::string(kNotWellFormed) + "redefinition of the xmlns prefix is forbidden", path_,
+                         out->line);
+        if (xl == "xml" && uri != kXmlUri)
+          throw MapError(std::string(kNotWellFormed) + "xml namespace prefix mapped to wrong URI", path_, out->line);
+        ns_.emplace_back(xl, uri);
+      }
       else if (std::strchr(n, ':'))
+      {
         prefixed_attr = true;
+      }
     }
     const std::string raw = el->Name();
     std::string prefix, local;
@@ -681,7 +751,7 @@ private:
     for (size_t i = ns_.size(); i-- > 0;)
       if (ns_[i].first == prefix)
         return &ns_[i].second;
-    static const std::string kXml = "http://www.w3.org/XML/1998/namespace";
+    static const std::string kXml = kXmlUri;
     return prefix == "xml" ? &kXml : nullptr;
   }
 
@@ -745,31 +815,27 @@ XmlElement parseXml(const std::string& input, const std::string& path)
   std::string converted;
   size_t start = 0;
   if (input.size() >= 2 && ((input[0] == '\xFE' && input[1] == '\xFF') || (input[0] == '\xFF' && input[1] == '\xFE')))
-    throw MapError("unsupported encoding UTF-16 (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or "
-                   "windows-1252)",
-                   path, 1);
+    throw MapError(std::string(kNotWellFormed) + "UTF-16 input is not supported (the C++ model reads UTF-8, "
+                   "US-ASCII, ISO-8859-1 and windows-1252)", path, 1);
   if (input.size() >= 2 && (input[0] == '\0' || input[1] == '\0'))
-    throw MapError("unsupported encoding UTF-16/UTF-32 (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or "
-                   "windows-1252)",
-                   path, 1);
+    throw MapError(std::string(kNotWellFormed) + "UTF-16/UTF-32 input is not supported (the C++ model reads "
+                   "UTF-8, US-ASCII, ISO-8859-1 and windows-1252)", path, 1);
   if (input.compare(0, 3, "\xEF\xBB\xBF") == 0)
     start = 3;
+  size_t body = start;
+  bool ascii = false;
   if (input.compare(start, 5, "<?xml") == 0 && input.size() > start + 5 &&
       (isXmlSpace(input[start + 5]) || input[start + 5] == '?'))
   {
-    const size_t end = input.find("?>", start);
-    if (end == std::string::npos)
-      throw MapError(std::string(kNotWellFormed) + "parsing XML declaration: '?>' expected", path, 1);
-    const std::string decl = input.substr(start + 5, end - start - 5);
-    std::string version, enc;
-    if (!declValue(decl, "version", &version))
-      throw MapError(std::string(kNotWellFormed) + "Malformed declaration expecting version", path, 1);
-    if (declValue(decl, "encoding", &enc))
+    std::string enc;
+    body = parseDeclaration(input, start, &enc, path);
+    if (!enc.empty())
     {
       const std::string e = lower(enc);
       const bool latin1 = e == "iso-8859-1" || e == "iso8859-1" || e == "iso_8859-1" || e == "latin1" ||
                           e == "latin-1" || e == "l1";
       const bool cp1252 = e == "windows-1252" || e == "cp1252";
+      ascii = e == "us-ascii" || e == "ascii";
       if (latin1 || cp1252)
       {
         if (start)
@@ -791,12 +857,12 @@ XmlElement parseXml(const std::string& input, const std::string& path)
           else
             appendUtf8(&converted, c);
         }
-        data = &converted;
+        data = &converted;  // same length up to the declaration's end: `body` stays valid
       }
-      else if (e != "utf-8" && e != "utf8" && e != "us-ascii" && e != "ascii")
+      else if (e != "utf-8" && e != "utf8" && !ascii)
       {
-        throw MapError("unsupported encoding '" + enc +
-                           "' (osmAG files are read as UTF-8, US-ASCII, ISO-8859-1 or windows-1252)",
+        throw MapError(std::string(kNotWellFormed) + "Unsupported encoding " + enc +
+                           " (the C++ model reads UTF-8, US-ASCII, ISO-8859-1 and windows-1252)",
                        path, 1, "<?xml?>");
       }
     }
@@ -805,6 +871,17 @@ XmlElement parseXml(const std::string& input, const std::string& path)
 
   // ---- characters
   size_t bad = 0;
+  if (ascii)
+  {
+    for (size_t i = 0; i < s.size(); ++i)
+      if (static_cast<unsigned char>(s[i]) >= 0x80)
+      {
+        int line = 1;
+        for (size_t k = 0; k < i; ++k)
+          line += s[k] == '\n';
+        throw MapError(std::string(kNotWellFormed) + "Document labelled US-ASCII has a non-ASCII byte", path, line);
+      }
+  }
   if (!py::validUtf8(s, &bad))
   {
     int line = 1;
@@ -828,10 +905,7 @@ XmlElement parseXml(const std::string& input, const std::string& path)
     }
   }
 
-  // ---- lexical pre-scan (skipping the declaration, already checked)
-  size_t body = start;
-  if (s.compare(start, 5, "<?xml") == 0 && s.size() > start + 5 && (isXmlSpace(s[start + 5]) || s[start + 5] == '?'))
-    body = s.find("?>", start) + 2;
+  // ---- lexical pre-scan (after the declaration, already checked)
   PreScan scan(s, body, path);
   scan.run();
 
