@@ -475,7 +475,8 @@ void MapBuilder::resolveParents()
 
 void MapBuilder::breakCycles()
 {
-  // _break_cycles: an area whose parent chain revisits an area loses its parent.
+  // _break_cycles: an area on a parent cycle loses its parent (the first one met in file order); an area whose
+  // chain only runs into a cycle keeps its own.
   for (size_t i = 0; i < m_.areas_.size(); ++i)
   {
     Area& a = m_.areas_[i];
@@ -483,7 +484,9 @@ void MapBuilder::breakCycles()
     int cur = a.parent;
     while (cur >= 0)
     {
-      if (seen.count(cur))
+      if (cur != static_cast<int>(i) && seen.count(cur))
+        break;  // a cycle further up that does not contain this area
+      if (cur == static_cast<int>(i))
       {
         warn(warn::kRefUnresolved, "parent chain forms a cycle; parent dropped", a.label(), a.line);
         a.parent = -1;

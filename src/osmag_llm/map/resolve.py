@@ -65,13 +65,17 @@ def resolve_parents(m: OsmagMap) -> None:
 
 
 def _break_cycles(m: OsmagMap) -> None:
+    """An area on a parent cycle loses its parent (the first one met in file order); an area whose chain only runs
+    into a cycle keeps its own parent (the cycle is cut when its first member is visited)."""
     for a in m.areas.values():
         seen = {a.id}
         cur = a.parent
         while cur is not None:
-            if cur in seen:
+            if cur == a.id:
                 _warn(m, W.REF_UNRESOLVED, "parent chain forms a cycle; parent dropped", a.label(), a.line)
                 a.parent, a.parent_how = None, UNRESOLVED
+                break
+            if cur in seen:   # a cycle further up that does not contain `a`
                 break
             seen.add(cur)
             cur = m.areas[cur].parent
