@@ -32,6 +32,8 @@ def add_parser(sub) -> None:
 
 
 def cmd_retrieve(args) -> int:
+    from ..llm.venv import add_workspace_venv
+    add_workspace_venv()      # `osmag` runs with the system python: make .ws/venv's packages importable
     from ..map import load_map
     from .config import RetrievalConfig, load_yaml
     from .retriever import Retriever
