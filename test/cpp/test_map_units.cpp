@@ -143,6 +143,20 @@ TEST(StableIds, ClashesGrowAndDuplicatesGetSuffixes)
   EXPECT_EQ(grown[0].substr(0, 7), grown[1].substr(0, 7));
 }
 
+uint64_t constantHash(const std::string&)
+{
+  return 0x1234;
+}
+
+TEST(StableIds, FullHashCollisionsTerminate)
+{
+  // python3: S.fnv1a64 = lambda t: 0x1234; S.assign_ids({'1':'a','2':'b','3':'b','4':'c'}, {...: 'o'})
+  const std::vector<std::string> ids = osmag::assignStableIds(
+      { { "1", "a", "o" }, { "2", "b", "o" }, { "3", "b", "o" }, { "4", "c", "o" } }, &constantHash);
+  EXPECT_EQ(ids, (std::vector<std::string>{ "o0000000000001234", "o0000000000001234~2", "o0000000000001234~2-2",
+                                            "o0000000000001234~3" }));
+}
+
 TEST(StableIds, ElementIdOrder)
 {
   EXPECT_TRUE(osmag::elementIdLess("-3", "5"));

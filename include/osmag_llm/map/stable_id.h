@@ -30,6 +30,10 @@ struct StableIdRequest
 
 /// Stable ids for the requests, in the same order.
 std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& requests);
+/// The same with another 64-bit hash (tests: full-hash collisions, which FNV-1a makes constructible, are told apart
+/// by "~2", "~3", ... in key order once 16 digits do not separate them).
+std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& requests,
+                                         uint64_t (*hash)(const std::string&));
 
 /// Python's _id_order: numeric ids by |value|, then the others by text.
 bool elementIdLess(const std::string& a, const std::string& b);

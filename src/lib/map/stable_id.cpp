@@ -68,6 +68,11 @@ bool elementIdLess(const std::string& a, const std::string& b)
 
 std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& req)
 {
+  return assignStableIds(req, &fnv1a64);
+}
+
+std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& req, uint64_t (*hash)(const std::string&))
+{
   // unique (prefix, key) pairs, sorted
   std::vector<std::pair<std::string, std::string>> unique;
   unique.reserve(req.size());
@@ -81,7 +86,7 @@ std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& req
   char buf[32];
   for (size_t i = 0; i < n; ++i)
   {
-    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(fnv1a64(unique[i].second)));
+    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(hash(unique[i].second)));
     full[i] = buf;
   }
   auto idOf = [&](size_t i) { return unique[i].first + full[i].substr(0, digits[i]); };

@@ -44,13 +44,21 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
         seen = {}  # type: Dict[str, List[tuple]]
         for u in unique:
             seen.setdefault(u[0] + full[u][:digits[u]], []).append(u)
-        clashes = [us for us in seen.values() if len(us) > 1]
-        if not clashes:
+        grew = False
+        for us in seen.values():
+            if len(us) > 1:
+                for u in us:
+                    if digits[u] < 16:
+                        digits[u] += 1
+                        grew = True
+        if not grew:
             break
-        for us in clashes:
-            for u in us:
-                digits[u] += 1
-    base = {u: u[0] + full[u][:digits[u]] for u in unique}
+    # Distinct keys with the very same 64-bit hash (constructible for FNV-1a) would grow forever: at 16 digits
+    # they are told apart by "~2", "~3", ... in key order (the C++ model does the same).
+    base = {}
+    for shown, us in seen.items():
+        for n, u in enumerate(us):
+            base[u] = shown if n == 0 else "%s~%d" % (shown, n + 1)
     out = {}  # type: Dict[str, str]
     groups = {}  # type: Dict[tuple, List[str]]
     for e in keys:
