@@ -1,6 +1,7 @@
 """``osmag``: inspect, validate and use semantic-osmAG maps.  Run ``osmag --help`` or ``osmag SUBCOMMAND --help``.
 
-Python subcommands: info, validate, strip, align, dump.  C++ subcommands (render, plan) run their catkin binaries.
+Python subcommands: info, validate, strip, align, dump, retrieve.  C++ subcommands (render, plan) run their catkin
+binaries.
 """
 import argparse
 import json
