@@ -77,8 +77,11 @@ class Retriever:
 
     def backend_id(self) -> str:
         if self.cfg.backend == "offline":
+            from . import room_types
+            from .backends.offline_embedding import ALGO_VERSION
             o = self.cfg.offline
-            return "offline:%s:%s" % (self.model_dir, ",".join("%g" % v for v in vars(o).values()))
+            return "offline:%s:a%s:%s:%s" % (self.model_dir, ALGO_VERSION, room_types.table_hash(),
+                                             ",".join("%g" % v for v in vars(o).values()))
         c = self.cfg.chat
         return "openai:%s@%s:t%g:%s" % (c.model, c.base_url, c.temperature, c.response_format)
 

@@ -42,7 +42,7 @@ from ..result import BAD_QUERY, NO_MATCH, SUCCESS, RetrievalResult
 
 log = logging.getLogger("osmag_llm.retrieval")
 
-ALGO_VERSION = "1"   # bump when the texts extracted from a map change (part of the embedding cache key)
+ALGO_VERSION = "2"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
 _WORD = re.compile(r"[a-z0-9]+")
 
 
