@@ -5,3 +5,7 @@ catkin_install_python(PROGRAMS scripts/osmag_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config/sim DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 install(FILES launch/sim.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
+catkin_install_python(PROGRAMS scripts/search_executive
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES config/executive.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
+install(FILES launch/search_executive.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)

@@ -1,0 +1,38 @@
+# Parameters of search_executive (loaded into its private namespace by launch/search_executive.launch;
+# docs/executive.md describes every one).
+action_name: find_object
+retrieve_service: retrieve_nodes
+approach_pose_service: osmag/approach_pose   # used when it runs; else approach poses from ~map_file
+move_base_action: move_base
+detect_action: detect_object
+mode: ''                          # retrieval mode when the goal gives none ('' = the retrieval server's)
+max_rooms: 0                      # retrieve_nodes max_rooms (0 = the server's default, 3)
+max_nodes_per_room: 0             # retrieve_nodes max_nodes_per_room (0 = the server's default, 3)
+map_frame: map                    # odometry (path length) and move_base goals
+base_frame: base_link
+goal_frame: map                   # move_base goals are sent in this frame (transformed with tf)
+osmag_frame: osmag                # frame of the map's coordinates (fallback approach poses)
+marker_frame: osmag
+level: ''                         # the robot's level; '' = follow osmag/current_level
+level_topic: osmag/current_level
+wait_server_s: 10.0               # wait this long for move_base / detect_object servers per goal
+
+retrieve_timeout_s: 30.0
+approach_timeout_s: 5.0
+navigation_timeout_s: 120.0       # per response node
+detection_timeout_s: 60.0         # per response node
+total_timeout_s: 0.0              # whole search (0 = none; the goal's timeout_s overrides)
+max_nodes: 0                      # search at most this many response nodes (0 = all)
+skip_other_levels: true           # skip nodes on other levels (the robot does not change level)
+revisit_radius_m: 0.3             # skip a node whose approach pose is this close to a searched one
+revisit_yaw_rad: 0.8
+viewpoint_hint_distance_m: 1.5    # look hint of a viewpoint: this far ahead of its pose
+hint_height_m: 0.75
+object_look_hint: true
+
+approach:                         # fallback approach poses (no osmag/approach_pose service)
+  distance: 1.0                   # m from an object node
+  min_distance: 0.6
+  max_distance: 1.5
+  clearance: 0.4                  # m from walls
+  object_clearance: 0.35          # m from other object nodes

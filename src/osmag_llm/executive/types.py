@@ -1,0 +1,149 @@
+"""Data of the search executive (ROS-free): response nodes, poses, step results, the search result, outcomes.
+
+Outcome constants equal those of ``action/FindObject.action`` (a test checks it).
+"""
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+# ---- outcomes (FindObject.action) -------------------------------------------------------------------------------
+SUCCESS = 0             # found; result.node / result.position say where
+NOT_FOUND = 1           # every usable response node was searched; the object was not seen
+RETRIEVAL_FAILED = 2    # retrieve_nodes failed, timed out, or answered no node
+NAVIGATION_FAILED = 3   # no response node could be reached (approach pose or move_base failed for every one)
+DETECTION_FAILED = 4    # nodes were reached but detect_object failed (camera, head, detector errors) at every one
+PREEMPTED = 5           # the goal was cancelled
+TIMEOUT = 6             # the goal's overall time limit ran out
+BAD_QUERY = 7           # empty or unusable query
+OTHER_LEVEL = 8         # every response node is on a level the robot is not on
+INTERNAL_ERROR = 9      # a bug: the message says what
+
+OUTCOME_NAMES = {SUCCESS: 'SUCCESS', NOT_FOUND: 'NOT_FOUND', RETRIEVAL_FAILED: 'RETRIEVAL_FAILED',
+                 NAVIGATION_FAILED: 'NAVIGATION_FAILED', DETECTION_FAILED: 'DETECTION_FAILED', PREEMPTED: 'PREEMPTED',
+                 TIMEOUT: 'TIMEOUT', BAD_QUERY: 'BAD_QUERY', OTHER_LEVEL: 'OTHER_LEVEL',
+                 INTERNAL_ERROR: 'INTERNAL_ERROR'}
+
+# ---- states (feedback.state) ------------------------------------------------------------------------------------
+RETRIEVING = 'RETRIEVING'
+APPROACHING = 'APPROACHING'     # computing the approach pose of a node
+NAVIGATING = 'NAVIGATING'
+DETECTING = 'DETECTING'
+DONE = 'DONE'
+
+# ---- per-node visit status ----------------------------------------------------------------------------------------
+FOUND = 'found'
+SEARCHED = 'not_found'              # detection ran, nothing confirmed
+APPROACH_FAILED = 'approach_failed'
+NAV_FAILED = 'navigation_failed'
+DETECT_FAILED = 'detection_failed'
+SKIPPED_LEVEL = 'skipped_other_level'
+SKIPPED_REVISIT = 'skipped_already_searched'
+PENDING = 'pending'
+INTERRUPTED = 'interrupted'         # preempted or timed out during this node
+
+
+def outcome_name(outcome: int) -> str:
+    return OUTCOME_NAMES.get(outcome, str(outcome))
+
+
+class StepError(Exception):
+    """A step failed for this node (the executive moves on to the next one)."""
+
+
+class RetrievalError(Exception):
+    """retrieve_nodes failed: the search cannot start."""
+
+
+class BadQuery(RetrievalError):
+    """The retriever refused the query (empty, too long, ...)."""
+    bad_query = True
+
+
+class Preempted(Exception):
+    """The goal was cancelled while a step ran."""
+
+
+@dataclass
+class ResponseNode:
+    """One node of a retrieval answer (as msg/ResponseNode.msg), position in ``frame_id``."""
+    room_id: str
+    room_name: str
+    level: str
+    node_id: str
+    kind: str                   # object | viewpoint | room
+    label: str
+    x: float
+    y: float
+    z: float = 0.0
+    rank: int = 0
+    frame_id: str = 'osmag'
+    raw: object = None          # the message it came from (the ROS side returns it in the result)
+
+    def levels(self) -> List[str]:
+        return [lv.strip() for lv in self.level.split(';') if lv.strip()]
+
+
+@dataclass
+class Answer:
+    nodes: List[ResponseNode]
+    ok: bool = True
+    message: str = ''
+    backend: str = ''
+    fallback_used: bool = False
+
+
+@dataclass
+class Pose2D:
+    x: float
+    y: float
+    yaw: float
+    frame_id: str = 'osmag'
+    source: str = ''            # service | viewpoint | object | room | node
+    message: str = ''
+
+
+@dataclass
+class NavResult:
+    ok: bool
+    message: str = ''
+
+
+@dataclass
+class DetectResult:
+    found: bool
+    ok: bool = True             # False: the detection itself failed (camera / head / detector error)
+    outcome_name: str = ''
+    message: str = ''
+    position: Optional[Tuple[float, float, float]] = None
+    frame_id: str = ''
+    confidence: float = 0.0
+    views_checked: int = 0
+    raw: object = None
+
+
+@dataclass
+class Visit:
+    node: ResponseNode
+    status: str = PENDING
+    message: str = ''
+    pose: Optional[Pose2D] = None
+    path_length_m: float = 0.0
+    duration_s: float = 0.0
+
+
+@dataclass
+class SearchResult:
+    found: bool = False
+    outcome: int = INTERNAL_ERROR
+    message: str = ''
+    object_name: str = ''
+    node: Optional[ResponseNode] = None
+    detection: Optional[DetectResult] = None
+    nodes_visited: int = 0          # nodes where the robot arrived (and looked, or tried to)
+    path_length_m: float = 0.0
+    elapsed_s: float = 0.0
+    visits: List[Visit] = field(default_factory=list)
+    answer: Optional[Answer] = None
+
+    @property
+    def outcome_name(self) -> str:
+        return outcome_name(self.outcome)
