@@ -252,9 +252,10 @@ int Map::areaAt(const Point& p, const std::string& level, bool rooms_first) cons
       best = static_cast<int>(i);
       continue;
     }
+    // Python: sort by (is_structure if rooms_first, area_m2, id), take the first
     const Area& b = areas_[static_cast<size_t>(best)];
     const bool sa = rooms_first && a.isStructure(), sb = rooms_first && b.isStructure();
-    if (std::make_tuple(sa, a.area_m2, std::cref(a.id)) < std::make_tuple(sb, b.area_m2, std::cref(b.id)))
+    if (sa != sb ? sa < sb : (a.area_m2 != b.area_m2 ? a.area_m2 < b.area_m2 : a.id < b.id))
       best = static_cast<int>(i);
   }
   return best;
