@@ -222,7 +222,7 @@ def _mutants(data, rng, n):
 
 @needs_cpp
 def test_mutated_vectors_agree(tmp_path):
-    """Differential check on 200 mutants of the test vectors: both refuse (same error) or both load (same model)."""
+    """Differential check on 40 mutants of each test vector: both refuse (same error) or both load (same model)."""
     rng = random.Random(20240603)
     sources = sorted(glob.glob(os.path.join(DATA, "maps", "*.osm")))
     loaded = refused = 0
