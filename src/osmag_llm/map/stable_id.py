@@ -5,7 +5,8 @@ Scheme (the C++ model implements the same): ``prefix + hex``, where ``prefix`` i
     object/viewpoint:  "<kind>|<label>|<level as written>|<lat %.7f>,<lon %.7f>"
     area:              "area|<name>|<level raw>|<mean lat %.7f>,<mean lon %.7f> of its distinct ring nodes"
 Six digits are used; when two distinct keys share six digits, both get more digits until they differ
-(deterministic); elements with identical keys get "-2", "-3", ... suffixes in element id order.
+(deterministic; distinct keys with the very same 64-bit hash get "~2", "~3", ... in key order); elements with
+identical keys get "-2", "-3", ... suffixes in element id order.
 An explicit ``semantic_osmAG:id`` tag overrides the derived id.
 """
 from typing import Dict, List
