@@ -44,12 +44,23 @@ struct AreaFilter
   }
 };
 
+/// An extra A* heuristic: an estimate (ideally a lower bound) of the cost from a cell to the goal; the search uses the
+/// larger of it and the octile distance, computed once per cell and search. When it is not consistent, closed cells
+/// are reopened only with PlanOptions::reopen (optimal for an admissible heuristic, but it can expand far more).
+class CellHeuristic
+{
+public:
+  virtual ~CellHeuristic() = default;
+  virtual double estimate(int index, int x, int y) const = 0;
+};
+
 struct PlanOptions
 {
   double snap_radius = 0.5;       ///< m: start / goal in a blocked cell move to the nearest traversable one within this
   bool shortcut = false;          ///< line-of-sight shortcutting of the grid path
   double shortcut_max_length = 0; ///< m: longest shortcut segment (0 = unlimited)
-  double heuristic_weight = 1.0;  ///< > 1 trades optimality for speed
+  double heuristic_weight = 1.0;  ///< > 1 trades optimality for speed (cost <= weight * optimal, consistent h)
+  bool reopen = false;            ///< reopen closed cells reached cheaper (only with a CellHeuristic)
   size_t max_expansions = 0;      ///< 0 = unlimited
 };
 
@@ -84,10 +95,10 @@ public:
 
   /// Plans between two points in the grid frame (metres).
   PlanResult plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt = PlanOptions(),
-                  const AreaFilter* filter = nullptr);
+                  const AreaFilter* filter = nullptr, const CellHeuristic* heuristic = nullptr);
   /// Plans between two cells (no snapping; both must be traversable and admitted by the filter).
   PlanResult planCells(const Cell& start, const Cell& goal, const PlanOptions& opt = PlanOptions(),
-                       const AreaFilter* filter = nullptr);
+                       const AreaFilter* filter = nullptr, const CellHeuristic* heuristic = nullptr);
 
   /// Nearest traversable cell (admitted by `filter` when given) to `p` within `radius` metres, by centre distance.
   /// False when there is none.
@@ -105,14 +116,19 @@ public:
 private:
   const CostGrid* grid_ = nullptr;
   // search state, reused across calls (stamped, never cleared)
-  std::vector<float> g_;
-  std::vector<int32_t> parent_;
-  std::vector<uint32_t> stamp_;
+  struct NodeState
+  {
+    double g;
+    float h;         ///< the heuristic of the cell (computed once per search)
+    uint32_t stamp;  ///< generation_: open, generation_ + 1: closed, else untouched in this search
+    int32_t parent;
+  };
+  std::vector<NodeState> state_;
   uint32_t generation_ = 0;
   struct HeapEntry
   {
-    float f;
-    float g;
+    int64_t f;  ///< f = g + h in micrometres (rounded), so ties are exact and broken towards larger g
+    double g;
     int32_t index;
   };
   std::vector<HeapEntry> heap_;

@@ -91,12 +91,10 @@ public:
   bool occupied(int index) const { return (flags_[static_cast<size_t>(index)] & (kOccupiedBit | kOverlayBit)) != 0; }
   bool unknown(int index) const { return (flags_[static_cast<size_t>(index)] & kUnknownBit) != 0; }
   bool overlay(int index) const { return (flags_[static_cast<size_t>(index)] & kOverlayBit) != 0; }
-  /// Step factor for entering the cell (>= 1; meaningless for blocked cells).
-  double factor(int index) const
-  {
-    const size_t i = static_cast<size_t>(index);
-    return (flags_[i] & kUnknownBit) ? factor_unknown_[cost_[i]] : factor_[cost_[i]];
-  }
+  /// Step factor for entering the cell (>= 1; +infinity for blocked cells).
+  double factor(int index) const { return cell_factor_[static_cast<size_t>(index)]; }
+  /// factor() of every cell (row-major): what A* reads.
+  const float* factors() const { return cell_factor_.data(); }
 
   /// Replaces the overlay inside `window` (cells, inclusive, clipped to the grid) by `lethal` (window-sized,
   /// row-major, bottom row first, non-zero = obstacle) and recomputes the costs it can affect. Returns the window
@@ -123,6 +121,7 @@ private:
   CostParams params_;
   std::vector<uint8_t> flags_;
   std::vector<uint8_t> cost_;
+  std::vector<float> cell_factor_;
   size_t overlay_count_ = 0;
   double factor_[256] = {};
   double factor_unknown_[256] = {};

@@ -9,6 +9,11 @@
 // line between their midpoints. A door is open when a traversable cell lies on its segment, so closed passages and
 // blocked doors are routed around. The corridor handed to A* is every area on a coarse route at most
 // (1 + route_slack) times the best one (forward + backward Dijkstra), so near-ties are all searched.
+// With route_heuristic, the restricted A* is guided by the coarse cost-to-go: for a cell of area X (not the goal's),
+// the least, over the doors out of X into the corridor, of the straight line to the door segment plus the door's
+// backward Dijkstra cost to the goal, minus a per-door allowance for the grid's discretisation (so it stays a lower
+// bound); the search takes the larger of that and the octile distance and reopens cells, so it stays optimal within
+// the corridor.
 #ifndef OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 #define OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 
@@ -34,6 +39,10 @@ struct HierarchicalOptions
   bool enabled = true;       ///< false: plain full-grid A*
   double route_slack = 0.15; ///< corridor = areas of every coarse route <= (1 + route_slack) * the best
   int corridor_expand = 0;   ///< also admit areas this many doors away from the corridor's areas
+  bool route_heuristic = true;  ///< guide the restricted A* by the coarse cost-to-go (see above)
+  /// Weight of the restricted A*'s heuristic: its path costs at most this times the best path of the corridor
+  /// (bounded-suboptimal A*); 1 = optimal within the corridor, slower.
+  double heuristic_weight = 1.03;
   bool fallback = true;      ///< full-grid A* when the restricted search fails
   double area_snap = 1.0;    ///< m: a start / goal outside every area takes the label of the nearest area cell
 };
@@ -45,6 +54,12 @@ struct CoarseRoute
   std::vector<int> doors;  ///< the doors between them (areas.size() - 1)
   double length = 0.0;     ///< coarse cost start -> doors -> goal (m, weighted like the grid)
   std::vector<int> corridor;  ///< every area of a coarse route within the slack (includes `areas`)
+  /// Per door state (2 * door + side: crossed into area_a / area_b): coarse cost from the door to the goal and the
+  /// number of doors on that way (filled when slack > 0; infinity / -1 when the goal is not reachable from there).
+  std::vector<double> to_goal;
+  std::vector<int> to_goal_doors;
+  /// Per door state: on a coarse route within the slack (these doors guide the route heuristic).
+  std::vector<uint8_t> near_optimal;
 };
 
 struct HierarchicalResult

@@ -25,6 +25,7 @@ bool onLevel(const std::vector<std::string>& levels, const std::string& level);
 double polygonArea(const std::vector<Vec2>& poly);
 Vec2 polygonCentroid(const std::vector<Vec2>& poly);
 bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly);
+double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b);
 
 struct RouteArea
 {

@@ -96,7 +96,8 @@ bool AStar::snap(const Vec2& p, double radius, Cell* out, double* moved, const A
   return true;
 }
 
-PlanResult AStar::plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt, const AreaFilter* filter)
+PlanResult AStar::plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt, const AreaFilter* filter,
+                       const CellHeuristic* heuristic)
 {
   const auto t0 = Clock::now();
   PlanResult r;
@@ -131,7 +132,7 @@ PlanResult AStar::plan(const Vec2& start, const Vec2& goal, const PlanOptions& o
     r.ms = msSince(t0);
     return r;
   }
-  r = planCells(s, e, opt, filter);
+  r = planCells(s, e, opt, filter, heuristic);
   r.start_snap = ms;
   r.goal_snap = mg;
   if (r.status == PlanStatus::kNoPath)
@@ -145,7 +146,8 @@ PlanResult AStar::plan(const Vec2& start, const Vec2& goal, const PlanOptions& o
   return r;
 }
 
-PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptions& opt, const AreaFilter* filter)
+PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptions& opt, const AreaFilter* filter,
+                            const CellHeuristic* heuristic)
 {
   const auto t0 = Clock::now();
   PlanResult r;
@@ -172,16 +174,15 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     return r;
   }
   const size_t n = g.size();
-  if (g_.size() != n)
+  if (state_.size() != n)
   {
-    g_.assign(n, 0.0f);
-    parent_.assign(n, -1);
-    stamp_.assign(n, 0);
+    state_.assign(n, NodeState{0.0, 0.0f, 0u, -1});
     generation_ = 0;
   }
   if (generation_ >= std::numeric_limits<uint32_t>::max() - 4)
   {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    for (NodeState& ns : state_)
+      ns.stamp = 0;
     generation_ = 0;
   }
   generation_ += 2;
@@ -190,25 +191,33 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
   const double res = g.resolution;
   const double w = opt.heuristic_weight;
   const int gx = goal.x, gy = goal.y;
-  auto h = [&](int x, int y) {
+  const double diag_extra = (kSqrt2 - 1.0) * res;
+  auto h = [&](int idx, int x, int y) {
     const int dx = std::abs(x - gx), dy = std::abs(y - gy);
-    const int mn = std::min(dx, dy), mx = std::max(dx, dy);
-    return w * res * (mx + (kSqrt2 - 1.0) * mn);
+    double v = dx > dy ? res * dx + diag_extra * dy : res * dy + diag_extra * dx;
+    if (heuristic)
+      v = std::max(v, heuristic->estimate(idx, x, y));
+    return w * v;
   };
   auto worse = [](const HeapEntry& a, const HeapEntry& b) {
     return a.f > b.f || (a.f == b.f && a.g < b.g);
   };
+
   heap_.clear();
   const int si = g.index(start), gi = g.index(goal);
-  g_[static_cast<size_t>(si)] = 0.0f;
-  parent_[static_cast<size_t>(si)] = -1;
-  stamp_[static_cast<size_t>(si)] = open;
-  heap_.push_back(HeapEntry{static_cast<float>(h(start.x, start.y)), 0.0f, si});
+  NodeState* st = state_.data();
+  auto fkey = [](double f) { return static_cast<int64_t>(std::llround(f * 1e6)); };
+  st[si] = NodeState{0.0, static_cast<float>(h(si, start.x, start.y)), open, -1};
+  heap_.push_back(HeapEntry{fkey(st[si].h), 0.0, si});
 
+  const int W = g.width, H = g.height;
+  const int offs[8] = {1, -1, W, -W, W + 1, -W + 1, W - 1, -W - 1};
   static const int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static const int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const double steps[8] = {res, res, res, res, res * kSqrt2, res * kSqrt2, res * kSqrt2, res * kSqrt2};
-  const int W = g.width, H = g.height;
+  const float* fac = cg.factors();
+  const float kInf = std::numeric_limits<float>::infinity();
+  const bool reopen = opt.reopen && heuristic != nullptr;
   bool found = false;
   size_t expanded = 0;
   while (!heap_.empty())
@@ -216,10 +225,10 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     std::pop_heap(heap_.begin(), heap_.end(), worse);
     const HeapEntry top = heap_.back();
     heap_.pop_back();
-    const size_t ti = static_cast<size_t>(top.index);
-    if (stamp_[ti] == closed || top.g > g_[ti])
+    NodeState& ts = st[top.index];
+    if (ts.stamp == closed || top.g > ts.g)
       continue;
-    stamp_[ti] = closed;
+    ts.stamp = closed;
     ++expanded;
     if (top.index == gi)
     {
@@ -229,29 +238,39 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     if (opt.max_expansions && expanded >= opt.max_expansions)
       break;
     const int x = top.index % W, y = top.index / W;
-    const double gcur = g_[ti];
+    const bool interior = x > 0 && y > 0 && x < W - 1 && y < H - 1;
+    const double gcur = ts.g;
     for (int k = 0; k < 8; ++k)
     {
-      const int nx = x + dxs[k], ny = y + dys[k];
-      if (nx < 0 || ny < 0 || nx >= W || ny >= H)
-        continue;
-      const int ni = ny * W + nx;
-      const size_t nu = static_cast<size_t>(ni);
-      if (stamp_[nu] == closed || cg.blocked(ni) || (filter && !filter->admits(ni)))
+      if (!interior)
+      {
+        const int nx = x + dxs[k], ny = y + dys[k];
+        if (nx < 0 || ny < 0 || nx >= W || ny >= H)
+          continue;
+      }
+      const int ni = top.index + offs[k];
+      const float f = fac[ni];
+      if (!(f < kInf) || (filter && !filter->admits(ni)))
         continue;
       if (k >= 4)
       {
-        const int a = y * W + nx, b = ny * W + x;
-        if (cg.blocked(a) || cg.blocked(b) || (filter && (!filter->admits(a) || !filter->admits(b))))
+        const int a = top.index + dxs[k], b = top.index + dys[k] * W;
+        if (!(fac[a] < kInf) || !(fac[b] < kInf) || (filter && (!filter->admits(a) || !filter->admits(b))))
           continue;
       }
-      const double ng = gcur + steps[k] * cg.factor(ni);
-      if (stamp_[nu] != open || ng < g_[nu])
+      NodeState& ns = st[ni];
+      const double ng = gcur + steps[k] * f;
+      if (ns.stamp == closed && !(reopen && ng < ns.g))
+        continue;
+      const bool fresh = ns.stamp != open && ns.stamp != closed;
+      if (fresh || ng < ns.g)
       {
-        g_[nu] = static_cast<float>(ng);
-        parent_[nu] = top.index;
-        stamp_[nu] = open;
-        heap_.push_back(HeapEntry{static_cast<float>(ng + h(nx, ny)), static_cast<float>(ng), ni});
+        if (fresh)
+          ns.h = static_cast<float>(h(ni, x + dxs[k], y + dys[k]));
+        ns.g = ng;
+        ns.parent = top.index;
+        ns.stamp = open;
+        heap_.push_back(HeapEntry{fkey(ng + ns.h), ng, ni});
         std::push_heap(heap_.begin(), heap_.end(), worse);
       }
     }
@@ -264,7 +283,7 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     r.ms = msSince(t0);
     return r;
   }
-  for (int i = gi; i >= 0; i = parent_[static_cast<size_t>(i)])
+  for (int i = gi; i >= 0; i = st[i].parent)
   {
     r.cells.push_back(g.cellOf(i));
     if (i == si)

@@ -110,6 +110,7 @@ void CostGrid::reset(const NavGrid& grid, const CostParams& params)
     base_.data.resize(n, kUnknownCell);
   flags_.assign(n, 0);
   cost_.assign(n, 0);
+  cell_factor_.assign(n, 1.0f);
   overlay_count_ = 0;
   for (size_t i = 0; i < n; ++i)
   {
@@ -294,6 +295,7 @@ void CostGrid::recompute(const CellWindow& inner_in)
           c = static_cast<uint8_t>(std::lround(kMaxCost * (r + m - d) / m));
       }
       cost_[i] = c;
+      cell_factor_[i] = static_cast<float>((flags_[i] & kUnknownBit) ? factor_unknown_[c] : factor_[c]);
     }
   }
   (void)iw;

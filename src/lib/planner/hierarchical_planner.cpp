@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <queue>
 
 namespace osmag
@@ -18,6 +19,61 @@ double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
+/// Octile distance (the 8-connected grid metric without cost) from p to the nearest point of segment a-b: the
+/// minimum of a convex piecewise-linear function of the segment parameter, at one of its breakpoints.
+double octileToSegment(const Vec2& p, const Vec2& a, const Vec2& b)
+{
+  const Vec2 d = b - a;
+  auto oct = [&](double t) {
+    const double vx = std::abs(p.x - (a.x + t * d.x)), vy = std::abs(p.y - (a.y + t * d.y));
+    return vx > vy ? vx + 0.41421356237309515 * vy : vy + 0.41421356237309515 * vx;
+  };
+  double best = std::min(oct(0.0), oct(1.0));
+  const double ts[4] = {std::abs(d.x) > 1e-12 ? (p.x - a.x) / d.x : -1.0,
+                        std::abs(d.y) > 1e-12 ? (p.y - a.y) / d.y : -1.0,
+                        std::abs(d.x - d.y) > 1e-12 ? ((p.x - a.x) - (p.y - a.y)) / (d.x - d.y) : -1.0,
+                        std::abs(d.x + d.y) > 1e-12 ? ((p.x - a.x) + (p.y - a.y)) / (d.x + d.y) : -1.0};
+  for (double t : ts)
+    if (t > 0.0 && t < 1.0)
+      best = std::min(best, oct(t));
+  return best;
+}
+
+/// The coarse cost-to-go as an A* heuristic (see the header).
+class RouteHeuristic : public CellHeuristic
+{
+public:
+  struct Exit
+  {
+    Vec2 a, b;
+    double rest;  ///< lower bound of the cost from the door to the goal
+  };
+  RouteHeuristic(const GridGeometry& g, const std::vector<int32_t>& labels, int goal_area, size_t areas)
+    : g_(g), labels_(labels), goal_area_(goal_area), exits_(areas)
+  {
+  }
+  void add(int area, const Exit& e) { exits_[static_cast<size_t>(area)].push_back(e); }
+  double estimate(int index, int x, int y) const override
+  {
+    const int32_t l = labels_[static_cast<size_t>(index)];
+    if (l < 0 || l == goal_area_)
+      return 0.0;
+    const std::vector<Exit>& ex = exits_[static_cast<size_t>(l)];
+    if (ex.empty())
+      return 0.0;
+    const Vec2 c(g_.origin_x + (x + 0.5) * g_.resolution, g_.origin_y + (y + 0.5) * g_.resolution);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Exit& e : ex)
+      best = std::min(best, octileToSegment(c, e.a, e.b) + e.rest);
+    return std::isfinite(best) ? best : 0.0;
+  }
+
+private:
+  const GridGeometry& g_;
+  const std::vector<int32_t>& labels_;
+  int goal_area_;
+  std::vector<std::vector<Exit>> exits_;
+};
 }  // namespace
 
 void HierarchicalPlanner::setLevel(const RouteGraph* graph, const std::string& level, const CostGrid* grid,
@@ -128,12 +184,19 @@ void HierarchicalPlanner::computeDoorCosts()
         dist[static_cast<size_t>(li)] = 0.0;
         pq.push(QE(0.0, li));
       }
-      while (!pq.empty())
+      // only doors j > k are needed from this one: stop once all their seed cells are settled
+      size_t targets = 0;
+      for (size_t j = k + 1; j < n; ++j)
+        targets += seeds[j].size();
+      while (!pq.empty() && targets > 0)
       {
         const QE top = pq.top();
         pq.pop();
         if (top.first > dist[static_cast<size_t>(top.second)])
           continue;
+        const int so = seed_of[static_cast<size_t>(top.second)];
+        if (so > static_cast<int>(k) + 1)
+          --targets;
         const int x = w.x0 + top.second % ww, y = w.y0 + top.second / ww;
         for (int q = 0; q < 8; ++q)
         {
@@ -218,6 +281,7 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
   // state 2*d + side: door d crossed into area_a (side 0) or area_b (side 1)
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> fwd(2 * nd, inf), bwd(2 * nd, inf);
+  std::vector<int> hops(2 * nd, -1);
   std::vector<int> prev(2 * nd, -1);
   std::vector<signed char> open_cache(nd, -1);
   auto isOpen = [&](int d) {
@@ -234,6 +298,10 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
     return 2 * d + (G.doors[static_cast<size_t>(d)].area_a == from_area ? 1 : 0);
   };
   auto mid = [&](int d) { return G.doors[static_cast<size_t>(d)].midpoint(); };
+  auto segDist = [&](const Vec2& p, int d) {
+    const RouteDoor& door = G.doors[static_cast<size_t>(d)];
+    return pointSegmentDistance(p, door.a, door.b);
+  };
   using QE = std::pair<double, int>;
   const bool need_all = slack > 0.0;
 
@@ -247,7 +315,7 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       if (!isOpen(d))
         continue;
       const int s = stateInto(d, sa);
-      const double c = distance(start, mid(d));
+      const double c = segDist(start, d);
       if (c < fwd[static_cast<size_t>(s)])
       {
         fwd[static_cast<size_t>(s)] = c;
@@ -267,7 +335,7 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       const int Y = entered(s);
       if (Y == ga)
       {
-        const double c = top.first + distance(mid(d), goal);
+        const double c = top.first + segDist(goal, d);
         if (c < best)
         {
           best = c;
@@ -321,10 +389,11 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       if (!isOpen(d))
         continue;
       const int s = 2 * d + (G.doors[static_cast<size_t>(d)].area_b == ga ? 1 : 0);
-      const double c = distance(mid(d), goal);
+      const double c = segDist(goal, d);
       if (c < bwd[static_cast<size_t>(s)])
       {
         bwd[static_cast<size_t>(s)] = c;
+        hops[static_cast<size_t>(s)] = 1;
         pq.push(QE(c, s));
       }
     }
@@ -336,8 +405,6 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       const int s = top.second;
       if (top.first > bwd[static_cast<size_t>(s)])
         continue;
-      if (top.first > limit)
-        break;
       const int d = s / 2;
       const int Z = G.doors[static_cast<size_t>(d)].other(entered(s));  // the area before crossing d
       if (Z < 0)
@@ -354,18 +421,23 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
         if (c < bwd[static_cast<size_t>(s0)])
         {
           bwd[static_cast<size_t>(s0)] = c;
+          hops[static_cast<size_t>(s0)] = hops[static_cast<size_t>(s)] + 1;
           pq.push(QE(c, s0));
         }
       }
     }
+    route.near_optimal.assign(2 * nd, 0);
     for (size_t s = 0; s < 2 * nd; ++s)
     {
       if (fwd[s] + bwd[s] > limit)
         continue;
+      route.near_optimal[s] = 1;
       const RouteDoor& door = G.doors[s / 2];
       in[static_cast<size_t>(door.area_a)] = 1;
       in[static_cast<size_t>(door.area_b)] = 1;
     }
+    route.to_goal.swap(bwd);
+    route.to_goal_doors.swap(hops);
   }
   for (size_t a = 0; a < in.size(); ++a)
     if (in[a])
@@ -445,7 +517,37 @@ HierarchicalResult HierarchicalPlanner::plan(const Vec2& start, const Vec2& goal
               filter.allowed[static_cast<size_t>(o)] = 1;
           }
     }
-    hr.plan = astar_.plan(start, goal, opt, &filter);
+    std::unique_ptr<RouteHeuristic> heur;
+    if (hopt.route_heuristic && !hr.route.to_goal.empty())
+    {
+      // allowance per door for the discretisation of the door costs (a door is crossed up to a cell off its seed
+      // cells), at the largest step factor
+      const double fmax = 1.0 + std::max(0.0, grid_->params().cost_scale) +
+                          (grid_->params().unknown == UnknownPolicy::kPenalty ? grid_->params().unknown_penalty : 0.0);
+      const double per_door = grid_->geometry().resolution * fmax;
+      heur.reset(new RouteHeuristic(grid_->geometry(), labels_.labels(), hr.goal_area, G.areas.size()));
+      for (size_t a = 0; a < G.areas.size(); ++a)
+      {
+        if (!filter.allowed[a] || static_cast<int>(a) == hr.goal_area)
+          continue;
+        for (int d : area_doors_.empty() ? G.doorsOf(static_cast<int>(a), level_) : area_doors_[a])
+        {
+          const RouteDoor& door = G.doors[static_cast<size_t>(d)];
+          const int other = door.other(static_cast<int>(a));
+          if (other < 0 || !filter.allowed[static_cast<size_t>(other)])
+            continue;
+          const size_t s = static_cast<size_t>(2 * d + (door.area_b == other ? 1 : 0));
+          const double rest = hr.route.to_goal[s];
+          if (!std::isfinite(rest) || !hr.route.near_optimal[s])
+            continue;
+          heur->add(static_cast<int>(a),
+                    RouteHeuristic::Exit{door.a, door.b, std::max(0.0, rest - per_door * hr.route.to_goal_doors[s])});
+        }
+      }
+    }
+    PlanOptions ropt = opt;
+    ropt.heuristic_weight = opt.heuristic_weight * std::max(1.0, hopt.heuristic_weight);
+    hr.plan = astar_.plan(start, goal, ropt, &filter, heur.get());
     hr.expanded_total = hr.plan.expanded;
     if (hr.plan.ok() || !hopt.fallback)
     {

@@ -100,6 +100,16 @@ bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly)
   return in;
 }
 
+double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b)
+{
+  const Vec2 ab = b - a, ap = p - a;
+  const double l2 = ab.x * ab.x + ab.y * ab.y;
+  if (l2 <= 0.0)
+    return distance(p, a);
+  const double t = std::max(0.0, std::min(1.0, (ab.x * ap.x + ab.y * ap.y) / l2));
+  return distance(p, a + ab * t);
+}
+
 bool RouteArea::isLevelConnector() const
 {
   if (levels.size() < 2)
