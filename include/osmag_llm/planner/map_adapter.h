@@ -24,6 +24,9 @@ namespace nav
 /// semantic nodes (room = the node's room index).
 RouteGraph routeGraphFromMap(const osmag::Map& map);
 
+/// False when the library was built without the rasterizer: then toNavGrid / renderLevel throw std::runtime_error.
+bool haveRasterizer();
+
 /// The rasterizer's grid as a NavGrid in `frame_id`.
 NavGrid toNavGrid(const osmag::Grid& grid, const std::string& frame_id = "osmag");
 
