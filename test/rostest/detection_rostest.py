@@ -104,7 +104,11 @@ class DetectionTest(unittest.TestCase):
         self.assertTrue(all(fb.views_total == 3 for fb in self.main.feedback))
         pans = [round(fb.pan, 2) for fb in self.main.feedback if fb.state == 'moving']
         self.assertEqual(sorted(set(pans)), PANS)
-        self.assertEqual([fb.candidates for fb in self.main.feedback if fb.state == 'verifying'], [1])
+        # Feedback and result travel on separate topics: feedback published just before the result may reach
+        # the client after it, and SimpleActionClient drops feedback of a finished goal.  So the last view's
+        # 'verifying' feedback may be missing, but any that arrived must report the one candidate.
+        verifying = [fb.candidates for fb in self.main.feedback if fb.state == 'verifying']
+        self.assertIn(verifying, ([1], []))
         self.assertEqual(self.depth_encodings, set([rospy.get_param('~depth_encoding')]))
         deadline = time.time() + 3.0
         while not self.debug and time.time() < deadline:

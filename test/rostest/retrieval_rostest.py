@@ -68,8 +68,8 @@ class RetrievalServerTest(unittest.TestCase):
         got = []
         ev = threading.Event()
 
-        def cb(msg):
-            if len(msg.markers) > 1:
+        def cb(msg):  # the topic is latched: the previous answer's markers may arrive first
+            if any('sofa' in m.text for m in msg.markers if m.text):
                 got.append(msg)
                 ev.set()
         sub = rospy.Subscriber('retrieval_server/answer_markers', MarkerArray, cb)
