@@ -75,6 +75,11 @@ public:
   void reset(const NavGrid& grid, const CostParams& params);
   /// New parameters, same grid and overlay.
   void setParams(const CostParams& params);
+  /// Takes the costs of a costmap_2d costmap (row-major, costmap_2d order) instead of inflating: 254 (lethal) and
+  /// 253 (inscribed) are blocked; 255 (no information) is blocked unless allow_unknown (then cost 0 plus
+  /// unknown_penalty); 1..252 scale to the cost levels. The overlay functions must not be used on such a grid.
+  void resetFromCostmap(const GridGeometry& geometry, const unsigned char* costs, double cost_scale,
+                        bool allow_unknown, double unknown_penalty = 0.0);
 
   const GridGeometry& geometry() const { return base_.geometry; }
   const CostParams& params() const { return params_; }

@@ -145,6 +145,49 @@ void CostGrid::setParams(const CostParams& params)
     recompute(CellWindow(0, 0, base_.geometry.width - 1, base_.geometry.height - 1));
 }
 
+void CostGrid::resetFromCostmap(const GridGeometry& geometry, const unsigned char* costs, double cost_scale,
+                                bool allow_unknown, double unknown_penalty)
+{
+  const size_t n = geometry.size();
+  base_.geometry = geometry;
+  base_.data.assign(n, kFreeCell);
+  params_ = CostParams();
+  params_.robot_radius = 0.0;
+  params_.inflation_margin = 0.0;
+  params_.cost_scale = cost_scale;
+  params_.unknown = allow_unknown ? UnknownPolicy::kPenalty : UnknownPolicy::kLethal;
+  params_.unknown_penalty = unknown_penalty;
+  updateFactors();
+  flags_.assign(n, 0);
+  cost_.assign(n, 0);
+  cell_factor_.assign(n, 1.0f);
+  overlay_count_ = 0;
+  for (size_t i = 0; i < n; ++i)
+  {
+    const unsigned char c = costs[i];
+    uint8_t level;
+    if (c == 255)
+    {
+      base_.data[i] = kUnknownCell;
+      flags_[i] = kUnknownBit;
+      level = allow_unknown ? 0 : kBlocked;
+    }
+    else if (c >= 253)
+    {
+      base_.data[i] = kOccupiedCell;
+      flags_[i] = kOccupiedBit;
+      level = kBlocked;
+    }
+    else
+    {
+      level = static_cast<uint8_t>(std::lround(kMaxCost * c / 252.0));
+    }
+    refreshObstacleBit(i);
+    cost_[i] = level;
+    cell_factor_[i] = static_cast<float>((flags_[i] & kUnknownBit) ? factor_unknown_[level] : factor_[level]);
+  }
+}
+
 CellWindow CostGrid::setOverlay(const CellWindow& window, const std::vector<uint8_t>& lethal)
 {
   const GridGeometry& g = base_.geometry;

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""rostest of osmag_navigator (navigator.test): a goal two rooms away is reached through the passages, ~make_plan
+and osmag/approach_pose answer, preemption stops the robot."""
+import math
+import os
+import sys
+import unittest
+
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.srv import GetPlan, GetPlanRequest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from navigator_common import Robot, demo_map, node_sid  # noqa: E402
+
+from osmag_llm.srv import ApproachPose, ApproachPoseRequest  # noqa: E402
+
+PKG = 'osmag_llm'
+# demo map, level 1 (osmag frame): copy room x 11..14 y 2..9 (door D1-12 at (12.45, 9)), corridor y 9..11,
+# kitchen x 11..17 y 11..18 (door D1-04 at (15.45, 11)), lobby x 2..11 y 2..9
+KITCHEN_GOAL = (13.0, 13.3, 0.0)
+
+
+class NavigatorTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('navigator_rostest')
+        cls.robot = Robot()
+        cls.robot.wait_ready()
+
+    def test_1_two_rooms_away_through_the_passages(self):
+        r = self.robot
+        start = r.pose()
+        self.assertIsNotNone(start)
+        self.assertAlmostEqual(12.45, start[0], delta=0.05)  # the base started where asked, in osmag
+        r.send(*KITCHEN_GOAL)
+        state, text = r.wait(40.0)
+        self.assertEqual(GoalStatus.SUCCEEDED, state, text)
+        p = r.pose()
+        self.assertLess(math.hypot(p[0] - KITCHEN_GOAL[0], p[1] - KITCHEN_GOAL[1]), 0.25)
+        self.assertLess(abs(math.atan2(math.sin(p[2]), math.cos(p[2]))), 0.25)
+        self.assertTrue(r.passed_near(12.45, 9.0, 0.45), 'did not leave the copy room through D1-12')
+        self.assertTrue(r.visited(11.0, 9.1, 17.0, 10.9), 'did not drive along the corridor')
+        self.assertTrue(r.passed_near(15.45, 11.0, 0.45), 'did not enter the kitchen through D1-04')
+        self.assertGreaterEqual(r.plans, 1)
+
+    def test_2_make_plan_and_approach_pose(self):
+        rospy.wait_for_service('osmag_navigator/make_plan', 10.0)
+        make_plan = rospy.ServiceProxy('osmag_navigator/make_plan', GetPlan)
+        req = GetPlanRequest()
+        req.start = PoseStamped()
+        req.start.header.frame_id = 'osmag'
+        req.start.pose.position.x, req.start.pose.position.y = 6.5, 5.5      # lobby
+        req.start.pose.orientation.w = 1.0
+        req.goal = PoseStamped()
+        req.goal.header.frame_id = 'osmag'
+        req.goal.pose.position.x, req.goal.pose.position.y = 21.0, 14.5     # lounge
+        req.goal.pose.orientation.w = 1.0
+        plan = make_plan(req).plan
+        self.assertGreater(len(plan.poses), 2)
+        self.assertEqual('osmag', plan.header.frame_id)
+        first, last = plan.poses[0].pose.position, plan.poses[-1].pose.position
+        self.assertLess(math.hypot(first.x - 6.5, first.y - 5.5), 0.1)
+        self.assertLess(math.hypot(last.x - 21.0, last.y - 14.5), 0.1)
+        # an unreachable goal (outside the building) gives an empty plan
+        req.goal.pose.position.x, req.goal.pose.position.y = 40.0, 40.0
+        self.assertEqual(0, len(make_plan(req).plan.poses))
+
+        rospy.wait_for_service('osmag/approach_pose', 10.0)
+        approach = rospy.ServiceProxy('osmag/approach_pose', ApproachPose)
+        m = demo_map()
+        fridge = node_sid(m, 'kitchen', 'fridge')
+        res = approach(ApproachPoseRequest(node_id=fridge.sid, from_robot=True))
+        self.assertTrue(res.success, res.message)
+        self.assertTrue(res.same_level)
+        self.assertEqual('kitchen', res.area_name)
+        self.assertEqual('osmag', res.pose.header.frame_id)
+        d = math.hypot(res.pose.pose.position.x - fridge.x, res.pose.pose.position.y - fridge.y)
+        self.assertAlmostEqual(d, res.distance, delta=1e-6)
+        self.assertGreaterEqual(d, 0.6 - 1e-6)
+        self.assertLessEqual(d, 1.5 + 1e-6)
+        q = res.pose.pose.orientation
+        yaw = 2.0 * math.atan2(q.z, q.w)
+        want = math.atan2(fridge.y - res.pose.pose.position.y, fridge.x - res.pose.pose.position.x)
+        self.assertLess(abs(math.atan2(math.sin(yaw - want), math.cos(yaw - want))), 1e-3)
+        # a viewpoint: its own pose
+        vp = [s for s in m.semantic_nodes.values() if s.kind == 'viewpoint' and s.level == '1'][0]
+        res = approach(ApproachPoseRequest(node_id=vp.sid))
+        self.assertTrue(res.success, res.message)
+        self.assertTrue(res.from_viewpoint)
+        self.assertAlmostEqual(vp.x, res.pose.pose.position.x, delta=0.06)
+        # a node on level 2: other level
+        lectern = node_sid(m, 'seminar room', 'lectern')
+        res = approach(ApproachPoseRequest(node_id=lectern.sid))
+        self.assertFalse(res.success)
+        self.assertFalse(res.same_level)
+        self.assertIn('other level', res.message)
+        res = approach(ApproachPoseRequest(node_id='o000000'))
+        self.assertFalse(res.success)
+        self.assertIn('no semantic node', res.message)
+
+    def test_3_preempt_stops(self):
+        r = self.robot
+        r.send(6.5, 5.5)  # the lobby, some 12 m away
+        rospy.sleep(1.5)
+        moving = r.pose()
+        self.assertGreater(abs(r.twist[0]) + abs(r.twist[1]), 0.05, 'not moving before the cancel')
+        r.client.cancel_goal()
+        state, text = r.wait(5.0)
+        self.assertEqual(GoalStatus.PREEMPTED, state, text)
+        rospy.sleep(0.7)  # the base's cmd_timeout is 0.5 s: a stop command or silence both stop it
+        a = r.pose()
+        rospy.sleep(1.0)
+        b = r.pose()
+        self.assertLess(math.hypot(a[0] - b[0], a[1] - b[1]), 0.02, 'still moving after the preemption')
+        self.assertLess(abs(r.twist[0]), 1e-6)
+        self.assertIsNotNone(moving)
+        # a new goal after a preemption works
+        r.send(*KITCHEN_GOAL)
+        state, text = r.wait(30.0)
+        self.assertEqual(GoalStatus.SUCCEEDED, state, text)
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'navigator_rostest', NavigatorTest)
