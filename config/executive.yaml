@@ -3,6 +3,7 @@
 action_name: find_object
 retrieve_service: retrieve_nodes
 approach_pose_service: osmag/approach_pose   # used when it runs; else approach poses from ~map_file
+approach_from_robot: true         # approach_pose judges reachability from the robot's pose
 move_base_action: move_base
 detect_action: detect_object
 mode: ''                          # retrieval mode when the goal gives none ('' = the retrieval server's)

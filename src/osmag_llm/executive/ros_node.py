@@ -121,20 +121,20 @@ class RosRetriever(Retriever):
 
 
 class ServiceApproacher(Approacher):
-    """``osmag/approach_pose`` (srv/ApproachPose.srv of the navigator) when it is running; ``fallback`` when it is
-    not.  The request names the node by its stable id; the response gives a PoseStamped."""
+    """``osmag/approach_pose`` (osmag_llm/ApproachPose, served by osmag_navigator) when it runs; ``fallback`` (the
+    map-based approach poses) when it does not.  The request names the node by its stable id (rooms, which are not
+    semantic nodes, by their position) and asks for reachability from the robot's current pose."""
 
-    def __init__(self, service, fallback):
+    def __init__(self, service, fallback, from_robot=True):
         self.service = service
         self.fallback = fallback
-        self.srv_type = None
+        self.from_robot = bool(from_robot)
         try:
-            from osmag_llm.srv import ApproachPose  # noqa: F401 (exists once the navigator defines it)
-            self.srv_type = ApproachPose
+            from osmag_llm.srv import ApproachPose
             self.proxy = rospy.ServiceProxy(service, ApproachPose)
-        except ImportError:
+        except ImportError:        # a build without the navigator's service definition
             self.proxy = None
-        self.warned = False
+        self.source = None
 
     def available(self):
         if self.proxy is None:
@@ -147,58 +147,42 @@ class ServiceApproacher(Approacher):
 
     def approach(self, node, timeout_s=0.0):
         if not self.available():
-            if not self.warned:
-                rospy.loginfo('search_executive: %s not available: approach poses from %s', rospy.resolve_name(
-                    self.service), type(self.fallback).__name__)
-                self.warned = True
+            if self.source != 'fallback':
+                rospy.loginfo('search_executive: %s is not available: approach poses from the map (%s)',
+                              rospy.resolve_name(self.service), type(self.fallback).__name__)
+                self.source = 'fallback'
             return self.fallback.approach(node, timeout_s)
-        req = self.srv_type._request_class()
-        _fill_request(req, node)
-        try:
-            resp = self.proxy(req)
-        except Exception as exc:  # noqa: BLE001
-            raise t.StepError('%s failed: %s' % (self.service, exc))
-        return _pose_of_response(resp, node)
+        if self.source != 'service':
+            rospy.loginfo('search_executive: approach poses from %s', rospy.resolve_name(self.service))
+            self.source = 'service'
+        from osmag_llm.srv import ApproachPoseRequest
+        req = ApproachPoseRequest()
+        if node.kind in ('object', 'viewpoint'):
+            req.node_id = node.node_id
+        req.target.header.frame_id = node.frame_id
+        req.target.point.x, req.target.point.y, req.target.point.z = node.x, node.y, node.z
+        req.from_robot = self.from_robot
+        box = {}
 
-
-def _fill_request(req, node):
-    """Sets the request's node-id field (and the level / position fields it has) from ``node``."""
-    slots = list(getattr(req, '__slots__', []))
-    types = dict(zip(slots, getattr(req, '_slot_types', [])))
-    done = False
-    for name in slots:
-        if types.get(name) == 'string' and name in ('node_id', 'id', 'semantic_id', 'node', 'target_id', 'target'):
-            setattr(req, name, node.node_id)
-            done = True
-        elif types.get(name) == 'string' and name in ('level',):
-            setattr(req, name, node.levels()[0] if node.levels() else '')
-        elif types.get(name) == 'string' and name in ('kind',):
-            setattr(req, name, node.kind)
-        elif types.get(name) == 'geometry_msgs/PointStamped' and name in ('target', 'point', 'position'):
-            p = getattr(req, name)
-            p.header.frame_id = node.frame_id
-            p.point.x, p.point.y, p.point.z = node.x, node.y, node.z
-    if not done:
-        raise t.StepError('approach_pose request has no node id field (%s)' % ', '.join(slots))
-
-
-def _pose_of_response(resp, node):
-    slots = list(getattr(resp, '__slots__', []))
-    types = dict(zip(slots, getattr(resp, '_slot_types', [])))
-    ok = True
-    for name in ('success', 'ok', 'found'):
-        if name in slots:
-            ok = bool(getattr(resp, name))
-            break
-    message = getattr(resp, 'message', '') if 'message' in slots else ''
-    if not ok:
-        raise t.StepError(message or 'no approach pose')
-    for name in slots:
-        if types.get(name) == 'geometry_msgs/PoseStamped':
-            ps = getattr(resp, name)
-            return t.Pose2D(ps.pose.position.x, ps.pose.position.y, _yaw_of(ps.pose.orientation),
-                            ps.header.frame_id or node.frame_id, 'service', message)
-    raise t.StepError('approach_pose response has no PoseStamped (%s)' % ', '.join(slots))
+        def call():
+            try:
+                box['resp'] = self.proxy(req)
+            except Exception as exc:  # noqa: BLE001
+                box['error'] = exc
+        th = threading.Thread(target=call, name='approach_pose_call')
+        th.daemon = True
+        th.start()
+        th.join(max(0.1, timeout_s))
+        if th.is_alive():
+            raise t.StepError('%s did not answer within %.1f s' % (self.service, timeout_s))
+        if 'error' in box:
+            raise t.StepError('%s failed: %s' % (self.service, box['error']))
+        resp = box['resp']
+        if not resp.success:
+            raise t.StepError(resp.message or 'no approach pose')
+        ps = resp.pose
+        return t.Pose2D(ps.pose.position.x, ps.pose.position.y, _yaw_of(ps.pose.orientation),
+                        ps.header.frame_id or node.frame_id, 'service', resp.message)
 
 
 class RosNavigator(Navigator):
@@ -386,7 +370,7 @@ class ExecutiveNode(object):
         else:
             fallback = NodeApproacher()
         self.approacher = ServiceApproacher(str(rospy.get_param('~approach_pose_service', 'osmag/approach_pose')),
-                                            fallback)
+                                            fallback, bool(rospy.get_param('~approach_from_robot', True)))
         self.retriever = RosRetriever(str(rospy.get_param('~retrieve_service', 'retrieve_nodes')),
                                       int(rospy.get_param('~max_rooms', 0)),
                                       int(rospy.get_param('~max_nodes_per_room', 0)))
