@@ -72,6 +72,9 @@ if(OSMAG_HAVE_NAV_CORE AND OSMAG_HAVE_COSTMAP_2D)
   add_dependencies(osmag_global_planner ${OSMAG_MSG_DEPS})
   target_link_libraries(osmag_global_planner osmag_planner
     ${OSMAG_NAV_CORE_LIBRARIES} ${OSMAG_COSTMAP_2D_LIBRARIES} ${catkin_LIBRARIES})
+  # the navigation headers are not warning-clean under -Wextra: include them as system headers
+  target_include_directories(osmag_global_planner SYSTEM PRIVATE
+    ${OSMAG_NAV_CORE_INCLUDE_DIRS} ${OSMAG_COSTMAP_2D_INCLUDE_DIRS})
   target_compile_options(osmag_global_planner PRIVATE -Wall -Wextra)
   install(TARGETS osmag_global_planner
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -104,9 +107,12 @@ if(CATKIN_ENABLE_TESTING)
     endif()
     add_rostest(test/rostest/navigator.test DEPENDENCIES osmag_navigator ${PROJECT_NAME}_generate_messages)
     add_rostest(test/rostest/navigator_blocked.test DEPENDENCIES osmag_navigator ${PROJECT_NAME}_generate_messages)
+    # skips (reported as skipped) when move_base or the plugin is not available
     if(TARGET osmag_global_planner)
       add_rostest(test/rostest/navigator_move_base.test
-        DEPENDENCIES osmag_global_planner ${PROJECT_NAME}_generate_messages)
+        DEPENDENCIES osmag_navigator osmag_global_planner ${PROJECT_NAME}_generate_messages)
+    else()
+      add_rostest(test/rostest/navigator_move_base.test DEPENDENCIES osmag_navigator ${PROJECT_NAME}_generate_messages)
     endif()
   endif()
 endif()
