@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The demo (`make demo`): the main job on embedded defaults, no network, no GPU, no robot.
 # Runs each part that is built on the bundled semantic map maps/demo_building.osm and says what it shows.
+# Step 6 (the simulated search, scripts/run_sim_demo) runs when osmag_navigator and osmag_map_server are built.
 # Environment: OSMAG_DEMO_MAP (default maps/demo_building.osm), OSMAG_DEMO_QUERY (default "measuring cup"),
 #              OSMAG_DEMO_OUT (default .ws/demo: where renders and plans are written).
 set -euo pipefail
@@ -60,6 +61,19 @@ print(lv, rooms[0].sid, rooms[-1].sid)
 PYEOF
 else
   step "5. planning: osmag_plan is not built in this checkout"
+fi
+
+have_bin() { "$PY" -c 'import sys; sys.path.insert(0, "src"); from osmag_llm.cli.native import find_binary; sys.exit(0 if find_binary(sys.argv[1]) else 1)' "$1"; }
+if have_bin osmag_navigator && have_bin osmag_map_server && [ -f .ws/catkin/devel/setup.bash ]; then
+  step "6. the simulated search: scripts/run_sim_demo (osmag_sim + map server + navigator + retrieval + detection + executive)"
+  echo "   \"find the measuring cup\" was never mapped; the kettle moved from the kitchen to the pantry since mapping"
+  "$PY" scripts/run_sim_demo
+else
+  missing=""
+  have_bin osmag_map_server || missing="$missing osmag_map_server"
+  have_bin osmag_navigator || missing="$missing osmag_navigator"
+  [ -f .ws/catkin/devel/setup.bash ] || missing="$missing (the catkin devel space)"
+  step "6. the simulated search: not run,$missing not built in this checkout (scripts/run_sim_demo --navigator waypoints runs it with a stand-in move_base)"
 fi
 
 echo

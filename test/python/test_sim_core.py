@@ -318,3 +318,39 @@ def test_demo_world_unmapped_cup_and_moved_kettle(demo_world):
         for pan in (0.0, 0.785, -0.785, 1.57, -1.57):
             assert kettle.id not in _view_from(sim, x, y, yaw, pan)
     assert kettle.id in _view_from(sim, 12.3, 15.3, 1.71, 0.0)
+
+
+def test_docs_list_every_parameter():
+    import yaml
+    with open(os.path.join(REPO, 'config', 'sim', 'sim.yaml')) as f:
+        y = yaml.safe_load(f)
+    doc = open(os.path.join(REPO, 'docs', 'simulator.md')).read()
+    names = ['world_file', 'map_file', 'level', 'start', 'map_to_osmag', 'level_topic', 'closed_passages_topic']
+    for k, v in y.items():
+        names.extend(['%s/%s' % (k, kk) for kk in v] if isinstance(v, dict) else [k])
+    assert [n for n in names if '`~%s`' % n not in doc] == []
+
+
+def test_sim_yaml_matches_the_defaults():
+    import yaml
+    with open(os.path.join(REPO, 'config', 'sim', 'sim.yaml')) as f:
+        y = yaml.safe_load(f)
+    d = SimParams()
+    assert (y['camera']['width'], y['camera']['height'], y['camera']['hfov']) == (d.width, d.height, d.hfov)
+    assert y['camera']['max_depth'] == d.max_depth and y['camera']['ceiling'] == d.ceiling
+    assert y['head']['max_velocity'] == d.head_max_velocity
+    assert tuple(y['head']['pan_limits']) == d.pan_limits and tuple(y['head']['tilt_limits']) == d.tilt_limits
+    for k in ('pan_x', 'pan_z', 'tilt_x', 'tilt_z', 'camera_x'):
+        assert y['head'][k] == getattr(d.head, k), k
+    for k in ('max_v', 'max_w', 'max_acc_v', 'max_acc_w', 'cmd_timeout', 'radius', 'collide'):
+        assert y['base'][k] == getattr(d.base, k), k
+    for k in ('max_range', 'min_range', 'min_box_px', 'wall_margin'):
+        assert y['visibility'][k] == getattr(d.visibility, k), k
+    # the head height matches detection_server's (its trajectory head computes tilts from it)
+    with open(os.path.join(REPO, 'config', 'detection.yaml')) as f:
+        det = yaml.safe_load(f)
+    assert d.head.head_height == pytest.approx(det['head']['head_height'])
+    assert y['head']['command_topic'] == det['head']['command_topic']
+    assert y['camera']['rgb_topic'] == det['camera']['rgb_topic']
+    assert y['camera']['depth_topic'] == det['camera']['depth_topic']
+    assert y['camera']['camera_info_topic'] == det['camera']['camera_info_topic']

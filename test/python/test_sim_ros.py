@@ -1,0 +1,38 @@
+"""The ROS sides of the simulator and the executive (needs the devel space: ``ros`` marker): generated FindObject
+constants, ResponseNode conversion, the map_to_osmag parameter."""
+import pytest
+
+pytestmark = pytest.mark.ros
+
+
+def test_find_object_constants_match_the_core():
+    from osmag_llm.executive import types as t
+    from osmag_llm.msg import FindObjectResult
+    for code, name in t.OUTCOME_NAMES.items():
+        assert getattr(FindObjectResult, name) == code
+
+
+def test_response_node_conversion():
+    from osmag_llm.executive.ros_node import node_from_msg
+    from osmag_llm.msg import ResponseNode
+    m = ResponseNode(room_id='r1', room_name='kitchen', level='1;2', node_id='o1', kind='object', label='kettle',
+                     rank=3)
+    m.position.header.frame_id = 'osmag'
+    m.position.point.x, m.position.point.y, m.position.point.z = 1.0, 2.0, 0.9
+    n = node_from_msg(m)
+    assert (n.node_id, n.kind, n.x, n.y, n.z, n.rank, n.frame_id) == ('o1', 'object', 1.0, 2.0, 0.9, 3, 'osmag')
+    assert n.levels() == ['1', '2'] and n.raw is m
+
+
+def test_map_to_osmag_parameter():
+    from osmag_llm.sim.ros_node import _Fatal, read_transform
+    t = read_transform({'x': 1.0, 'y': 2.0, 'yaw': 0.5}, '~map_to_osmag')
+    assert (t.x, t.y, t.yaw) == (1.0, 2.0, 0.5)
+    assert read_transform([1, 2, 0.5], 'p').yaw == 0.5
+    assert read_transform(None, 'p').x == 0.0
+    with pytest.raises(_Fatal, match='unknown key'):
+        read_transform({'x': 1, 'z': 2}, 'p')
+    with pytest.raises(_Fatal, match='scale 1 only'):
+        read_transform({'scale': 2.0}, 'p')
+    with pytest.raises(_Fatal, match='must be'):
+        read_transform('abc', 'p')
