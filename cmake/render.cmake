@@ -57,7 +57,7 @@ if(OSMAG_HAVE_COSTMAP_2D)
   add_library(osmag_costmap_layer SHARED src/plugins/osmag_layer.cpp)
   add_dependencies(osmag_costmap_layer ${OSMAG_MSG_DEPS})
   target_link_libraries(osmag_costmap_layer osmag_rasterizer ${OSMAG_COSTMAP_2D_LIBRARIES} ${catkin_LIBRARIES})
-  target_compile_options(osmag_costmap_layer PRIVATE -Wall -Wextra)
+  target_compile_options(osmag_costmap_layer PRIVATE -Wall)  # -Wextra floods with costmap_2d header warnings
 
   # dynamic_reconfigure for the layer, when found.  generate_dynamic_reconfigure_options() must run before
   # catkin_package() (CMakeLists.txt, not ours), so the .cfg generator is run the way that macro runs it.

@@ -11,6 +11,7 @@
 //     overlay (size_costmap: false): renders into whatever size / origin the master has (e.g. set by a StaticLayer).
 //   * Level: a fixed `level` parameter, or the latched topic `level_topic` (osmag/current_level of osmag_map_server).
 //   * Doors: `closed_passages`, then the latched topic `closed_passages_topic` (osmag/closed_passages).
+//   * Map: `osmag_file`; when empty, the file osmag_map_server announces on `closed_passages_topic` (and its reloads).
 #ifndef OSMAG_LLM_OSMAG_LAYER_H
 #define OSMAG_LLM_OSMAG_LAYER_H
 
@@ -110,8 +111,12 @@ private:
   osmag::RenderOptions render_options_;
   std::vector<std::string> closed_param_;
 
+  bool following_ = false;         // no osmag_file: the file announced on closed_passages_topic
+
   // state of the costmap thread
   std::shared_ptr<const osmag::Map> map_;
+  std::string wanted_level_;              // the last level asked for (kept while no map is loaded)
+  std::vector<std::string> wanted_closed_;
   std::string level_;
   std::set<std::string> closed_ids_;
   osmag::RenderInput input_;       // the level in the global frame
@@ -132,6 +137,7 @@ private:
   mutable std::mutex pending_mutex_;
   Pending pending_;
   bool has_pending_ = false;
+  std::string announced_file_;     // the last osmag_file of osmag/closed_passages (following mode)
 
   ros::Subscriber level_sub_, closed_sub_;
   ros::ServiceServer reload_srv_;

@@ -128,15 +128,20 @@ void OsmagLayer::onInitialize()
     return;
   }
   rasterizer_.setOptions(render_options_);
-  if (osmag_file_.empty())
-  {
-    ROS_ERROR("OsmagLayer %s: parameter %s is not set: the layer stays empty", name_.c_str(),
-              nh.resolveName("osmag_file").c_str());
-    return;
-  }
+  following_ = osmag_file_.empty();
   std::string error;
-  map_ = loadMapFile(osmag_file_, &error);
-  if (!map_)
+  if (following_)
+  {
+    if (closed_topic_.empty())
+    {
+      ROS_ERROR("OsmagLayer %s: neither %s nor closed_passages_topic is set: the layer stays empty", name_.c_str(),
+                nh.resolveName("osmag_file").c_str());
+      return;
+    }
+    ROS_INFO("OsmagLayer %s: no osmag_file: rendering the file osmag_map_server announces on %s", name_.c_str(),
+             g_nh.resolveName(closed_topic_).c_str());
+  }
+  else if (!(map_ = loadMapFile(osmag_file_, &error)))
   {
     ROS_ERROR("OsmagLayer %s: %s: the layer stays empty (call %s after fixing it)", name_.c_str(), error.c_str(),
               nh.resolveName("reload").c_str());
@@ -163,7 +168,7 @@ void OsmagLayer::onInitialize()
   }
 
   // the frame: map_to_osmag when given, else tf (the static map -> osmag of osmag_map_server)
-  resolveFrame(transform_timeout_);
+  resolveFrame(map_ ? transform_timeout_ : 0.0);
   if (map_ && frame_ok_)
   {
     rebuildInput();
@@ -375,13 +380,34 @@ void OsmagLayer::onLevel(const std_msgs::String::ConstPtr& msg)
 
 void OsmagLayer::onClosed(const osmag_llm::ClosedPassages::ConstPtr& msg)
 {
+  if (following_ && !msg->osmag_file.empty())
+  {
+    std::string announced;
+    {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      announced = announced_file_;
+    }
+    if (msg->osmag_file != announced)
+    {
+      std::string message;
+      if (!requestReload(msg->osmag_file, &message))
+        ROS_ERROR("OsmagLayer %s: %s", name_.c_str(), message.c_str());
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      announced_file_ = msg->osmag_file;
+    }
+  }
   requestClosed(msg->ids);
 }
 
 bool OsmagLayer::onReload(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  std::string path = osmag_file_;
+  std::string path;
   ros::NodeHandle("~/" + name_).getParam("osmag_file", path);
+  if (path.empty())
+  {
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    path = following_ ? announced_file_ : osmag_file_;
+  }
   res.success = requestReload(path, &res.message);
   if (!res.success)
     ROS_ERROR("OsmagLayer %s: reload failed: %s", name_.c_str(), res.message.c_str());
@@ -421,9 +447,14 @@ void OsmagLayer::applyPending()
     has_pending_ = false;
   }
   bool rebuild = false, resize = false;
+  if (p.level)
+    wanted_level_ = p.level_value;
+  if (p.closed)
+    wanted_closed_ = p.closed_refs;
   if (p.map)
   {
-    const std::string old_level = level_;
+    const bool first = !map_;
+    const std::string old_level = level_.empty() ? wanted_level_ : level_;
     map_ = p.map;
     osmag_file_ = p.map_path;
     level_ = matchLevel(*map_, fixed_level_.empty() ? old_level : fixed_level_);
@@ -433,11 +464,16 @@ void OsmagLayer::applyPending()
       level_ = levels.empty() ? std::string(osmag::kDefaultLevel) : levels.front();
     }
     std::set<std::string> kept;
+    if (first)
+      kept = resolvePassages(*map_, closed_param_, closed_from_tags_);
     for (const std::string& id : closed_ids_)
       if (map_->passage(id))
         kept.insert(id);
     closed_ids_ = kept;
-    ROS_INFO("OsmagLayer %s: reloaded %s, level %s", name_.c_str(), osmag_file_.c_str(), level_.c_str());
+    if (first && !p.closed && !wanted_closed_.empty())
+      closed_ids_ = resolvePassages(*map_, wanted_closed_, false);
+    ROS_INFO("OsmagLayer %s: %s %s, level %s", name_.c_str(), first ? "loaded" : "reloaded", osmag_file_.c_str(),
+             level_.c_str());
     rebuild = resize = true;
   }
   if (p.level && map_)

@@ -360,6 +360,36 @@ TEST(OsmagLayer, FollowsTheLevelAndDoorTopics)
   EXPECT_EQ(s.layer->currentLevel(), "2");
 }
 
+TEST(OsmagLayer, WithoutOsmagFileFollowsTheMapServersFile)
+{
+  ros::NodeHandle nh;
+  ros::Publisher doors_pub = nh.advertise<osmag_llm::ClosedPassages>("test_doors_follow", 1, true);
+  setLayerParams("follow");
+  ros::NodeHandle pnh("~/follow");
+  pnh.setParam("osmag_file", std::string(""));
+  pnh.setParam("closed_passages_topic", std::string("test_doors_follow"));
+  Rig s("follow");
+  s.lc.resizeMap(10, 10, 0.05, 0.0, 0.0);
+  s.init("follow");
+  s.lc.updateMap(10, 10, 0);
+  EXPECT_EQ(s.master().getSizeInCellsX(), 10u) << "nothing to render before the announcement";
+  osmag_llm::ClosedPassages doors;
+  doors.osmag_file = demoMap();
+  doors.ids.push_back("D1-05");
+  doors_pub.publish(doors);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (ros::WallTime::now() < end && s.layer->renderCount() == 0)
+  {
+    ros::spinOnce();
+    s.lc.updateMap(10, 10, 0);
+    ros::WallDuration(0.02).sleep();
+  }
+  ASSERT_GT(s.layer->renderCount(), 0u);
+  s.lc.updateMap(10, 10, 0);
+  EXPECT_GT(s.master().getSizeInCellsX(), 600u) << "sized to the announced map";
+  EXPECT_TRUE(equalsRender(s.master(), "1", {"D1-05"}));
+}
+
 TEST(OsmagLayer, OverlayKeepsTheMasterSizeAndOrigin)
 {
   setLayerParams("overlay", "1", false);
