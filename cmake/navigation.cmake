@@ -62,6 +62,16 @@ if(TARGET osmag_map)
 
   install(TARGETS osmag_plan osmag_navigator osmag_bench_planner
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  # the same pairs with navfn and global_planner, when the navigation stack is there (not installed)
+  find_package(navfn QUIET)
+  find_package(global_planner QUIET)
+  if(navfn_FOUND AND global_planner_FOUND)
+    add_executable(osmag_bench_planner_navfn bench/bench_planner_navfn.cpp)
+    target_include_directories(osmag_bench_planner_navfn SYSTEM PRIVATE
+      ${navfn_INCLUDE_DIRS} ${global_planner_INCLUDE_DIRS})
+    target_link_libraries(osmag_bench_planner_navfn osmag_planner_map ${navfn_LIBRARIES} ${global_planner_LIBRARIES})
+  endif()
 else()
   message(WARNING "osmag_llm: target osmag_map missing: osmag_plan and osmag_navigator are not built")
 endif()

@@ -125,12 +125,15 @@ private:
   };
   std::vector<NodeState> state_;
   uint32_t generation_ = 0;
+  /// Open-list entry: key = f in 10 um steps (high bits) then -g in 0.25 mm steps (low 22 bits), so equal f are
+  /// broken towards larger g exactly; a 4-ary min-heap of these.
   struct HeapEntry
   {
-    int64_t f;  ///< f = g + h in micrometres (rounded), so ties are exact and broken towards larger g
-    double g;
+    uint64_t key;
     int32_t index;
   };
+  void heapPush(const HeapEntry& e);
+  HeapEntry heapPop();
   std::vector<HeapEntry> heap_;
 };
 

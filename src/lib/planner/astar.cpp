@@ -57,6 +57,8 @@ std::string fmtPoint(const Vec2& p)
 }
 
 const double kSqrt2 = std::sqrt(2.0);
+const uint64_t kGBits = 22;
+const uint64_t kGMask = (uint64_t(1) << kGBits) - 1;
 }  // namespace
 
 bool AStar::snap(const Vec2& p, double radius, Cell* out, double* moved, const AreaFilter* filter) const
@@ -199,16 +201,19 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
       v = std::max(v, heuristic->estimate(idx, x, y));
     return w * v;
   };
-  auto worse = [](const HeapEntry& a, const HeapEntry& b) {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  auto makeKey = [](double f, double gv) {
+    const uint64_t fq = static_cast<uint64_t>(std::llround(std::max(0.0, f) * 1e5));
+    uint64_t gq = static_cast<uint64_t>(std::max(0.0, gv) * 4e3);
+    if (gq > kGMask)
+      gq = kGMask;
+    return (fq << kGBits) | (kGMask - gq);
   };
 
   heap_.clear();
   const int si = g.index(start), gi = g.index(goal);
   NodeState* st = state_.data();
-  auto fkey = [](double f) { return static_cast<int64_t>(std::llround(f * 1e6)); };
   st[si] = NodeState{0.0, static_cast<float>(h(si, start.x, start.y)), open, -1};
-  heap_.push_back(HeapEntry{fkey(st[si].h), 0.0, si});
+  heapPush(HeapEntry{makeKey(st[si].h, 0.0), si});
 
   const int W = g.width, H = g.height;
   const int offs[8] = {1, -1, W, -W, W + 1, -W + 1, W - 1, -W - 1};
@@ -222,12 +227,10 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
   size_t expanded = 0;
   while (!heap_.empty())
   {
-    std::pop_heap(heap_.begin(), heap_.end(), worse);
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
+    const HeapEntry top = heapPop();
     NodeState& ts = st[top.index];
-    if (ts.stamp == closed || top.g > ts.g)
-      continue;
+    if (ts.stamp == closed || top.key != makeKey(ts.g + ts.h, ts.g))
+      continue;  // closed, or a stale entry (the cell was reached cheaper since)
     ts.stamp = closed;
     ++expanded;
     if (top.index == gi)
@@ -270,8 +273,7 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
         ns.g = ng;
         ns.parent = top.index;
         ns.stamp = open;
-        heap_.push_back(HeapEntry{fkey(ng + ns.h), ng, ni});
-        std::push_heap(heap_.begin(), heap_.end(), worse);
+        heapPush(HeapEntry{makeKey(ng + ns.h, ng), ni});
       }
     }
   }
@@ -316,6 +318,49 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
   r.length = polylineLength(r.points);
   r.ms = msSince(t0);
   return r;
+}
+
+void AStar::heapPush(const HeapEntry& e)
+{
+  heap_.push_back(e);
+  size_t i = heap_.size() - 1;
+  while (i > 0)
+  {
+    const size_t p = (i - 1) / 4;
+    if (heap_[p].key <= e.key)
+      break;
+    heap_[i] = heap_[p];
+    i = p;
+  }
+  heap_[i] = e;
+}
+
+AStar::HeapEntry AStar::heapPop()
+{
+  const HeapEntry top = heap_.front();
+  const HeapEntry last = heap_.back();
+  heap_.pop_back();
+  const size_t n = heap_.size();
+  if (n == 0)
+    return top;
+  size_t i = 0;
+  for (;;)
+  {
+    const size_t c = 4 * i + 1;
+    if (c >= n)
+      break;
+    size_t m = c;
+    const size_t end = std::min(c + 4, n);
+    for (size_t k = c + 1; k < end; ++k)
+      if (heap_[k].key < heap_[m].key)
+        m = k;
+    if (heap_[m].key >= last.key)
+      break;
+    heap_[i] = heap_[m];
+    i = m;
+  }
+  heap_[i] = last;
+  return top;
 }
 
 // Exact traversal of the cells the segment a -> b passes through (Amanatides & Woo); at an exact corner crossing
