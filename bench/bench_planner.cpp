@@ -28,6 +28,15 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
+/// `res`, or the next multiple of 0.05 m that keeps the grid under ~6 M cells (cad_small.osm is not to scale).
+double resolutionFor(const osmag::Map& map, double res)
+{
+  const osmag::Extent e = osmag::mapExtent(map);
+  while ((e.width() / res + 20) * (e.height() / res + 20) > 6e6)
+    res += 0.05;
+  return res;
+}
+
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -97,7 +106,7 @@ int main(int argc, char** argv)
   }
   if (files.empty())
     return usage();
-  std::printf("| map | level | areas | grid (cells) | render ms | cost ms | setup ms | pairs | full ms mean / median / max "
+  std::printf("| map | level | rooms | grid (cells @ m) | render ms | cost ms | setup ms | pairs | full ms mean / median / max "
               "| hier ms mean / median / max | hier+shortcut ms mean | expanded full / hier | cost ratio max | "
               "length ratio max | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : files)
@@ -118,10 +127,13 @@ int main(int argc, char** argv)
     std::string base = file.substr(file.rfind('/') == std::string::npos ? 0 : file.rfind('/') + 1);
     std::fprintf(stderr, "%s: loaded in %.1f ms, %zu areas, %zu doors\n", base.c_str(), load_ms, graph.areas.size(),
                  graph.doors.size());
+    const double r = resolutionFor(map, res);
+    if (r != res)
+      std::fprintf(stderr, "%s: %.2f m cells (%.2f m would pass 6 M cells)\n", base.c_str(), r, res);
     for (const std::string& level : map.levels())
     {
       auto tr = Clock::now();
-      const NavGrid grid = renderLevel(map, level, res);
+      const NavGrid grid = renderLevel(map, level, r);
       const double render_ms = msSince(tr);
       CostParams cp;
       cp.robot_radius = radius;
@@ -177,9 +189,9 @@ int main(int argc, char** argv)
         worst_len = std::max(worst_len, h.plan.grid_length / f.plan.grid_length);
         fallbacks += h.mode == "fallback";
       }
-      std::printf("| %s | %s | %zu | %dx%d | %.1f | %.1f | %.1f | %d | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f | "
+      std::printf("| %s | %s | %zu | %dx%d @ %.2f | %.1f | %.1f | %.1f | %d | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f | "
                   "%zu / %zu | %.4f | %.4f | %d |\n",
-                  base.c_str(), level.c_str(), pts.size(), grid.geometry.width, grid.geometry.height, render_ms, cost_ms,
+                  base.c_str(), level.c_str(), pts.size(), grid.geometry.width, grid.geometry.height, r, render_ms, cost_ms,
                   hp.setupMs(), n, full_ms.mean(), full_ms.median(), full_ms.max(), hier_ms.mean(), hier_ms.median(),
                   hier_ms.max(), sc_ms.mean(), n ? exp_full / n : 0, n ? exp_hier / n : 0, worst_cost, worst_len,
                   fallbacks);

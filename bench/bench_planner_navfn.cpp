@@ -32,12 +32,22 @@
 #include "osmag_llm/map/model.h"
 #include "osmag_llm/planner/hierarchical_planner.h"
 #include "osmag_llm/planner/map_adapter.h"
+#include "osmag_llm/render/render_map.h"
 
 using namespace osmag::nav;
 using Clock = std::chrono::steady_clock;
 
 namespace
 {
+/// `res`, or the next multiple of 0.05 m that keeps the grid under ~6 M cells (cad_small.osm is not to scale).
+double resolutionFor(const osmag::Map& map, double res)
+{
+  const osmag::Extent e = osmag::mapExtent(map);
+  while ((e.width() / res + 20) * (e.height() / res + 20) > 6e6)
+    res += 0.05;
+  return res;
+}
+
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -95,9 +105,10 @@ int main(int argc, char** argv)
     const osmag::Map map = osmag::loadMap(file);
     const RouteGraph graph = routeGraphFromMap(map);
     const std::string base = file.substr(file.rfind('/') == std::string::npos ? 0 : file.rfind('/') + 1);
+    const double r = resolutionFor(map, res);
     for (const std::string& level : map.levels())
     {
-      const NavGrid grid = renderLevel(map, level, res);
+      const NavGrid grid = renderLevel(map, level, r);
       CostParams cp;
       std::unique_ptr<CostGrid> cost(new CostGrid(grid, cp));
       HierarchicalPlanner hp;
@@ -171,7 +182,7 @@ int main(int argc, char** argv)
             l += std::hypot(nav.getPathX()[k] - nav.getPathX()[k - 1], nav.getPathY()[k] - nav.getPathY()[k - 1]);
           Acc& acc = mode == 0 ? nd : na;
           if (ok && len > 0)
-            acc.add(ms, l * res);
+            acc.add(ms, l * r);
           else
             ++acc.fails;
         }
@@ -193,7 +204,7 @@ int main(int argc, char** argv)
           const double ms = msSince(t0);
           Acc& acc = mode == 0 ? gd : ga;
           if (ok)
-            acc.add(ms, polyLen(path, res));
+            acc.add(ms, polyLen(path, r));
           else
             ++acc.fails;
         }
