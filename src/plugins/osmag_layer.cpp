@@ -195,7 +195,8 @@ void OsmagLayer::onInitialize()
   dsrv_ = server;
 #endif
   ROS_INFO("OsmagLayer %s: %s level %s in frame %s (%s), %s, %zu closed passages", name_.c_str(),
-           osmag_file_.c_str(), level_.c_str(), layered_costmap_->getGlobalFrameID().c_str(),
+           following_ ? "(the map server's file)" : osmag_file_.c_str(),
+           level_.empty() ? "(not yet known)" : level_.c_str(), layered_costmap_->getGlobalFrameID().c_str(),
            frame_ok_ ? "transform resolved" : "waiting for the transform",
            size_costmap_ ? "sizes the costmap" : "overlay", closed_ids_.size());
 }
