@@ -11,7 +11,6 @@ DIR defaults to $OSMAG_LLM_BIN_DIR, else .ws/catkin/devel/lib/osmag_llm.  If the
 import argparse
 import glob
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -31,14 +30,20 @@ def whole_process(binary, path, level, resolution, repeat, out_prefix):
     rss = 0.0
     last = ""
     for _ in range(repeat + 1):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         t0 = time.perf_counter()
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        out, err = p.communicate()
         walls.append((time.perf_counter() - t0) * 1000.0)
         if p.returncode != 0:
-            raise RuntimeError("%s failed: %s" % (" ".join(cmd), p.stderr.strip()))
-        rss = max(rss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0, before / 1024.0)
-        last = p.stdout
+            raise RuntimeError("%s failed: %s" % (" ".join(cmd), err.strip()))
+        last = out
+    # peak RSS of one more run: GNU time forks from a small process (a fork of this Python would count its pages)
+    if os.access("/usr/bin/time", os.X_OK):
+        p = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                           universal_newlines=True)
+        rss = float(p.stderr.strip().splitlines()[-1]) / 1024.0
+    else:
+        rss = float("nan")
     return statistics.median(walls[1:]), rss, last
 
 

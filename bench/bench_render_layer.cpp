@@ -1,7 +1,7 @@
 // osmag_bench_render_layer: OsmagLayer in a LayeredCostmap (no move_base), per map given (and level 1 or its
 // first level): time of the first render (initialize + first updateMap), of updateBounds + updateCosts of a 4 x 4 m
-// window and of the full grid (median of --repeat cycles), and the layer's memory (its grid + scratch, from the
-// peak RSS difference).  Needs a ROS master (bench/bench_render_layer.sh starts one).
+// window and of the full grid (median of --repeat cycles), and the layer's buffers (its costmap_2d grid + the render
+// grid, 2 bytes per cell).  Needs a ROS master (bench/bench_render_layer.sh starts one).
 //
 //   osmag_bench_render_layer [--repeat 200] MAP...
 #include <sys/resource.h>
@@ -62,7 +62,7 @@ int main(int argc, char** argv)
   }
   tf2_ros::Buffer tf(ros::Duration(10.0));
   std::printf("| map | level | costmap (cells) | res m | first render ms | 4x4 m window: updateBounds + updateCosts ms | "
-              "full grid updateCosts ms | RSS growth MB |\n|---|---|---|---|---|---|---|---|\n");
+              "full grid updateCosts ms | layer buffers MB |\n|---|---|---|---|---|---|---|---|\n");
   int n = 0;
   for (const std::string& path : maps)
   {
@@ -83,7 +83,6 @@ int main(int argc, char** argv)
     t["y"] = 0.0;
     t["yaw"] = 0.0;
     nh.setParam("map_to_osmag", t);
-    const double rss0 = rssMb();
     costmap_2d::LayeredCostmap lc("map", false, true);
     lc.resizeMap(10, 10, r, 0.0, 0.0);
     auto layer = boost::make_shared<osmag_llm::OsmagLayer>();
@@ -113,7 +112,9 @@ int main(int argc, char** argv)
       tf_.push_back(ms(a, Clock::now()));
     }
     std::printf("| %s | %s | %dx%d (%d) | %.2f | %.1f | %.4f | %.3f | %.1f |\n", stem(path).c_str(), level.c_str(), w,
-                h, w * h, r, first, median(tw), median(tf_), rssMb() - rss0);
+                h, w * h, r, first, median(tw), median(tf_), 2.0 * w * h / (1024.0 * 1024.0));
   }
+  std::printf("\nlayer buffers: its own costmap_2d grid (1 byte per cell) + the render grid it reuses (1 byte per "
+              "cell); peak RSS of this process %.1f MB\n", rssMb());
   return 0;
 }
