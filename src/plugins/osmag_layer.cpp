@@ -183,6 +183,11 @@ void OsmagLayer::onInitialize()
     matchSize();
   need_render_ = true;
 
+  // activate() runs this again: drop the previous subscriptions, service and reconfigure server first
+  level_sub_.shutdown();
+  closed_sub_.shutdown();
+  reload_srv_.shutdown();
+  dsrv_.reset();
   if (fixed_level_.empty() && !level_topic_.empty())
     level_sub_ = g_nh.subscribe(level_topic_, 1, &OsmagLayer::onLevel, this);
   if (!closed_topic_.empty())
@@ -429,8 +434,13 @@ void OsmagLayer::onReconfigure(OsmagLayerConfig& config, uint32_t)
   pending_.options = true;
   pending_.render_options = o;
   pending_.use_maximum = config.use_maximum;
-  pending_.enable = true;
-  pending_.enabled_value = config.enabled;
+  if (config.enabled != enabled_)
+  {
+    // set here, as StaticLayer does: a disabled layer gets no updateBounds() to apply it in
+    enabled_ = config.enabled;
+    pending_.enable = true;
+    pending_.enabled_value = config.enabled;
+  }
   has_pending_ = true;
 }
 #else
@@ -507,11 +517,8 @@ void OsmagLayer::applyPending()
     use_maximum_ = p.use_maximum;
     need_render_ = true;
   }
-  if (p.enable && p.enabled_value != enabled_)
-  {
-    enabled_ = p.enabled_value;
-    grow_bounds_ = true;
-  }
+  if (p.enable && p.enabled_value)
+    grow_bounds_ = true;  // re-enabled: write everything again
   if (rebuild && map_ && frame_ok_)
   {
     rebuildInput();

@@ -18,6 +18,7 @@
 #include <costmap_2d/cost_values.h>
 #include <costmap_2d/costmap_layer.h>
 #include <costmap_2d/layered_costmap.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
@@ -458,6 +459,53 @@ TEST(OsmagLayer, ReloadOfABadFileKeepsTheMap)
   EXPECT_TRUE(equalsRender(s.master(), "1"));
   EXPECT_TRUE(s.layer->requestReload(demoMap(), &msg)) << msg;
   std::remove(bad);
+}
+
+TEST(OsmagLayer, ActivateAgainAndDynamicReconfigure)
+{
+  setLayerParams("reconf");
+  Rig s("reconf");
+  s.init("reconf");
+  s.lc.updateMap(10, 10, 0);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  s.layer->deactivate();
+  s.layer->activate();  // onInitialize() again: no duplicate service / reconfigure server
+  s.lc.updateMap(10, 10, 0);
+  EXPECT_TRUE(equalsRender(s.master(), "1"));
+  const std::string srv = ros::this_node::getName() + "/reconf/set_parameters";
+  if (!ros::service::waitForService(srv, 5000))
+  {
+    spinner.stop();
+    GTEST_SKIP() << "no dynamic_reconfigure server (built without dynamic_reconfigure)";
+  }
+  auto set_bool = [&srv](const std::string& name, bool value) {
+    dynamic_reconfigure::Reconfigure r;
+    dynamic_reconfigure::BoolParameter b;
+    b.name = name;
+    b.value = value;
+    r.request.config.bools.push_back(b);
+    return ros::service::call(srv, r);
+  };
+  ASSERT_TRUE(set_bool("enabled", false));
+  EXPECT_FALSE(s.layer->isEnabled());
+  ASSERT_TRUE(set_bool("enabled", true));
+  EXPECT_TRUE(s.layer->isEnabled());
+  double b[4] = {1e30, 1e30, -1e30, -1e30};
+  s.layer->updateBounds(0, 0, 0, &b[0], &b[1], &b[2], &b[3]);
+  EXPECT_LT(b[0], 1e29) << "re-enabled: the layer writes everything again";
+  dynamic_reconfigure::Reconfigure r;
+  dynamic_reconfigure::DoubleParameter d;
+  d.name = "wall_thickness";
+  d.value = 0.3;
+  r.request.config.doubles.push_back(d);
+  ASSERT_TRUE(ros::service::call(srv, r));
+  spinner.stop();
+  const std::size_t renders = s.layer->renderCount();
+  s.lc.updateMap(10, 10, 0);
+  EXPECT_EQ(s.layer->renderCount(), renders + 1) << "a changed option re-renders";
+  EXPECT_EQ(costAt(s.master(), 11.12, 6.0), LETHAL_OBSTACLE) << "0.3 m walls";
+  EXPECT_EQ(costAt(s.master(), 11.2, 6.0), FREE_SPACE);
 }
 
 TEST(OsmagLayer, NoAllocationPerCycleAndUpdateCostsTimings)
