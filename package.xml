@@ -53,6 +53,7 @@
   <depend>libpcl-all-dev</depend>
   <depend>liboctomap-dev</depend>
   <depend>tinyxml2</depend>
+  <depend>zlib</depend>
   <depend>geographiclib</depend>
 
   <!-- Python libraries used by the ROS-free core (src/osmag_llm) -->
