@@ -367,35 +367,6 @@ bool cellsTouching(const GridSpec& g, double lo, double hi, int* i0, int* i1)
   return *i0 <= *i1;
 }
 
-double pointSegDist(const Point& p, const Point& a, const Point& b)
-{
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  const double L2 = dx * dx + dy * dy;
-  const double t = L2 <= 0.0 ? 0.0 : std::max(0.0, std::min(1.0, ((p.x - a.x) * dx + (p.y - a.y) * dy) / L2));
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
-}
-
-bool inPolygon(const Point& p, const Polygon& poly)  // == osmag::pointInPolygon (same operations)
-{
-  bool inside = false;
-  const std::size_t n = poly.size();
-  if (n == 0)
-    return false;
-  std::size_t j = n - 1;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const double xi = poly[i].x, yi = poly[i].y, xj = poly[j].x, yj = poly[j].y;
-    if ((yi > p.y) != (yj > p.y))
-    {
-      const double xc = xi + (p.y - yi) * (xj - xi) / (yj - yi);
-      if (p.x < xc)
-        inside = !inside;
-    }
-    j = i;
-  }
-  return inside;
-}
-
 Extent polyExtent(const Polygon& poly)
 {
   Extent e;
@@ -686,13 +657,13 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
         const Point q(m.x + sg * d * c.nx, m.y + sg * d * c.ny);
         bool inside = false;
         for (std::size_t t = 0; t < input.areas.size() && !inside; ++t)
-          inside = contains(area_ext[t], q) && inPolygon(q, input.areas[t].polygon);
+          inside = contains(area_ext[t], q) && osmag::pointInPolygon(q, input.areas[t].polygon);
         if (!inside)
           continue;
         bool is_clear = true;
         for (const Edge& e : near)
         {
-          if (pointSegDist(q, e.a, e.b) <= clear)
+          if (osmag::pointSegmentDistance(q, e.a, e.b) <= clear)
           {
             is_clear = false;
             break;
