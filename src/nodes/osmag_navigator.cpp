@@ -382,18 +382,26 @@ private:
   }
 
   // ------------------------------------------------------------------------------------------ sensors
+  /// The frame of the grid (global_frame until a grid arrived).
+  std::string gridFrame()
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    return grid_frame_.empty() ? global_frame_ : grid_frame_;
+  }
+
   bool sensorTransform(const std::string& frame, const ros::Time& stamp, tf2::Transform* out)
   {
     geometry_msgs::TransformStamped ts;
+    const std::string target = gridFrame();
     try
     {
-      ts = tf_.lookupTransform(grid_frame_.empty() ? global_frame_ : grid_frame_, frame, stamp, ros::Duration(0.1));
+      ts = tf_.lookupTransform(target, frame, stamp, ros::Duration(0.1));
     }
     catch (const tf2::TransformException&)
     {
       try
       {
-        ts = tf_.lookupTransform(grid_frame_.empty() ? global_frame_ : grid_frame_, frame, ros::Time(0));
+        ts = tf_.lookupTransform(target, frame, ros::Time(0));
       }
       catch (const tf2::TransformException& e)
       {
@@ -525,7 +533,7 @@ private:
     for (size_t i = pursuit_.progress(); i < pts.size(); ++i)
     {
       const nav::Cell c = g.worldToCell(pts[i]);
-      if (g.contains(c) && costs_.blocked(g.index(c)) && i + 1 < pts.size())
+      if (g.contains(c) && costs_.blocked(g.index(c)))
         return true;
     }
     return false;
@@ -571,10 +579,10 @@ private:
   // ------------------------------------------------------------------------------------------ poses
   bool robotPose(nav::Pose2* out, std::string* err)
   {
+    const std::string target = gridFrame();
     try
     {
-      const geometry_msgs::TransformStamped t =
-          tf_.lookupTransform(grid_frame_.empty() ? global_frame_ : grid_frame_, base_frame_, ros::Time(0));
+      const geometry_msgs::TransformStamped t = tf_.lookupTransform(target, base_frame_, ros::Time(0));
       out->x = t.transform.translation.x;
       out->y = t.transform.translation.y;
       out->yaw = yawOf(t.transform.rotation);
@@ -582,15 +590,14 @@ private:
     }
     catch (const tf2::TransformException& e)
     {
-      *err = std::string("no transform ") + (grid_frame_.empty() ? global_frame_ : grid_frame_) + " <- " +
-             base_frame_ + ": " + e.what();
+      *err = "no transform " + target + " <- " + base_frame_ + ": " + e.what();
       return false;
     }
   }
 
   bool toGrid(const geometry_msgs::PoseStamped& in, nav::Pose2* out, std::string* err)
   {
-    const std::string target = grid_frame_.empty() ? global_frame_ : grid_frame_;
+    const std::string target = gridFrame();
     geometry_msgs::PoseStamped p = in;
     if (p.header.frame_id.empty())
       p.header.frame_id = target;
@@ -778,7 +785,7 @@ private:
       pursuit_.clear();
     }
     ROS_INFO("osmag_navigator: new goal %s in '%s'", fmt("(%.2f, %.2f)", goal.x, goal.y).c_str(),
-             grid_frame_.c_str());
+             gridFrame().c_str());
     ros::Rate rate(std::max(1.0, controller_frequency_));
     ros::Time blocked_since, last_plan, last_attempt, tf_ok = ros::Time::now();
     std::string blocked_reason;
@@ -897,7 +904,7 @@ private:
       tw.angular.z = cmd.w;
       cmd_pub_.publish(tw);
       move_base_msgs::MoveBaseFeedback fb;
-      fb.base_position.header.frame_id = grid_frame_;
+      fb.base_position.header.frame_id = gridFrame();
       fb.base_position.header.stamp = ros::Time::now();
       fb.base_position.pose.position.x = robot.x;
       fb.base_position.pose.position.y = robot.y;

@@ -101,7 +101,7 @@ class NavigatorTest(unittest.TestCase):
         self.assertFalse(res.success)
         self.assertIn('no semantic node', res.message)
 
-    def test_3_preempt_stops(self):
+    def test_3_preempt_stops_and_new_goals_replace(self):
         r = self.robot
         r.send(6.5, 5.5)  # the lobby, some 12 m away
         rospy.sleep(1.5)
@@ -117,10 +117,14 @@ class NavigatorTest(unittest.TestCase):
         self.assertLess(math.hypot(a[0] - b[0], a[1] - b[1]), 0.02, 'still moving after the preemption')
         self.assertLess(abs(r.twist[0]), 1e-6)
         self.assertIsNotNone(moving)
-        # a new goal after a preemption works
+        # a new goal while one is active replaces it
+        r.send(6.5, 5.5)
+        rospy.sleep(1.0)
         r.send(*KITCHEN_GOAL)
         state, text = r.wait(30.0)
         self.assertEqual(GoalStatus.SUCCEEDED, state, text)
+        p = r.pose()
+        self.assertLess(math.hypot(p[0] - KITCHEN_GOAL[0], p[1] - KITCHEN_GOAL[1]), 0.25)
 
 
 if __name__ == '__main__':
