@@ -267,7 +267,8 @@ TEST_P(MapVector, StableIdsShortUniquePrefixed)
     if (!s.tags.count("semantic_osmAG:id"))
     {
       EXPECT_EQ(s.sid[0], s.kind == osmag::SemanticKind::Object ? 'o' : 'v') << s.id;
-      EXPECT_EQ(s.sid.size(), 7u) << s.id;
+      // a '~<osm id>' suffix only when the derived id was taken by an explicit one (sid_clash vector)
+      EXPECT_EQ(s.sid.substr(0, s.sid.find('~')).size(), 7u) << s.id;
     }
   }
   EXPECT_EQ(sids.size(), n);

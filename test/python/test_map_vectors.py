@@ -108,4 +108,5 @@ def test_stable_ids_are_short_unique_and_prefixed(vector):
         assert a.sid.startswith("r") and len(a.sid) == 7
     for sid, s in m.semantic_nodes.items():
         if "semantic_osmAG:id" not in s.tags:
-            assert sid[0] == ("o" if s.kind == "object" else "v") and len(sid) == 7
+            # a '~<osm id>' suffix only when the derived id was taken by an explicit one (sid_clash vector)
+            assert sid[0] == ("o" if s.kind == "object" else "v") and len(sid.split("~")[0]) == 7

@@ -883,6 +883,8 @@ void MapBuilder::semanticNodes()
     {
       warn(warn::kDuplicateStableId, "stable id '" + sid + "' clashes; derived id used", elabel, n.line);
       sid = ids[k];
+      if (used.count(sid))  // the derived id is taken too (by an explicit id): keep the node under a unique id
+        sid += "~" + n.id;
     }
     used.insert(sid);
     const std::vector<std::string> levels = splitLevels(tagOr(n.tags, kLevel));

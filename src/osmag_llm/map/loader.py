@@ -294,6 +294,8 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
             m.warnings.append(W.MapWarning(W.DUPLICATE_STABLE_ID, "stable id '%s' clashes; derived id used" % sid,
                                            elabel, n.line))
             sid = ids[n.id]
+            if sid in used:  # the derived id is taken too (by an explicit id): keep the node under a unique id
+                sid = "%s~%s" % (sid, n.id)
         used.add(sid)
         levels = split_levels(n.tags.get(K.LEVEL, ""))
         room, how = resolve_ref(m, n.tags.get(K.PARENT, "").strip(), levels)

@@ -167,10 +167,21 @@ def untidy():
     d.write("untidy.osm")
 
 
+def sid_clash():
+    """An explicit semantic_osmAG:id equal to another node's derived id: both nodes are kept (the second under
+    '<derived>~<osm id>'), with a duplicate_stable_id warning.  o0b6290 is the derived id of the lamp below."""
+    d = Doc()
+    d.way([(0, 0), (6, 0), (6, 4), (0, 4)], area("den", "1"), wid="-700")
+    d.node(1.0, 1.0, {"semantic_osmAG:object_name": "vase", "level": "1", "semantic_osmAG:id": "o0b6290"}, share=False)
+    d.node(3.0, 2.0, {"semantic_osmAG:object_name": "lamp", "level": "1"}, share=False)
+    d.write("sid_clash.osm")
+
+
 if __name__ == "__main__":
     two_rooms()
     stale_refs()
     multilevel()
     semantic()
     untidy()
+    sid_clash()
     print("wrote test vector maps to", HERE)
