@@ -153,6 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.set_defaults(fn=cmd_align)
     from ..retrieval.cli import add_parser as add_retrieve_parser
     add_retrieve_parser(sub)
+    from ..enrichment.cli import add_parser as add_enrich_parser
+    add_enrich_parser(sub)
     from ..evaluation.cli import add_parser as add_eval_parser
     add_eval_parser(sub)
     for name in NATIVE:
