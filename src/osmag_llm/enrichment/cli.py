@@ -1,4 +1,6 @@
-"""``osmag enrich MAP --instances FILE [--keyframes FILE] ...``: the offline enrichment pipeline (docs/enrichment.md)."""
+"""``osmag enrich MAP --instances FILE [--keyframes FILE] ...``: the offline enrichment pipeline.
+
+See docs/enrichment.md."""
 import json
 import logging
 import math
@@ -19,7 +21,7 @@ def add_parser(sub) -> None:
     sp.add_argument("--instances", help="3D instances JSON (LabelMaker / Mask3D export)")
     sp.add_argument("--keyframes", help="keyframes JSON or CSV (camera poses + image files)")
     g = sp.add_argument_group("scan -> osmag frame")
-    g.add_argument("--transform", help="x,y,yaw[,scale] (m, m, rad): p_osmag = R(yaw) p_scan + (x, y); default identity")
+    g.add_argument("--transform", help="x,y,yaw[,scale] (m, m, rad): p_osmag = R(yaw) p_scan + (x, y) (default 0,0,0)")
     g.add_argument("--transform-pairs", help="estimate the transform from 'scan_x scan_y osmag_x osmag_y' lines")
     g.add_argument("--z-offset", type=float, default=0.0, help="added to scan z (m)")
     g.add_argument("--floor-heights", help="LEVEL=Z,... floor height of each level (picks the level from z)")
@@ -35,7 +37,7 @@ def add_parser(sub) -> None:
     g.add_argument("--kf-min-dist", type=float, default=0.5, help="m between kept keyframes of one heading")
     g.add_argument("--kf-min-angle", type=float, default=30.0, help="deg between kept keyframes at one spot")
     g.add_argument("--vlm", choices=("none", "openai"), default="none", help="viewpoint answers (default none)")
-    g.add_argument("--llm", choices=("none", "openai"), help="room descriptions (default: same as --vlm; none = offline)")
+    g.add_argument("--llm", choices=("none", "openai"), help="room descriptions (default: as --vlm; none = offline)")
     g.add_argument("--describe", choices=("touched", "missing", "all", "none"), default="touched",
                    help="rooms to describe: that got nodes (default), without a description, all, none")
     g.add_argument("--base-url", default="http://localhost:8000/v1", help="OpenAI-compatible server")
@@ -80,7 +82,7 @@ def cmd_enrich(args) -> int:
     add_workspace_venv()      # `osmag` runs with the system python: make .ws/venv's packages (openai) importable
     from ..map import load_map
     from .instances import read_instances
-    from .pipeline import EnrichOptions, enrich, write_result
+    from .pipeline import QUIET_SKIPS, EnrichOptions, enrich, write_result
     from .prompts import OBSERVED_OBJECTS, ROOM_DESCRIPTION, load_prompt
     from .room_summary import LlmSummarizer, OfflineSummarizer
     from .scan_alignment import ScanAlignment, parse_floor_heights, parse_transform, read_pairs, transform_from_pairs
@@ -127,7 +129,7 @@ def cmd_enrich(args) -> int:
 
     rep = enrich(m, instances, keyframes, al, vlm=vlm, summarizer=summarizer, opts=opts, progress=say)
     for s in rep.skipped:
-        if not s.reason.startswith(("subsampled", "merged into", "structural label")):
+        if s.code not in QUIET_SKIPS:
             say("warning: skipped %s" % s)
     for w in rep.warnings:
         say("warning: %s" % w)

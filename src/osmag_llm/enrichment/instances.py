@@ -69,8 +69,9 @@ class InstanceFilter:
 
 @dataclass
 class Dropped:
-    what: str                               # "instance 7 'wall'"
+    what: str                               # "7 'wall'"
     reason: str
+    code: str = ""                          # structural | low_score | too_small | too_large | merged
 
 
 def normalize_label(label: str) -> str:
@@ -259,15 +260,15 @@ def filter_instances(insts: Sequence[Instance], flt: InstanceFilter) -> Tuple[Li
     structural = set(normalize_label(s) for s in flt.structural)
     kept, dropped = [], []  # type: Tuple[List[Instance], List[Dropped]]
     for it in insts:
-        what = "instance %s '%s'" % (it.instance_id, it.label)
+        what = "%s '%s'" % (it.instance_id, it.label)
         if it.label in structural:
-            dropped.append(Dropped(what, "structural label"))
+            dropped.append(Dropped(what, "structural label", "structural"))
         elif it.score < flt.min_score:
-            dropped.append(Dropped(what, "score %.2f < %.2f" % (it.score, flt.min_score)))
+            dropped.append(Dropped(what, "score %.2f < %.2f" % (it.score, flt.min_score), "low_score"))
         elif it.size is not None and it.size < flt.min_size_m:
-            dropped.append(Dropped(what, "size %.3f m < %.3f m" % (it.size, flt.min_size_m)))
+            dropped.append(Dropped(what, "size %.3f m < %.3f m" % (it.size, flt.min_size_m), "too_small"))
         elif it.size is not None and flt.max_size_m > 0 and it.size > flt.max_size_m:
-            dropped.append(Dropped(what, "size %.2f m > %.2f m" % (it.size, flt.max_size_m)))
+            dropped.append(Dropped(what, "size %.2f m > %.2f m" % (it.size, flt.max_size_m), "too_large"))
         else:
             kept.append(it)
     return kept, dropped
@@ -305,8 +306,9 @@ def merge_duplicates(insts: Sequence[Instance], radius_m: float) -> Tuple[List[I
         out.append(Instance(best.instance_id, best.label, best.score, c, ext, best.level,  # type: ignore[arg-type]
                             sum(insts[i].n_points for i in g), ids))
         for i in g[1:]:
-            absorbed.append(Dropped("instance %s '%s'" % (insts[i].instance_id, insts[i].label),
-                                    "merged into instance %s (closer than %.2f m)" % (best.instance_id, radius_m)))
+            absorbed.append(Dropped("%s '%s'" % (insts[i].instance_id, insts[i].label),
+                                    "merged into instance %s (closer than %.2f m)" % (best.instance_id, radius_m),
+                                    "merged"))
     return out, absorbed
 
 

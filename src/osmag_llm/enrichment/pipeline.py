@@ -29,6 +29,10 @@ from .viewpoints import Keyframe, VlmClient, parse_object_list, subsample
 log = logging.getLogger("osmag_llm.enrichment")
 
 DESCRIBE_MODES = ("touched", "missing", "all", "none")
+# Skip categories: instance filters (structural, low_score, too_small, too_large, merged), placement (outside,
+# ambiguous_level, unknown_level), re-runs (exists), keyframes (subsampled, no_vlm, vlm_error, bad_answer),
+# rooms (empty).
+QUIET_SKIPS = ("subsampled", "merged", "structural")      # expected; not printed as warnings by the CLI
 
 Progress = Callable[[str], None]
 
@@ -52,6 +56,7 @@ class Skipped:
     kind: str               # instance | keyframe | room
     what: str
     reason: str
+    code: str = ""          # short category (see SKIP_CODES)
 
     def __str__(self) -> str:
         return "%s %s: %s" % (self.kind, self.what, self.reason)
@@ -95,10 +100,10 @@ class EnrichReport:
             lines.append("  description %s: %s" % (room, d))
         reasons = OrderedDict()  # type: OrderedDict
         for s in self.skipped:
-            key = "%s: %s" % (s.kind, s.reason.split(" (")[0].split(":")[0])
+            key = "%s %s" % (s.kind, s.code or "other")
             reasons[key] = reasons.get(key, 0) + 1
-        for k, n in reasons.items():
-            lines.append("  skipped %s x%d" % (k, n))
+        if reasons:
+            lines.append("  skipped: " + ", ".join("%s %d" % kv for kv in reasons.items()))
         if self.out_path:
             lines.append(("validated, not written: %s" if self.dry_run else "wrote %s") % self.out_path)
         return lines
@@ -115,19 +120,21 @@ def is_room(a: Area) -> bool:
 
 
 def room_at(m: OsmagMap, x: float, y: float, level: Optional[str]) -> Tuple[Optional[Area], str]:
-    """The smallest room containing (x, y) on ``level`` (any level when None).  Returns (room, why-not)."""
+    """The smallest room containing (x, y) on ``level`` (any level when None).
+    Returns (room, "") or (None, "code: why not")."""
     if level is not None and level not in m.levels():
-        return None, "level '%s' is not in the map (levels: %s)" % (level, ", ".join(m.levels()))
+        return None, "unknown_level: level '%s' is not in the map (levels: %s)" % (level, ", ".join(m.levels()))
     cands = [a for a in m.areas.values() if is_room(a) and (level is None or level in a.levels) and a.contains((x, y))]
     if not cands:
         structs = [a.name or a.id for a in m.areas.values()
                    if not is_room(a) and (level is None or level in a.levels) and a.contains((x, y))]
         where = " (inside %s only)" % ", ".join("'%s'" % s for s in structs) if structs else ""
-        return None, "outside every room%s at (%.2f, %.2f) m" % (where, x, y)
+        return None, "outside: outside every room%s at (%.2f, %.2f) m" % (where, x, y)
     if level is None:
         lvls = set(a.levels[0] for a in cands)
         if len(lvls) > 1:
-            return None, ("rooms on levels %s contain (%.2f, %.2f) m: give --floor-heights or a 'level' per entry"
+            return None, ("ambiguous_level: rooms on levels %s contain (%.2f, %.2f) m: give --floor-heights or a "
+                          "'level' per entry"
                           % (", ".join(sorted(lvls)), x, y))
     cands.sort(key=lambda a: (a.area_m2, a.id))
     return cands[0], ""
@@ -158,8 +165,10 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
     rep = EnrichReport()
     touched = OrderedDict()  # type: OrderedDict   # room id -> RoomContents additions (objects, observed)
 
-    def skip(kind: str, what: str, reason: str) -> None:
-        rep.skipped.append(Skipped(kind, what, reason))
+    def skip(kind: str, what: str, reason: str, code: str = "") -> None:
+        if not code:
+            code, reason = reason.split(": ", 1)
+        rep.skipped.append(Skipped(kind, what, reason, code))
         log.warning("skipped %s %s: %s", kind, what, reason)
 
     def touch(room: Area) -> RoomContents:
@@ -170,10 +179,10 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
     # ---- object nodes ---------------------------------------------------------------------------------------
     kept, dropped = filter_instances(instances, opts.filter)
     for d in dropped:
-        rep.skipped.append(Skipped("instance", d.what, d.reason))
+        rep.skipped.append(Skipped("instance", d.what, d.reason, d.code))
     kept, absorbed = merge_duplicates(kept, opts.filter.merge_radius_m)
     for d in absorbed:
-        rep.skipped.append(Skipped("instance", d.what, d.reason))
+        rep.skipped.append(Skipped("instance", d.what, d.reason, d.code))
     if instances:
         say("instances: %d read, %d after filtering and merging" % (len(instances), len(kept)))
     for it in kept:
@@ -188,7 +197,7 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
         dup = [s for s in m.semantic_in(room.id) if s.kind == OBJECT and s.label.strip().lower() == it.label
                and math.hypot(s.x - x, s.y - y) < opts.existing_radius_m]
         if dup:
-            skip("instance", what, "already in the map as %s in %s" % (dup[0].sid, _room_label(room)))
+            skip("instance", what, "already in the map as %s in %s" % (dup[0].sid, _room_label(room)), "exists")
             continue
         extra = OrderedDict([(K.Z, "%.3f" % alignment.height_above_floor(it.centroid[2], level)),
                              (K.INSTANCE_ID, it.id_text), (K.SOURCE, opts.source),
@@ -201,7 +210,8 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
     kfs = subsample(keyframes, opts.kf_min_dist_m, opts.kf_min_angle_rad)
     for k in keyframes:
         if k not in kfs:
-            rep.skipped.append(Skipped("keyframe", k.kid, "subsampled (a kept keyframe has about the same view)"))
+            rep.skipped.append(Skipped("keyframe", k.kid, "a kept keyframe has about the same view",
+                                       "subsampled"))
     if keyframes:
         say("keyframes: %d read, %d after subsampling" % (len(keyframes), len(kfs)))
     for i, k in enumerate(kfs):
@@ -217,24 +227,26 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
                 and math.hypot(s.x - x, s.y - y) < opts.kf_min_dist_m
                 and abs(wrap_angle(s.yaw - yaw)) < opts.kf_min_angle_rad]
         if near:
-            skip("keyframe", k.kid, "already in the map as %s" % near[0].sid)
+            skip("keyframe", k.kid, "already in the map as %s" % near[0].sid, "exists")
             continue
         if k.observed is not None:
             answer, source = k.observed, "keyframes"
         elif vlm is None:
-            skip("keyframe", k.kid, "no VLM (--vlm none) and no 'observed' answer in the keyframes file")
+            skip("keyframe", k.kid, "no VLM (--vlm none) and no 'observed' answer in the keyframes file",
+                 "no_vlm")
             continue
         else:
             say("viewpoints: %d/%d: asking %s about %s" % (i + 1, len(kfs), vlm.name, k.kid))
             try:
                 answer = vlm.observe(k.image)
             except Exception as e:  # noqa: BLE001 (ChatError, OSError, a broken client: one node, never the run)
-                skip("keyframe", k.kid, "VLM failed: %s" % (" ".join(str(e).split())[:300] or type(e).__name__))
+                msg = " ".join(str(e).split())[:300] or type(e).__name__
+                skip("keyframe", k.kid, "VLM failed: %s" % msg, "vlm_error")
                 continue
             source = "vlm:%s" % vlm.name
         items = parse_object_list(answer)
         if not items:
-            skip("keyframe", k.kid, "unusable VLM answer: %r" % (answer or "")[:100])
+            skip("keyframe", k.kid, "unusable VLM answer: %r" % (answer or "")[:100], "bad_answer")
             continue
         label = ", ".join(items)
         extra = OrderedDict([(K.YAW, "%.4f" % yaw), (K.Z, "%.3f" % alignment.height_above_floor(k.z, level)),
@@ -260,7 +272,7 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
                 c.objects.extend(new.objects)
                 c.observed.extend(new.observed)
             if not c.objects and not c.observed:
-                rep.skipped.append(Skipped("room", _room_label(a), "nothing mapped in it to describe"))
+                rep.skipped.append(Skipped("room", _room_label(a), "nothing mapped in it to describe", "empty"))
                 continue
             say("descriptions: %d/%d: %s" % (j + 1, len(rooms), _room_label(a)))
             text = summarizer.describe(c)
@@ -268,7 +280,7 @@ def enrich(m: OsmagMap, instances: Sequence[Instance], keyframes: Sequence[Keyfr
                 rep.warnings.append("%s: %s" % (_room_label(a), summarizer.last_warning))
                 log.warning("%s: %s", _room_label(a), summarizer.last_warning)
             if not text:
-                rep.skipped.append(Skipped("room", _room_label(a), "empty description"))
+                rep.skipped.append(Skipped("room", _room_label(a), "empty description", "empty"))
                 continue
             set_area_tags(m, a.id, {K.DESCRIPTION: text})
             rep.descriptions[_room_label(a)] = text

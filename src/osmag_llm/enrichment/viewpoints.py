@@ -165,7 +165,8 @@ def _read_csv(path: str) -> List[Dict[str, Any]]:
     return [{(k or "").strip(): (v.strip() if isinstance(v, str) else v) for k, v in r.items()} for r in rd]
 
 
-def subsample(kfs: Sequence[Keyframe], min_dist_m: float = 0.5, min_angle_rad: float = math.radians(30)) -> List[Keyframe]:
+def subsample(kfs: Sequence[Keyframe], min_dist_m: float = 0.5,
+              min_angle_rad: float = math.radians(30)) -> List[Keyframe]:
     """Greedy, in file order: keep a keyframe unless a kept one is within ``min_dist_m`` **and** looks within
     ``min_angle_rad`` of the same heading (then it would show the same view)."""
     kept = []  # type: List[Keyframe]
@@ -190,9 +191,10 @@ _PREFIX = re.compile(
 _REFUSAL = re.compile(r"^\s*(?:i'?m\s+sorry|sorry|i\s+(?:can(?:no|')t|am\s+unable|cannot)|unable\s+to|as\s+an\s+ai"
                       r"|i\s+do\s+not\s+see|i\s+don'?t\s+see|no\s+image)", re.I)
 _ITEM_LEAD = re.compile(r"^(?:[-*\u2022]+|\d+[.)]|\(?[a-z]\))\s*", re.I)
-_ARTICLE = re.compile(r"^(?:a|an|the|some|several|many|few|a\s+few|a\s+couple\s+of|couple\s+of|one|two|three|four|"
+_ARTICLE = re.compile(r"^(?:also|a|an|the|some|several|many|few|a\s+few|a\s+couple\s+of|couple\s+of|one|two|three|four|"
                       r"five|six|seven|eight|nine|ten|\d+|multiple|various)\s+", re.I)
-_NONE_ITEMS = {"none", "nothing", "n/a", "unknown", "no objects", "etc", "and so on", "others", "other objects"}
+_NONE_ITEMS = {"none", "nothing", "n/a", "unknown", "no objects", "etc", "and so on", "others", "other objects",
+               "other things", "things", "objects", "items", "other items", "more", "stuff"}
 MAX_ITEM_WORDS = 4
 
 
