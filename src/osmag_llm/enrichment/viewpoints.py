@@ -158,7 +158,7 @@ def _read_csv(path: str) -> List[Dict[str, Any]]:
         with open(path, encoding="utf-8", newline="") as f:
             text = f.read()
     except (OSError, UnicodeDecodeError) as e:
-        raise EnrichInputError(path, "cannot read the keyframes file: %s" % getattr(e, "strerror", None) or e)
+        raise EnrichInputError(path, "cannot read the keyframes file: %s" % (getattr(e, "strerror", None) or e))
     rd = csv.DictReader(io.StringIO(text))
     if not rd.fieldnames or "image" not in [h.strip() for h in rd.fieldnames]:
         raise EnrichInputError(path, "a CSV keyframes file needs a header row with an 'image' column")
