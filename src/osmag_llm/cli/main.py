@@ -5,6 +5,7 @@ binaries.
 """
 import argparse
 import json
+import os
 import sys
 from typing import List, Optional
 
@@ -177,6 +178,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     except MapError as e:
         sys.stderr.write("osmag %s: error: %s\n" % (args.cmd, e))
         return 1
+    except BrokenPipeError:  # e.g. `osmag strip MAP | head`: not an error
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
     except (ValueError, OSError) as e:
         sys.stderr.write("osmag %s: error: %s\n" % (args.cmd, e))
         return 1
