@@ -55,3 +55,28 @@ def estimate(map_pts: Sequence[Point], osmag_pts: Sequence[Point], with_scale: b
     t = Transform2D(ox - scale * (c * mx - s * my), oy - scale * (s * mx + c * my), yaw, scale)
     res = [math.hypot(q[0] - t.apply(p)[0], q[1] - t.apply(p)[1]) for p, q in zip(map_pts, osmag_pts)]
     return t, res
+
+
+def read_pairs(path: str, source: str = "map") -> List[Tuple[Point, Point]]:
+    """Point correspondences from a text file: one ``<source>_x <source>_y osmag_x osmag_y`` per line (spaces or
+    commas; ``#`` comments).  Errors name the file and line."""
+    pairs = []
+    try:
+        f = open(path, encoding="utf-8")
+    except OSError as e:
+        raise ValueError("%s: cannot read the transform pairs file: %s" % (path, e.strerror or e))
+    with f:
+        for n, line in enumerate(f, 1):
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            parts = line.replace(",", " ").split()
+            if len(parts) != 4:
+                raise ValueError("%s:%d: expected 4 numbers '%s_x %s_y osmag_x osmag_y', got %d fields"
+                                 % (path, n, source, source, len(parts)))
+            try:
+                v = [float(p) for p in parts]
+            except ValueError:
+                raise ValueError("%s:%d: not a number in '%s'" % (path, n, line))
+            pairs.append(((v[0], v[1]), (v[2], v[3])))
+    return pairs

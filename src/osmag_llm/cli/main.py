@@ -89,31 +89,12 @@ def cmd_dump(args) -> int:
     return 0
 
 
-def _read_pairs(path: str):
-    pairs = []
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.replace(",", " ").split()
-            if len(parts) != 4:
-                raise ValueError("%s:%d: expected 4 numbers 'map_x map_y osmag_x osmag_y', got %d fields"
-                                 % (path, n, len(parts)))
-            try:
-                vals = [float(v) for v in parts]
-            except ValueError:
-                raise ValueError("%s:%d: not a number in '%s'" % (path, n, line))
-            pairs.append(((vals[0], vals[1]), (vals[2], vals[3])))
-    return pairs
-
-
 def cmd_align(args) -> int:
-    from ..align import estimate
+    from ..align import estimate, read_pairs
     import math
     pairs = []
     if args.pairs:
-        pairs = _read_pairs(args.pairs)
+        pairs = read_pairs(args.pairs)
     for p in args.pair or []:
         pairs.append(((p[0], p[1]), (p[2], p[3])))
     t, res = estimate([a for a, _ in pairs], [b for _, b in pairs], with_scale=args.scale)

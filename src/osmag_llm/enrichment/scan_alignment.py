@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from ..align import Transform2D, estimate
+from ..align import Transform2D, estimate, read_pairs as _read_pairs
 
 
 def wrap_angle(a: float) -> float:
@@ -96,26 +96,8 @@ def parse_floor_heights(text: str) -> Dict[str, float]:
 
 
 def read_pairs(path: str) -> List[Tuple[Tuple[float, float], Tuple[float, float]]]:
-    pairs = []
-    try:
-        f = open(path, encoding="utf-8")
-    except OSError as e:
-        raise ValueError("%s: cannot read the transform pairs file: %s" % (path, e.strerror or e))
-    with f:
-        for n, line in enumerate(f, 1):
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.replace(",", " ").split()
-            if len(parts) != 4:
-                raise ValueError("%s:%d: expected 4 numbers 'scan_x scan_y osmag_x osmag_y', got %d fields"
-                                 % (path, n, len(parts)))
-            try:
-                v = [float(p) for p in parts]
-            except ValueError:
-                raise ValueError("%s:%d: not a number in '%s'" % (path, n, line))
-            pairs.append(((v[0], v[1]), (v[2], v[3])))
-    return pairs
+    """``scan_x scan_y osmag_x osmag_y`` per line (see :func:`osmag_llm.align.read_pairs`)."""
+    return _read_pairs(path, "scan")
 
 
 def transform_from_pairs(pairs: Sequence[Tuple[Tuple[float, float], Tuple[float, float]]],
