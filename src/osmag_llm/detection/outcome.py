@@ -19,6 +19,7 @@ PREEMPTED = 6
 TIMEOUT = 7
 TF_ERROR = 8
 CAMERA_ERROR = 9
+BAD_GOAL = 10          # non-finite look_hint / pan angles / timeout, unknown mode: nothing moved
 
 NAMES = {
     SUCCESS: 'SUCCESS',
@@ -31,6 +32,7 @@ NAMES = {
     TIMEOUT: 'TIMEOUT',
     TF_ERROR: 'TF_ERROR',
     CAMERA_ERROR: 'CAMERA_ERROR',
+    BAD_GOAL: 'BAD_GOAL',
 }
 
 # actionlib terminal states (names of actionlib_msgs/GoalStatus constants)

@@ -16,17 +16,22 @@ TIMEOUT = 6             # the goal's overall time limit ran out
 BAD_QUERY = 7           # empty or unusable query
 OTHER_LEVEL = 8         # every response node is on a level the robot is not on
 INTERNAL_ERROR = 9      # a bug: the message says what
+BAD_GOAL = 10           # a goal field out of range (budget, timeout): nothing moved
+BUDGET_EXHAUSTED = 11   # budget_rooms or budget_distance_m spent before the object was found
+SYSTEM_UNAVAILABLE = 12  # a systemic failure (no tf, no navigator, no detector) after a bounded wait
 
 OUTCOME_NAMES = {SUCCESS: 'SUCCESS', NOT_FOUND: 'NOT_FOUND', RETRIEVAL_FAILED: 'RETRIEVAL_FAILED',
                  NAVIGATION_FAILED: 'NAVIGATION_FAILED', DETECTION_FAILED: 'DETECTION_FAILED', PREEMPTED: 'PREEMPTED',
                  TIMEOUT: 'TIMEOUT', BAD_QUERY: 'BAD_QUERY', OTHER_LEVEL: 'OTHER_LEVEL',
-                 INTERNAL_ERROR: 'INTERNAL_ERROR'}
+                 INTERNAL_ERROR: 'INTERNAL_ERROR', BAD_GOAL: 'BAD_GOAL', BUDGET_EXHAUSTED: 'BUDGET_EXHAUSTED',
+                 SYSTEM_UNAVAILABLE: 'SYSTEM_UNAVAILABLE'}
 
 # ---- states (feedback.state) ------------------------------------------------------------------------------------
 RETRIEVING = 'RETRIEVING'
 APPROACHING = 'APPROACHING'     # computing the approach pose of a node
 NAVIGATING = 'NAVIGATING'
 DETECTING = 'DETECTING'
+CHANGING_LEVEL = 'CHANGING_LEVEL'  # riding a level connector (ChangeLevel action)
 DONE = 'DONE'
 
 # ---- per-node visit status ----------------------------------------------------------------------------------------
