@@ -31,6 +31,19 @@ viewpoint_hint_distance_m: 1.5    # look hint of a viewpoint: this far ahead of 
 hint_height_m: 0.75
 object_look_hint: true
 
+# search past the first answer (docs/executive.md, "Rounds, budget, cost order")
+budget_rooms: 12                  # rooms a search may visit (a goal's 0 = this; 0 here = no limit)
+budget_distance_m: 0.0            # metres a search may drive (a goal's 0 = this; 0 here = no limit)
+max_rounds: 6                     # retrieval rounds before the sweep
+sweep: true                       # last round: the remaining rooms by room-type probability
+order: cost                       # cost: likelihood against travel cost | rank: the answer's order
+rank_decay: 0.6                   # likelihood of the answer's k-th room ~ rank_decay^(k-1)
+room_search_cost_m: 8.0           # searching a room costs this many metres of travel (cost order)
+level_change_cost_m: 30.0         # a room on another level costs this much more (cost order)
+on_the_way: true                  # watch the camera while driving (detect_object mode WATCH)
+system_wait_s: 30.0               # bounded wait for tf, the map and the servers before a search
+record_observations: true         # send seen / missed to the observations writer (when ~observations_file)
+
 approach:                         # fallback approach poses (no osmag/approach_pose service)
   distance: 1.0                   # m from an object node
   min_distance: 0.6

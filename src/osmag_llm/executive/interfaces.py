@@ -1,20 +1,71 @@
 """What the search executive needs from the robot, as small interfaces (the ROS side implements them with the
-``retrieve_nodes`` service, ``osmag/approach_pose`` or the map, ``move_base`` and ``detect_object``; the tests with
-fakes).  ``should_stop()`` turns true on preemption or when the goal's time is up: a step polls it while it waits,
-cancels what it started and raises :class:`~osmag_llm.executive.types.Preempted`.
+``retrieve_nodes`` service, ``osmag/approach_pose`` or the map, ``move_base``, ``detect_object``,
+``osmag/path_lengths`` and ``change_level``; the evaluators and tests with in-process fakes).
+
+``should_stop()`` turns true on preemption or when the goal's time is up: a step polls it while it waits,
+cancels what it started and raises :class:`~osmag_llm.executive.types.Preempted`.  A step that finds the system
+itself unusable (no tf, no move_base / detect_object server after the bounded wait) raises
+:class:`~osmag_llm.executive.types.SystemUnavailable`: the search then ends with one SYSTEM_UNAVAILABLE outcome
+instead of charging the failure to every response node.
+
+Only ``Retriever.retrieve``, ``Approacher.approach``, ``Navigator.navigate`` and ``Detector.detect`` must be
+implemented; every other method has a working default, so an implementation written for the first executive
+(one answer, rank order) still runs unchanged.
 """
-from typing import Callable, Optional, Tuple
+import math
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional, Sequence, Tuple
 
 from .types import Answer, DetectResult, NavResult, Pose2D, ResponseNode
 
 StopFn = Callable[[], bool]
 LookHint = Optional[Tuple[str, Tuple[float, float, float]]]     # (frame_id, (x, y, z)) or None
+UNREACHABLE = -1.0
+
+
+@dataclass
+class RetrieveRequest:
+    """One retrieval round (the fields of ``srv/RetrieveNodes.srv``)."""
+    query: str
+    mode: str = ''
+    timeout_s: float = 30.0
+    robot_level: str = ''                                       # '' = unknown
+    exclude_node_ids: List[str] = field(default_factory=list)   # searched, not found: never answered again
+    searched_room_ids: List[str] = field(default_factory=list)  # searched rooms: ranked lower
+    max_rooms: int = 0                                          # 0 = the retriever's default (3)
+    max_nodes_per_room: int = 0                                 # 0 = the retriever's default (3)
+    round: int = 1                                              # 1 = the first answer
 
 
 class Retriever(object):
     def retrieve(self, query: str, mode: str, timeout_s: float, should_stop: StopFn) -> Answer:
         """Response nodes, most likely first; raises RetrievalError (BadQuery for an unusable query)."""
         raise NotImplementedError
+
+    def retrieve_round(self, request: RetrieveRequest, should_stop: StopFn) -> Answer:
+        """A round with what was searched.  Default: :meth:`retrieve` with the excluded nodes dropped from the
+        answer (a retriever that honours the exclusions itself overrides this)."""
+        ans = self.retrieve(request.query, request.mode, request.timeout_s, should_stop)
+        return drop_excluded(ans, request.exclude_node_ids)
+
+    def sweep_rooms(self, query: str, object_name: str, robot_level: str, searched_room_ids: Sequence[str],
+                    timeout_s: float) -> List[Tuple[ResponseNode, float]]:
+        """The last round: every room not yet searched as a kind ``room`` node with the probability that the
+        object is there (from the room type), most likely first.  Default: none (no sweep)."""
+        return []
+
+
+def drop_excluded(answer: Answer, exclude_node_ids: Sequence[str]) -> Answer:
+    """``answer`` without the nodes whose id is in ``exclude_node_ids`` (message notes how many were dropped)."""
+    ex = set(exclude_node_ids or ())
+    if not ex:
+        return answer
+    kept = [n for n in answer.nodes if n.node_id not in ex]
+    dropped = len(answer.nodes) - len(kept)
+    msg = answer.message
+    if dropped:
+        msg = (msg + '; ' if msg else '') + 'dropped %d searched node(s)' % dropped
+    return Answer(kept, answer.ok, msg, answer.backend, answer.fallback_used)
 
 
 class Approacher(object):
@@ -25,11 +76,87 @@ class Approacher(object):
 
 class Navigator(object):
     def navigate(self, pose: Pose2D, timeout_s: float, should_stop: StopFn) -> NavResult:
-        """Drive to ``pose``; NavResult(ok=False, message) when it cannot (or not within ``timeout_s``)."""
+        """Drive to ``pose``; NavResult(ok=False, message) when it cannot (or not within ``timeout_s``).
+        ``should_stop`` also turns true when a detection on the way hit: the navigator then stops the robot
+        where it is and returns (the executive confirms the hit)."""
         raise NotImplementedError
+
+    def robot_pose(self) -> Optional[Pose2D]:
+        """The robot's pose in the map's frame, None when unknown (then the cost order uses the last goal)."""
+        return None
+
+    def can_change_level(self) -> bool:
+        """True when :meth:`change_level` can take the robot to another level."""
+        return False
+
+    def change_level(self, to_level: str, timeout_s: float, should_stop: StopFn) -> NavResult:
+        """Take the robot to ``to_level`` (through a connector area: the ``ChangeLevel`` action)."""
+        return NavResult(False, 'this navigator cannot change level')
+
+
+class PathLengths(object):
+    """Planned path lengths from one start to many goals (``osmag/path_lengths``), ``UNREACHABLE`` (-1) for a goal
+    without a path.  ``start_level`` / ``goal_levels`` '' = the robot's level."""
+
+    def lengths(self, start: Pose2D, goals: Sequence[Pose2D], start_level: str = '',
+                goal_levels: Optional[Sequence[str]] = None, timeout_s: float = 5.0) -> List[float]:
+        raise NotImplementedError
+
+
+class EuclideanPathLengths(PathLengths):
+    """Straight-line distances (the fallback when no planner answers); a goal on another level costs
+    ``level_change_m`` more."""
+
+    def __init__(self, level_change_m: float = 30.0):
+        self.level_change_m = float(level_change_m)
+
+    def lengths(self, start, goals, start_level='', goal_levels=None, timeout_s=5.0):
+        out = []
+        for i, g in enumerate(goals):
+            d = math.hypot(g.x - start.x, g.y - start.y)
+            gl = goal_levels[i] if goal_levels and i < len(goal_levels) else ''
+            if gl and start_level and gl != start_level:
+                d += self.level_change_m
+            out.append(d)
+        return out
 
 
 class Detector(object):
     def detect(self, object_name: str, look_hint: LookHint, timeout_s: float, should_stop: StopFn) -> DetectResult:
         """Look for the object from where the robot stands; DetectResult(ok=False) when the detection failed."""
         raise NotImplementedError
+
+    # ---- detection on the way (DetectObject mode WATCH); default: none
+    def watch_start(self, object_name: str, timeout_s: float) -> bool:
+        """Start checking the forward camera stream while driving; False when this detector cannot."""
+        return False
+
+    def watch_hit(self) -> Optional[DetectResult]:
+        """The hit of the running watch, None while there is none (polled by the navigation's ``should_stop``)."""
+        return None
+
+    def watch_stop(self) -> None:
+        """End the running watch (idempotent)."""
+
+
+class ObservationSink(object):
+    """Where the search's outcomes go (the observations file beside the map, docs/executive.md)."""
+
+    def seen(self, node: ResponseNode, object_name: str, position: Tuple[float, float, float], level: str,
+             confidence: float) -> None:
+        """The object was seen at ``position`` (map frame), from response node ``node``."""
+
+    def missed(self, node: ResponseNode, object_name: str) -> None:
+        """The robot looked at ``node`` (where the map puts it) and did not see it."""
+
+    def commit(self) -> str:
+        """Write what was recorded; '' when it worked (or nothing to write), else the failure in one line."""
+        return ''
+
+
+class SystemCheck(object):
+    """Before a search: wait (bounded) until tf map<->base, the map and the servers are there."""
+
+    def wait_ready(self, timeout_s: float, should_stop: StopFn) -> str:
+        """'' when ready, else what is missing after the wait (the search ends SYSTEM_UNAVAILABLE)."""
+        return ''

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from typing import Callable, List, Optional
 
 from . import types as t
-from .interfaces import Approacher, Detector, LookHint, Navigator, Retriever
+from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
+                         Retriever, SystemCheck)
 
 log = logging.getLogger('osmag_llm.executive')
 
@@ -36,6 +37,18 @@ class ExecutiveConfig:
     viewpoint_hint_distance_m: float = 1.5  # look hint of a viewpoint: this far ahead of its pose
     hint_height_m: float = 0.75             # height of viewpoint look hints, and of object hints without z
     object_look_hint: bool = True           # object nodes: look at the node first
+    # ---- search past the first answer (docs/executive.md, "Rounds and budget")
+    budget_rooms: int = 12                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
+    budget_distance_m: float = 0.0          # metres the search may drive (a goal's 0 = this; 0 here = no limit)
+    max_rounds: int = 6                     # retrieval rounds before the sweep (1 = the first answer only)
+    sweep: bool = True                      # a last round over the remaining rooms by room-type probability
+    order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
+    rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)
+    room_search_cost_m: float = 8.0         # cost of searching a room, in metres of travel (cost order)
+    level_change_cost_m: float = 30.0       # extra cost of a room on another level (cost order)
+    on_the_way: bool = True                 # watch the camera while driving (when the detector can)
+    system_wait_s: float = 30.0             # bounded wait for tf / map / servers before a search
+    record_observations: bool = True        # tell the observation sink (when there is one) what was seen / missed
 
     @classmethod
     def from_dict(cls, d):
@@ -51,6 +64,15 @@ class ExecutiveConfig:
         for k in ('retrieve_timeout_s', 'approach_timeout_s', 'navigation_timeout_s', 'detection_timeout_s'):
             if getattr(cfg, k) <= 0:
                 raise ValueError('executive parameter %s must be > 0' % k)
+        for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'room_search_cost_m', 'level_change_cost_m',
+                  'system_wait_s', 'total_timeout_s', 'max_nodes'):
+            v = getattr(cfg, k)
+            if not math.isfinite(v) or v < 0:
+                raise ValueError('executive parameter %s must be finite and >= 0, got %r' % (k, v))
+        if cfg.order not in ('cost', 'rank'):
+            raise ValueError("executive parameter order must be 'cost' or 'rank', got %r" % cfg.order)
+        if not 0.0 < cfg.rank_decay <= 1.0:
+            raise ValueError('executive parameter rank_decay must be in (0, 1], got %r' % cfg.rank_decay)
         return cfg
 
 
@@ -101,7 +123,9 @@ class SearchExecutive(object):
     def __init__(self, retriever: Retriever, approacher: Approacher, navigator: Navigator, detector: Detector,
                  config: Optional[ExecutiveConfig] = None, odometer: Optional[Callable[[], float]] = None,
                  current_level: Optional[Callable[[], str]] = None, clock: Callable[[], float] = time.monotonic,
-                 on_progress: Optional[Callable[[str, int, t.SearchResult], None]] = None):
+                 on_progress: Optional[Callable[[str, int, t.SearchResult], None]] = None,
+                 path_lengths: Optional[PathLengths] = None, observations: Optional[ObservationSink] = None,
+                 system_check: Optional[SystemCheck] = None):
         self.retriever = retriever
         self.approacher = approacher
         self.navigator = navigator
@@ -111,6 +135,9 @@ class SearchExecutive(object):
         self.current_level = current_level or (lambda: '')
         self.clock = clock
         self.on_progress = on_progress
+        self.path_lengths = path_lengths or EuclideanPathLengths(self.cfg.level_change_cost_m)
+        self.observations = observations
+        self.system_check = system_check
 
     # ------------------------------------------------------------------ helpers
     def _progress(self, state, index, result):

@@ -44,6 +44,15 @@ SKIPPED_LEVEL = 'skipped_other_level'
 SKIPPED_REVISIT = 'skipped_already_searched'
 PENDING = 'pending'
 INTERRUPTED = 'interrupted'         # preempted or timed out during this node
+SKIPPED_BUDGET = 'skipped_budget'   # not searched: the budget was spent
+
+# ---- how a retrieval round ended (SearchResult.rounds) -----------------------------------------------------------
+ROUND_FOUND = 'found'
+ROUND_EXHAUSTED = 'nodes exhausted'
+ROUND_BUDGET = 'budget spent'
+ROUND_EMPTY = 'no new node'
+ROUND_INTERRUPTED = 'interrupted'
+ROUND_SYSTEM = 'system unavailable'
 
 
 def outcome_name(outcome: int) -> str:
@@ -65,6 +74,11 @@ class BadQuery(RetrievalError):
 
 class Preempted(Exception):
     """The goal was cancelled while a step ran."""
+
+
+class SystemUnavailable(Exception):
+    """A systemic failure (no tf, no navigator / detector server after the bounded wait): the search ends with
+    SYSTEM_UNAVAILABLE instead of charging it to each response node."""
 
 
 @dataclass
@@ -133,6 +147,25 @@ class Visit:
     pose: Optional[Pose2D] = None
     path_length_m: float = 0.0
     duration_s: float = 0.0
+    round: int = 1                  # the retrieval round that answered this node
+    on_the_way: bool = False        # found while driving towards this node
+
+
+@dataclass
+class Round:
+    """One retrieval round: its answer's rooms and nodes and why it ended."""
+    index: int                      # 1 = the first answer
+    source: str = 'retrieval'       # retrieval | sweep
+    room_ids: List[str] = field(default_factory=list)
+    room_names: List[str] = field(default_factory=list)
+    node_ids: List[str] = field(default_factory=list)
+    ended: str = ''                 # ROUND_*
+    message: str = ''
+
+    def line(self) -> str:
+        return 'round %d (%s): rooms [%s] nodes [%s]: %s%s' % (
+            self.index, self.source, ', '.join(self.room_names), ', '.join(self.node_ids), self.ended or '-',
+            ' - %s' % self.message if self.message else '')
 
 
 @dataclass
@@ -147,7 +180,11 @@ class SearchResult:
     path_length_m: float = 0.0
     elapsed_s: float = 0.0
     visits: List[Visit] = field(default_factory=list)
-    answer: Optional[Answer] = None
+    answer: Optional[Answer] = None     # the first round's answer
+    rounds: List[Round] = field(default_factory=list)
+    rooms_visited: int = 0              # distinct rooms where the robot arrived at a node
+    found_on_the_way: bool = False      # seen while driving, confirmed by a detection at that pose
+    observation_message: str = ''       # '' or why the observations could not be written
 
     @property
     def outcome_name(self) -> str:
