@@ -8,7 +8,7 @@ import sys
 NODE_NAME = "retrieval_server"
 SETTINGS = ("backend", "mode", "token_budget", "max_rooms", "max_nodes_per_room", "prompt_dir", "model_dir",
             "cache_dir", "response_cache", "fallback", "max_output_tokens", "chat", "offline")
-COLORS = [(0.90, 0.10, 0.10), (1.00, 0.55, 0.00), (0.95, 0.85, 0.10), (0.20, 0.70, 0.30), (0.20, 0.50, 0.90)]
+TEXT_SIZE = 0.45  # m: label height (>= 12 px at the rviz default view; docs/monitoring.md)
 
 
 def to_response(res, frame_id: str, stamp=None):
@@ -52,7 +52,8 @@ def markers(res, frame_id: str, scale: float = 0.4, stamp=None):
     for n in res.nodes:
         if n.room_id not in rooms:
             rooms.append(n.room_id)
-        c = COLORS[min(rooms.index(n.room_id), len(COLORS) - 1)]
+        from osmag_llm.monitoring.colors import answer_rgb
+        c = answer_rgb(rooms.index(n.room_id))
         s = max(0.15, scale * (1.0 - 0.07 * (n.rank - 1)))
         for kind in ("sphere", "text"):
             m = Marker()
@@ -72,7 +73,7 @@ def markers(res, frame_id: str, scale: float = 0.4, stamp=None):
             else:
                 m.type = Marker.TEXT_VIEW_FACING
                 m.pose.position.z = n.z + s + 0.15
-                m.scale.z = 0.25
+                m.scale.z = TEXT_SIZE
                 m.color.r = m.color.g = m.color.b = 1.0
                 lab = n.label if len(n.label) <= 28 else n.label[:25] + "..."
                 m.text = "#%d %s" % (n.rank, lab)
@@ -129,6 +130,9 @@ class RetrievalServer:
                     raise _Fatal("offline retriever unavailable: %s" % e)
                 rospy.logwarn("retrieval_server: no offline fallback: %s", e)
         self.pub = rospy.Publisher("~answer_markers", MarkerArray, queue_size=1, latch=True)
+        from std_msgs.msg import String
+        self._String = String
+        self.answer_pub = rospy.Publisher("~last_answer", String, queue_size=1, latch=True)  # JSON, search_monitor
         self.srv = rospy.Service("retrieve_nodes", RetrieveNodes, self.handle)
         rospy.loginfo("retrieval_server: %s, backend %s, mode %s; %d rooms, %d semantic nodes; serving %s",
                       map_file, cfg.backend, cfg.mode, len(self.retriever.ix.rooms),
@@ -148,6 +152,8 @@ class RetrievalServer:
         stamp = rospy.Time.now()
         try:
             self.pub.publish(markers(res, self.frame_id, self.marker_scale, stamp))
+            import json
+            self.answer_pub.publish(self._String(data=json.dumps(res.to_dict())))
         except Exception as e:  # noqa: BLE001 (visualisation only)
             rospy.logwarn("retrieval_server: cannot publish markers: %s", e)
         return to_response(res, self.frame_id, stamp)
