@@ -5,6 +5,17 @@ from typing import List, Sequence, Tuple
 Point = Tuple[float, float]
 
 
+def signed_area(poly: Sequence[Point]) -> float:
+    """Shoelace area, positive when the ring runs counter-clockwise (exact for integer coordinates)."""
+    s = 0.0
+    n = len(poly)
+    for i in range(n):
+        x1, y1 = poly[i]
+        x2, y2 = poly[(i + 1) % n]
+        s += x1 * y2 - x2 * y1
+    return s * 0.5
+
+
 def polygon_area(poly: Sequence[Point]) -> float:
     """Unsigned shoelace area."""
     s = 0.0
