@@ -12,7 +12,7 @@ from osmag_llm.sim import (HeadGeometry, Intrinsics, SimParams, Simulator, Trans
                            WorldError, build_world, camera_pose, level_walls, load_world, raycast, segment_blocked,
                            visible_objects)
 from osmag_llm.sim.robot import BaseLimits, DiffDriveBase, PanTiltHead
-from osmag_llm.sim.walls import distance_to_walls
+from osmag_llm.map.walls import distance_to_walls
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 TWO_ROOMS = os.path.join(REPO, 'test', 'data', 'maps', 'two_rooms.osm')     # room_a x 0..5, room_b x 5..10,

@@ -18,7 +18,7 @@ import math
 from typing import Dict, List, Optional, Tuple
 
 from osmag_llm.map.geometry import interior_point, point_in_polygon, polygon_centroid
-from osmag_llm.sim.walls import distance_to_walls, level_walls, segment_blocked
+from osmag_llm.map.walls import distance_to_walls, level_walls, segment_blocked
 
 from .interfaces import Approacher
 from .types import Pose2D, ResponseNode, StepError

@@ -5,7 +5,7 @@ a planar laser, and which objects the camera sees (the ``VisibleObjects`` servic
 """
 from .camera import HeadGeometry, Intrinsics, Sighting, VisibilityParams, camera_pose, visible_objects
 from .simulator import SimParams, Simulator, Transform2D
-from .walls import level_walls, raycast, segment_blocked
+from osmag_llm.map.walls import level_walls, raycast, segment_blocked
 from .world import Obstacle, StartPose, World, WorldError, WorldObject, build_world, load_world
 
 __all__ = ["HeadGeometry", "Intrinsics", "Sighting", "VisibilityParams", "camera_pose", "visible_objects",

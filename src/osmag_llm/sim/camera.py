@@ -21,7 +21,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .walls import segment_blocked
+from osmag_llm.map.walls import segment_blocked
 
 # optical frame axes in the camera link frame: x_opt = -y_link, y_opt = -z_link, z_opt = x_link
 R_LINK_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])

@@ -15,7 +15,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .camera import Intrinsics, project_box
-from .walls import raycast
+from osmag_llm.map.walls import raycast
 
 
 class Renderer(object):

@@ -7,7 +7,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .walls import distance_to_walls
+from osmag_llm.map.walls import distance_to_walls
 
 
 def wrap(a: float) -> float:

@@ -12,7 +12,7 @@ import numpy as np
 from .camera import HeadGeometry, Intrinsics, Sighting, VisibilityParams, camera_pose, visible_objects
 from .render import Renderer
 from .robot import BaseLimits, DiffDriveBase, PanTiltHead, wrap
-from .walls import raycast
+from osmag_llm.map.walls import raycast
 
 
 @dataclass

@@ -29,7 +29,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from osmag_llm.map import OBJECT, load_map
 
-from .walls import box_edges, level_walls
+from osmag_llm.map.walls import box_edges, level_walls
 
 #: (width, depth, height) in metres by label word; the first key contained in a label wins
 DEFAULT_SIZES = [
