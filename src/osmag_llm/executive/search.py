@@ -1,11 +1,13 @@
-"""The search executive's state machine (ROS-free): query -> response nodes -> for each node in order:
-approach pose -> navigate -> detect -> stop at the first found.
+"""The search executive's state machine (ROS-free): query -> rounds of retrieval -> for each room (expected-cost
+order) and each of its nodes: approach pose -> navigate (watching on the way) -> detect -> stop at the first found,
+or when the budget is spent.
 
-    RETRIEVING ─▶ for each node:  [other level? skip] ─▶ APPROACHING ─▶ [searched from here already? skip]
-                                  ─▶ NAVIGATING ─▶ DETECTING ─▶ found: DONE (SUCCESS)
-    failures per node (no approach pose, navigation failed, detection error) skip to the next node;
-    after the last node: NOT_FOUND / NAVIGATION_FAILED / DETECTION_FAILED / OTHER_LEVEL (the first that applies
-    in the order: any node searched, any navigation tried, any detection tried, all on other levels).
+    [system ready?] ─▶ round r: RETRIEVING (with what was searched) ─▶ approach poses of the new nodes
+      ─▶ next room by likelihood / travel cost ─▶ for its nodes: [other level?] [searched from here?]
+         ─▶ NAVIGATING (WATCH on the way: a hit stops the robot, a detection there confirms) ─▶ DETECTING
+      ─▶ round r+1 ... ─▶ a last round: the sweep of the remaining rooms by room-type probability
+    end: SUCCESS | BUDGET_EXHAUSTED | NOT_FOUND / NAVIGATION_FAILED / DETECTION_FAILED / OTHER_LEVEL
+         | SYSTEM_UNAVAILABLE (a step raised SystemUnavailable) | PREEMPTED | TIMEOUT | BAD_GOAL | BAD_QUERY
 
 Preemption and the overall time limit are checked before every step and polled by the steps themselves
 (``should_stop``); each step has its own timeout.  Nothing raises out of :meth:`SearchExecutive.run`.
@@ -13,77 +15,42 @@ Preemption and the overall time limit are checked before every step and polled b
 import logging
 import math
 import time
-from dataclasses import dataclass
 from typing import Callable, List, Optional
 
 from . import types as t
+from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is imported from here by its users
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
-                         Retriever, SystemCheck)
+                         RetrieveRequest, Retriever, SystemCheck)
+from .ordering import CostOrder, group_rooms
 
 log = logging.getLogger('osmag_llm.executive')
 
 
-@dataclass
-class ExecutiveConfig:
-    retrieve_timeout_s: float = 30.0        # per retrieve_nodes call
-    approach_timeout_s: float = 5.0         # per approach pose
-    navigation_timeout_s: float = 120.0     # per move_base goal
-    detection_timeout_s: float = 60.0       # per detect_object goal
-    total_timeout_s: float = 0.0            # whole goal (0 = none)
-    max_nodes: int = 0                      # search at most this many response nodes (0 = all)
-    skip_other_levels: bool = True          # nodes not on the robot's level are skipped (no level change)
-    revisit_radius_m: float = 0.3           # skip a node whose approach pose is this close to one searched already
-    revisit_yaw_rad: float = 0.8            # ... and turned less than this from it
-    viewpoint_hint_distance_m: float = 1.5  # look hint of a viewpoint: this far ahead of its pose
-    hint_height_m: float = 0.75             # height of viewpoint look hints, and of object hints without z
-    object_look_hint: bool = True           # object nodes: look at the node first
-    # ---- search past the first answer (docs/executive.md, "Rounds and budget")
-    budget_rooms: int = 12                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
-    budget_distance_m: float = 0.0          # metres the search may drive (a goal's 0 = this; 0 here = no limit)
-    max_rounds: int = 6                     # retrieval rounds before the sweep (1 = the first answer only)
-    sweep: bool = True                      # a last round over the remaining rooms by room-type probability
-    order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
-    rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)
-    room_search_cost_m: float = 8.0         # cost of searching a room, in metres of travel (cost order)
-    level_change_cost_m: float = 30.0       # extra cost of a room on another level (cost order)
-    on_the_way: bool = True                 # watch the camera while driving (when the detector can)
-    system_wait_s: float = 30.0             # bounded wait for tf / map / servers before a search
-    record_observations: bool = True        # tell the observation sink (when there is one) what was seen / missed
-
-    @classmethod
-    def from_dict(cls, d):
-        cfg = cls()
-        for k, v in (d or {}).items():
-            if not hasattr(cfg, k):
-                raise ValueError('unknown executive parameter %r' % k)
-            cur = getattr(cfg, k)
-            try:
-                setattr(cfg, k, type(cur)(v) if not isinstance(cur, bool) else _as_bool(v, k))
-            except (TypeError, ValueError):
-                raise ValueError('executive parameter %s: %r is not a %s' % (k, v, type(cur).__name__))
-        for k in ('retrieve_timeout_s', 'approach_timeout_s', 'navigation_timeout_s', 'detection_timeout_s'):
-            if getattr(cfg, k) <= 0:
-                raise ValueError('executive parameter %s must be > 0' % k)
-        for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'room_search_cost_m', 'level_change_cost_m',
-                  'system_wait_s', 'total_timeout_s', 'max_nodes'):
-            v = getattr(cfg, k)
-            if not math.isfinite(v) or v < 0:
-                raise ValueError('executive parameter %s must be finite and >= 0, got %r' % (k, v))
-        if cfg.order not in ('cost', 'rank'):
-            raise ValueError("executive parameter order must be 'cost' or 'rank', got %r" % cfg.order)
-        if not 0.0 < cfg.rank_decay <= 1.0:
-            raise ValueError('executive parameter rank_decay must be in (0, 1], got %r' % cfg.rank_decay)
-        return cfg
+class _Budget(Exception):
+    """The room or distance budget is spent."""
 
 
-def _as_bool(v, k):
-    if isinstance(v, bool):
-        return v
-    if isinstance(v, str) and v.lower() in ('true', 'false', '1', '0', 'yes', 'no'):
-        return v.lower() in ('true', '1', 'yes')
-    if isinstance(v, int):
-        return bool(v)
-    raise ValueError(k)
+class _Stop(object):
+    """Preemption, the goal's deadline and the distance budget of one search."""
+
+    def __init__(self, clock, deadline, requested, odo, budget_m):
+        self.clock, self.deadline, self.requested, self.odo, self.budget_m = clock, deadline, requested, odo, budget_m
+        self.odo0 = odo()
+
+    def expired(self):
+        return self.clock() >= self.deadline
+
+    def __call__(self):
+        return bool(self.requested()) or self.expired()
+
+    def driven(self):
+        return max(0.0, self.odo() - self.odo0)
+
+    def over_distance(self):
+        return self.budget_m > 0 and self.driven() >= self.budget_m
+
+    def remaining(self, cap):
+        return max(0.01, min(cap, self.deadline - self.clock()))
 
 
 def object_of_query(query: str, room_names=()) -> str:
@@ -118,6 +85,20 @@ def look_hint(node: t.ResponseNode, pose: t.Pose2D, cfg: ExecutiveConfig) -> Loo
     return None
 
 
+
+def check_budget(budget_rooms, budget_distance_m, timeout_s=0.0) -> str:
+    """'' when the goal's budget fields are usable, else why not (BAD_GOAL)."""
+    for name, v in (('budget_rooms', budget_rooms), ('budget_distance_m', budget_distance_m),
+                    ('timeout_s', timeout_s)):
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            return '%s must be a number, got %r' % (name, v)
+        if not math.isfinite(f) or f < 0:
+            return '%s must be finite and >= 0 (0 = the default), got %r' % (name, v)
+    return ''
+
+
 class SearchExecutive(object):
 
     def __init__(self, retriever: Retriever, approacher: Approacher, navigator: Navigator, detector: Detector,
@@ -138,6 +119,7 @@ class SearchExecutive(object):
         self.path_lengths = path_lengths or EuclideanPathLengths(self.cfg.level_change_cost_m)
         self.observations = observations
         self.system_check = system_check
+        self.order = None       # the CostOrder of the last run (its ``calls`` count path-length requests)
 
     # ------------------------------------------------------------------ helpers
     def _progress(self, state, index, result):
@@ -147,113 +129,375 @@ class SearchExecutive(object):
             except Exception:  # noqa: BLE001 - a broken feedback publisher must not end the search
                 log.exception('executive: progress callback failed')
 
-    def run(self, query: str, mode: str = '', object_name: str = '',
-            should_stop: Optional[Callable[[], bool]] = None) -> t.SearchResult:
-        start = self.clock()
-        odo0 = self._odo()
-        res = t.SearchResult()
-        stop_requested = should_stop or (lambda: False)
-        deadline = start + self.cfg.total_timeout_s if self.cfg.total_timeout_s > 0 else float('inf')
-
-        def expired():
-            return self.clock() >= deadline
-
-        def stop():
-            return bool(stop_requested()) or expired()
-
-        def remaining(cap):
-            return max(0.01, min(cap, deadline - self.clock()))
-
-        try:
-            self._run(query, mode, object_name, res, stop, stop_requested, expired, remaining)
-        except t.Preempted as exc:
-            self._interrupted(res, stop_requested, expired, str(exc))
-        except Exception as exc:  # noqa: BLE001 - the action must answer, whatever happened
-            log.exception('executive: search for %r failed', query)
-            res.outcome, res.found = t.INTERNAL_ERROR, False
-            res.message = 'internal error: %s: %s' % (type(exc).__name__, exc)
-        res.elapsed_s = self.clock() - start
-        res.path_length_m = max(0.0, self._odo() - odo0)
-        self._progress(t.DONE, -1, res)
-        return res
-
     def _odo(self):
         try:
             return float(self.odometer())
         except Exception:  # noqa: BLE001
             return 0.0
 
-    def _interrupted(self, res, stop_requested, expired, message):
-        if stop_requested():
+    def run(self, query: str, mode: str = '', object_name: str = '', should_stop: Optional[Callable[[], bool]] = None,
+            budget_rooms=0, budget_distance_m=0.0, timeout_s=0.0) -> t.SearchResult:
+        """One search.  ``budget_rooms`` / ``budget_distance_m`` / ``timeout_s``: 0 = the config's; negative, NaN
+        or inf -> BAD_GOAL."""
+        start = self.clock()
+        res = t.SearchResult()
+        bad = check_budget(budget_rooms, budget_distance_m, timeout_s)
+        if bad:
+            res.outcome, res.message = t.BAD_GOAL, 'bad goal: %s' % bad
+            self._progress(t.DONE, -1, res)
+            return res
+        total = float(timeout_s) or self.cfg.total_timeout_s
+        rooms = int(budget_rooms) or self.cfg.budget_rooms
+        dist = float(budget_distance_m) or self.cfg.budget_distance_m
+        deadline = start + total if total > 0 else float('inf')
+        stop = _Stop(self.clock, deadline, should_stop or (lambda: False), self._odo, dist)
+        self._total = total
+        try:
+            self._run(query, mode, object_name, res, stop, rooms)
+        except t.Preempted as exc:
+            self._interrupted(res, stop, str(exc))
+        except t.SystemUnavailable as exc:
+            res.outcome, res.found = t.SYSTEM_UNAVAILABLE, False
+            res.message = 'system unavailable: %s' % exc
+            for r in res.rounds[-1:]:
+                if not r.ended:
+                    r.ended, r.message = t.ROUND_SYSTEM, str(exc)
+        except Exception as exc:  # noqa: BLE001 - the action must answer, whatever happened
+            log.exception('executive: search for %r failed', query)
+            res.outcome, res.found = t.INTERNAL_ERROR, False
+            res.message = 'internal error: %s: %s' % (type(exc).__name__, exc)
+        self._commit_observations(res)
+        res.elapsed_s = self.clock() - start
+        res.path_length_m = stop.driven()
+        self._progress(t.DONE, -1, res)
+        return res
+
+    def _commit_observations(self, res):
+        if self.observations is None or not self.cfg.record_observations:
+            return
+        try:
+            err = self.observations.commit()
+        except Exception as exc:  # noqa: BLE001 - a write failure never costs the result
+            err = '%s: %s' % (type(exc).__name__, exc)
+        if err:
+            res.observation_message = err
+            res.message += '; observations not written: %s' % err
+            log.warning('executive: observations not written: %s', err)
+
+    def _interrupted(self, res, stop, message):
+        for r in res.rounds[-1:]:
+            if not r.ended:
+                r.ended = t.ROUND_INTERRUPTED
+        if stop.requested():
             res.outcome, res.message = t.PREEMPTED, 'preempted' + (': %s' % message if message else '')
-        elif expired():
+        elif stop.expired():
             res.outcome = t.TIMEOUT
             res.message = 'the search took longer than total_timeout_s %.0f s%s' % (
-                self.cfg.total_timeout_s, ' (%s)' % message if message else '')
+                self._total, ' (%s)' % message if message else '')
         else:
             res.outcome, res.message = t.PREEMPTED, message or 'preempted'
         res.found = False
 
-    def _check(self, stop, stop_requested, expired, step):
+    @staticmethod
+    def _check(stop, step):
         if stop():
             raise t.Preempted('before %s' % step)
 
-    def _run(self, query, mode, object_name, res, stop, stop_requested, expired, remaining):
+    # ------------------------------------------------------------------ the rounds
+    def _run(self, query, mode, object_name, res, stop, budget_rooms):
         cfg = self.cfg
         if not query or not query.strip():
             res.outcome, res.message = t.BAD_QUERY, 'empty query'
             return
-        # ---- retrieve
-        self._progress(t.RETRIEVING, -1, res)
-        self._check(stop, stop_requested, expired, 'retrieval')
-        try:
-            answer = self.retriever.retrieve(query, mode, remaining(cfg.retrieve_timeout_s), stop)
-        except t.Preempted:
-            raise
-        except t.RetrievalError as exc:
+        if self.system_check is not None:
+            self._check(stop, 'the system check')
+            missing = self.system_check.wait_ready(stop.remaining(cfg.system_wait_s), stop)
             if stop():
-                raise t.Preempted('during retrieval')
-            bad = getattr(exc, 'bad_query', False)
-            res.outcome = t.BAD_QUERY if bad else t.RETRIEVAL_FAILED
-            res.message = 'retrieval failed: %s' % exc
-            return
-        res.answer = answer
-        nodes = list(answer.nodes)
-        if cfg.max_nodes > 0:
-            nodes = nodes[:cfg.max_nodes]
-        if not nodes:
-            res.outcome = t.RETRIEVAL_FAILED
-            res.message = 'retrieval answered no node%s' % (': %s' % answer.message if answer.message else '')
-            return
-        res.object_name = object_name.strip() or object_of_query(query, [n.room_name for n in nodes])
-        res.visits = [t.Visit(n) for n in nodes]
-        log.info('executive: looking for %r at %d response nodes (%s)', res.object_name, len(nodes),
-                 ', '.join('%s/%s' % (n.room_name, n.node_id) for n in nodes))
-        searched = []   # poses where a detection ran to the end
-
-        for i, visit in enumerate(res.visits):
-            node = visit.node
-            t0, odo0 = self.clock(), self._odo()
+                raise t.Preempted('while waiting for the system')
+            if missing:
+                raise t.SystemUnavailable(missing)
+        self.order = CostOrder(self.path_lengths, cfg.order, cfg.room_search_cost_m, cfg.level_change_cost_m,
+                               min(5.0, cfg.retrieve_timeout_s))
+        st = _State(budget_rooms)
+        for rnd in range(1, max(1, cfg.max_rounds) + 1):
+            self._progress(t.RETRIEVING, -1, res)
+            self._check(stop, 'retrieval round %d' % rnd)
+            req = RetrieveRequest(query, mode, stop.remaining(cfg.retrieve_timeout_s), self.current_level() or '',
+                                  sorted(st.tried), list(st.rooms_searched), round=rnd)
             try:
-                self._visit(i, visit, res, searched, stop, stop_requested, expired, remaining)
+                answer = self.retriever.retrieve_round(req, stop)
             except t.Preempted:
-                visit.status = t.INTERRUPTED
-                visit.duration_s = self.clock() - t0
-                visit.path_length_m = max(0.0, self._odo() - odo0)
                 raise
+            except t.RetrievalError as exc:
+                if stop():
+                    raise t.Preempted('during retrieval')
+                if rnd == 1:
+                    res.outcome = t.BAD_QUERY if getattr(exc, 'bad_query', False) else t.RETRIEVAL_FAILED
+                    res.message = 'retrieval failed: %s' % exc
+                    return
+                res.rounds.append(t.Round(rnd, ended=t.ROUND_EMPTY, message='retrieval failed: %s' % exc))
+                break
+            if rnd == 1:
+                res.answer = answer
+            new = [n for n in answer.nodes if n.node_id not in st.tried]
+            if cfg.max_nodes > 0:
+                new = new[:max(0, cfg.max_nodes - len(res.visits))]
+            if rnd == 1 and not new:
+                res.outcome = t.RETRIEVAL_FAILED
+                res.message = 'retrieval answered no node%s' % (': %s' % answer.message if answer.message else '')
+                return
+            if rnd == 1:
+                res.object_name = object_name.strip() or object_of_query(query, [n.room_name for n in new])
+            rd = t.Round(rnd, 'retrieval')
+            res.rounds.append(rd)
+            if not new:
+                rd.ended = t.ROUND_EMPTY
+                break
+            if self._search_round(rd, new, res, stop, st, None):
+                return
+            if cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes:
+                break
+        if cfg.sweep and not (cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes) and \
+                not st.budget_spent(self.cfg):
+            self._check(stop, 'the sweep')
+            swept = self.retriever.sweep_rooms(query, res.object_name, self.current_level() or '',
+                                               list(st.rooms_searched), stop.remaining(cfg.retrieve_timeout_s))
+            swept = [(n, p) for n, p in swept if n.node_id not in st.tried and n.room_id not in st.rooms_searched]
+            if cfg.max_nodes > 0:
+                swept = swept[:max(0, cfg.max_nodes - len(res.visits))]
+            if swept:
+                rd = t.Round(len(res.rounds) + 1, 'sweep')
+                res.rounds.append(rd)
+                if self._search_round(rd, [n for n, _ in swept], res, stop, st,
+                                      dict((n.room_id, p) for n, p in swept)):
+                    return
+        self._conclude(res, st)
+
+    def _search_round(self, rd, nodes, res, stop, st, room_p):
+        """Search the nodes of one round; True when the search ends (found or budget spent)."""
+        cfg = self.cfg
+        level = self.current_level()
+        first = len(res.visits)
+        visits = [t.Visit(n, round=rd.index) for n in nodes]
+        res.visits.extend(visits)
+        for n in nodes:
+            st.tried.add(n.node_id)
+            if n.room_id not in rd.room_ids:
+                rd.room_ids.append(n.room_id)
+                rd.room_names.append(n.room_name)
+            rd.node_ids.append(n.node_id)
+        log.info('executive: round %d (%s): %r at %d node(s) (%s)', rd.index, rd.source, res.object_name,
+                 len(nodes), ', '.join('%s/%s' % (n.room_name, n.node_id) for n in nodes))
+        # levels, then approach poses of this round's nodes
+        todo = []
+        for i, v in enumerate(visits):
+            lv = v.node.levels()
+            if level and lv and level not in lv and cfg.skip_other_levels:
+                v.status = t.SKIPPED_LEVEL
+                v.message = 'on level %s, the robot is on level %s' % (v.node.level, level)
+                st.other_level.append(v)
+                continue
+            self._progress(t.APPROACHING, first + i, res)
+            self._check(stop, 'the approach pose of %s' % v.node.node_id)
+            try:
+                v.pose = self.approacher.approach(v.node, stop.remaining(cfg.approach_timeout_s))
+            except t.StepError as exc:
+                v.status, v.message = t.APPROACH_FAILED, 'no approach pose: %s' % exc
+                continue
+            todo.append(v)
+        here = [v for v in todo if not level or not v.node.levels() or level in v.node.levels()]
+        there = [v for v in todo if v not in here]
+        for part in (here, there):
+            groups = group_rooms(part, cfg.rank_decay, room_p)
+            while groups:
+                g, unreachable = self.order.next_room(groups, self._robot_pose(st), level)
+                for c in g.items:
+                    v = c.visit
+                    if unreachable:
+                        v.status, v.message = t.NAV_FAILED, 'no planned path (path lengths)'
+                        continue
+                    if st.budget_spent(cfg, v.node.room_id, stop):
+                        self._budget_end(res, st, rd, stop)
+                        return True
+                    if self._visit_timed(res.visits.index(v), v, res, st, stop):
+                        rd.ended = t.ROUND_FOUND
+                        return True
+                if g.room_id not in st.rooms_searched and any(
+                        c.visit.status in (t.SEARCHED, t.FOUND) for c in g.items):
+                    st.rooms_searched.append(g.room_id)
+        rd.ended = t.ROUND_EXHAUSTED
+        return False
+
+    def _robot_pose(self, st):
+        try:
+            p = self.navigator.robot_pose()
+        except Exception:  # noqa: BLE001
+            p = None
+        return p if p is not None else st.last_pose
+
+    def _budget_end(self, res, st, rd, stop):
+        rd.ended = t.ROUND_BUDGET
+        for v in res.visits:
+            if v.status == t.PENDING:
+                v.status = t.SKIPPED_BUDGET
+        res.found, res.outcome = False, t.BUDGET_EXHAUSTED
+        if stop.over_distance():
+            why = 'budget_distance_m %.1f m spent (%.1f m driven)' % (stop.budget_m, stop.driven())
+        else:
+            why = 'budget_rooms %d spent' % st.budget_rooms
+        res.message = '%s not found: %s; %d room(s) visited, %d node(s) searched in %d round(s)' % (
+            res.object_name, why, len(st.rooms_arrived), sum(1 for v in res.visits if v.status == t.SEARCHED),
+            len(res.rounds))
+        res.rooms_visited = len(st.rooms_arrived)
+
+    def _visit_timed(self, i, visit, res, st, stop):
+        t0, odo0 = self.clock(), self._odo()
+        try:
+            self._visit(i, visit, res, st, stop)
+        except (t.Preempted, t.SystemUnavailable):
+            visit.status = t.INTERRUPTED
+            raise
+        finally:
             visit.duration_s = self.clock() - t0
             visit.path_length_m = max(0.0, self._odo() - odo0)
-            log.info('executive: node %d/%d %s (%s, %s): %s%s', i + 1, len(nodes), node.node_id, node.room_name,
-                     node.label[:40], visit.status, ' - %s' % visit.message if visit.message else '')
-            if visit.status == t.FOUND:
-                return
+            res.rooms_visited = len(st.rooms_arrived)
+        log.info('executive: node %d/%d %s (%s, %s): %s%s', i + 1, len(res.visits), visit.node.node_id,
+                 visit.node.room_name, visit.node.label[:40], visit.status,
+                 ' - %s' % visit.message if visit.message else '')
+        return visit.status == t.FOUND
 
+    def _visit(self, i, visit, res, st, stop):
+        cfg = self.cfg
+        node, pose = visit.node, visit.pose
+        for p in st.searched:
+            if p.frame_id == pose.frame_id and math.hypot(p.x - pose.x, p.y - pose.y) <= cfg.revisit_radius_m \
+                    and abs(math.atan2(math.sin(p.yaw - pose.yaw), math.cos(p.yaw - pose.yaw))) <= cfg.revisit_yaw_rad:
+                visit.status = t.SKIPPED_REVISIT
+                visit.message = 'searched from (%.2f, %.2f) already' % (p.x, p.y)
+                return
+        level = self.current_level()
+        if level and node.levels() and level not in node.levels() and self.navigator.can_change_level():
+            self._progress(t.CHANGING_LEVEL, i, res)
+            self._check(stop, 'changing level to %s' % node.levels()[0])
+            ch = self.navigator.change_level(node.levels()[0], stop.remaining(cfg.navigation_timeout_s), stop)
+            if stop():
+                raise t.Preempted('while changing level to %s' % node.levels()[0])
+            if not ch.ok:
+                visit.status, visit.message = t.NAV_FAILED, 'level change to %s failed: %s' % (
+                    node.levels()[0], ch.message)
+                return
+        # ---- navigate, watching on the way
+        self._progress(t.NAVIGATING, i, res)
+        self._check(stop, 'navigating to %s' % node.node_id)
+        st.rooms_started.add(node.room_id)
+        hit = self._navigate_watching(visit, res, st, stop)
+        if hit is True:
+            return
+        nav = hit
+        if not nav.ok:
+            if stop.over_distance():
+                visit.status, visit.message = t.INTERRUPTED, 'budget_distance_m spent while driving'
+                return
+            visit.status, visit.message = t.NAV_FAILED, nav.message or 'navigation failed'
+            return
+        st.last_pose = pose
+        res.nodes_visited += 1
+        st.rooms_arrived.add(node.room_id)
+        # ---- detect
+        self._progress(t.DETECTING, i, res)
+        self._check(stop, 'detecting at %s' % node.node_id)
+        det = self.detector.detect(res.object_name, look_hint(node, pose, cfg), stop.remaining(cfg.detection_timeout_s),
+                                   stop)
+        if stop() and not det.found:
+            raise t.Preempted('while detecting at %s' % node.node_id)
+        if det.found:
+            self._found(i, visit, res, det, False)
+            return
+        if not det.ok:
+            visit.status = t.DETECT_FAILED
+            visit.message = '%s: %s' % (det.outcome_name or 'error', det.message)
+            return
+        visit.status, visit.message = t.SEARCHED, det.message
+        st.searched.append(pose)
+        self._record_miss(node, res.object_name)
+
+    def _navigate_watching(self, visit, res, st, stop):
+        """Drive to the visit's pose; True when a hit on the way was confirmed (the visit is FOUND), else the
+        NavResult of the drive."""
+        cfg = self.cfg
+        pose = visit.pose
+        watching = False
+        if cfg.on_the_way:
+            try:
+                watching = bool(self.detector.watch_start(res.object_name, stop.remaining(cfg.navigation_timeout_s)))
+            except (t.Preempted, t.SystemUnavailable):
+                raise
+            except Exception as exc:  # noqa: BLE001 - no watch: drive without it
+                log.warning('executive: watch on the way failed to start: %s', exc)
+        try:
+            def nav_stop():
+                return stop() or stop.over_distance() or (watching and self.detector.watch_hit() is not None)
+            nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s), nav_stop)
+            hit = self.detector.watch_hit() if watching else None
+        finally:
+            if watching:
+                self.detector.watch_stop()
+        if stop():
+            raise t.Preempted('while navigating to %s' % visit.node.node_id)
+        if hit is None or not hit.found:
+            return nav
+        # a hit on the way: the robot stopped; confirm with a normal detection from here
+        log.info('executive: %s seen on the way to %s (%s): confirming', res.object_name, visit.node.node_id,
+                 hit.message)
+        hint = (hit.frame_id, tuple(hit.position)) if hit.position is not None and hit.frame_id else None
+        self._progress(t.DETECTING, res.visits.index(visit), res)
+        det = self.detector.detect(res.object_name, hint, stop.remaining(cfg.detection_timeout_s), stop)
+        if stop() and not det.found:
+            raise t.Preempted('while confirming a hit on the way')
+        if det.found:
+            res.nodes_visited += 1
+            self._found(res.visits.index(visit), visit, res, det, True)
+            return True
+        log.info('executive: the hit on the way was not confirmed (%s): driving on', det.message)
+        nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s),
+                                      lambda: stop() or stop.over_distance())
+        if stop():
+            raise t.Preempted('while navigating to %s' % visit.node.node_id)
+        return nav
+
+    def _found(self, i, visit, res, det, on_the_way):
+        node = visit.node
+        visit.status, visit.message, visit.on_the_way = t.FOUND, det.message, on_the_way
+        res.found, res.outcome, res.node, res.detection = True, t.SUCCESS, node, det
+        res.found_on_the_way = on_the_way
+        where = ('at (%.2f, %.2f, %.2f) in %s' % (tuple(det.position) + (det.frame_id,))
+                 if det.position is not None else 'without a 3D position')
+        res.message = 'found %s %s, %s response node #%d %s (%s, %s), round %d' % (
+            res.object_name, where, 'on the way to' if on_the_way else 'from', i + 1, node.node_id, node.kind,
+            node.room_name, visit.round)
+        if self.observations is not None and self.cfg.record_observations and det.position is not None:
+            try:
+                self.observations.seen(node, res.object_name, tuple(det.position), self.current_level() or '',
+                                       float(det.confidence))
+            except Exception as exc:  # noqa: BLE001
+                log.warning('executive: observation of %s not recorded: %s', res.object_name, exc)
+
+    def _record_miss(self, node, object_name):
+        if self.observations is not None and self.cfg.record_observations:
+            try:
+                self.observations.missed(node, object_name)
+            except Exception as exc:  # noqa: BLE001
+                log.warning('executive: miss at %s not recorded: %s', node.node_id, exc)
+
+    # ------------------------------------------------------------------ the end
+    def _conclude(self, res, st):
         statuses = [v.status for v in res.visits]
         res.found = False
+        res.rooms_visited = len(st.rooms_arrived)
         if t.SEARCHED in statuses:
             res.outcome = t.NOT_FOUND
-            res.message = '%s not found at %d searched node(s) of %d' % (
-                res.object_name, statuses.count(t.SEARCHED), len(statuses))
+            res.message = '%s not found at %d searched node(s) of %d in %d round(s)' % (
+                res.object_name, statuses.count(t.SEARCHED), len(statuses), len(res.rounds))
         elif t.DETECT_FAILED in statuses:
             res.outcome = t.DETECTION_FAILED
             res.message = 'detection failed at every reached node: %s' % _last_message(res.visits, t.DETECT_FAILED)
@@ -271,63 +515,30 @@ class SearchExecutive(object):
         skipped = [s for s in statuses if s != t.SEARCHED]
         if skipped and res.outcome == t.NOT_FOUND:
             res.message += '; skipped: %s' % ', '.join('%d %s' % (skipped.count(s), s) for s in sorted(set(skipped)))
+        if st.other_level and res.outcome != t.OTHER_LEVEL:
+            res.message += '; not searched on other levels: %s' % ', '.join(
+                '%s (%s, level %s)' % (v.node.node_id, v.node.room_name, v.node.level) for v in st.other_level[:6])
 
-    def _visit(self, i, visit, res, searched, stop, stop_requested, expired, remaining):
-        cfg = self.cfg
-        node = visit.node
-        level = self.current_level()
-        if cfg.skip_other_levels and level and node.levels() and level not in node.levels():
-            visit.status = t.SKIPPED_LEVEL
-            visit.message = 'on level %s, the robot is on level %s' % (node.level, level)
-            self._progress(t.APPROACHING, i, res)
-            return
-        # ---- approach pose
-        self._progress(t.APPROACHING, i, res)
-        self._check(stop, stop_requested, expired, 'the approach pose of %s' % node.node_id)
-        try:
-            pose = self.approacher.approach(node, remaining(cfg.approach_timeout_s))
-        except t.StepError as exc:
-            visit.status, visit.message = t.APPROACH_FAILED, 'no approach pose: %s' % exc
-            return
-        visit.pose = pose
-        for p in searched:
-            if p.frame_id == pose.frame_id and math.hypot(p.x - pose.x, p.y - pose.y) <= cfg.revisit_radius_m \
-                    and abs(math.atan2(math.sin(p.yaw - pose.yaw), math.cos(p.yaw - pose.yaw))) <= cfg.revisit_yaw_rad:
-                visit.status = t.SKIPPED_REVISIT
-                visit.message = 'searched from (%.2f, %.2f) already' % (p.x, p.y)
-                return
-        # ---- navigate
-        self._progress(t.NAVIGATING, i, res)
-        self._check(stop, stop_requested, expired, 'navigating to %s' % node.node_id)
-        nav = self.navigator.navigate(pose, remaining(cfg.navigation_timeout_s), stop)
-        if stop():
-            raise t.Preempted('while navigating to %s' % node.node_id)
-        if not nav.ok:
-            visit.status, visit.message = t.NAV_FAILED, nav.message or 'navigation failed'
-            return
-        res.nodes_visited += 1
-        # ---- detect
-        self._progress(t.DETECTING, i, res)
-        self._check(stop, stop_requested, expired, 'detecting at %s' % node.node_id)
-        det = self.detector.detect(res.object_name, look_hint(node, pose, cfg), remaining(cfg.detection_timeout_s),
-                                   stop)
-        if stop() and not det.found:
-            raise t.Preempted('while detecting at %s' % node.node_id)
-        if det.found:
-            visit.status = t.FOUND
-            visit.message = det.message
-            res.found, res.outcome, res.node, res.detection = True, t.SUCCESS, node, det
-            where = ('at (%.2f, %.2f, %.2f) in %s' % (det.position + (det.frame_id,))
-                     if det.position is not None else 'without a 3D position')
-            res.message = 'found %s %s, from response node #%d %s (%s, %s)' % (
-                res.object_name, where, i + 1, node.node_id, node.kind, node.room_name)
-            return
-        if not det.ok:
-            visit.status = t.DETECT_FAILED
-            visit.message = '%s: %s' % (det.outcome_name or 'error', det.message)
-            return
-        visit.status, visit.message = t.SEARCHED, det.message
-        searched.append(pose)
+
+class _State(object):
+    """What one search has done so far."""
+
+    def __init__(self, budget_rooms):
+        self.budget_rooms = budget_rooms
+        self.tried = set()          # node ids answered in a round (never asked for again)
+        self.rooms_searched = []    # room ids where a detection ran
+        self.rooms_started = set()  # rooms the robot was sent to (the room budget)
+        self.rooms_arrived = set()  # rooms where it arrived at a node
+        self.searched = []          # poses where a detection ran to the end
+        self.other_level = []       # visits skipped: another level
+        self.last_pose = None
+
+    def budget_spent(self, cfg, room_id=None, stop=None):
+        if stop is not None and stop.over_distance():
+            return True
+        if self.budget_rooms > 0 and len(self.rooms_started) >= self.budget_rooms:
+            return room_id is None or room_id not in self.rooms_started
+        return False
 
 
 def _last_message(visits: List[t.Visit], *statuses) -> str:

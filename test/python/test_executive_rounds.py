@@ -1,0 +1,367 @@
+"""The search past the first answer (ROS-free): rounds with what was searched, the sweep, the room and distance
+budgets, BAD_GOAL, the expected-cost order (one path-length call per choice, Euclidean fallback), levels (skipped
+and named, or visited through change_level), systemic failures, detection on the way, the observation sink."""
+import math
+import threading
+
+import pytest
+
+from osmag_llm.executive import (Answer, DetectResult, ExecutiveConfig, NavResult, Pose2D, ResponseNode,
+                                 SearchExecutive)
+from osmag_llm.executive import types as t
+from osmag_llm.executive.interfaces import (Approacher, Detector, Navigator, ObservationSink, PathLengths, Retriever,
+                                            SystemCheck)
+
+
+def room_node(rid, x, y, level='1', k=1):
+    """Node k of room ``rid`` (rooms are 10 m apart along x; nodes 1 m apart inside)."""
+    return ResponseNode(rid, 'room ' + rid, level, '%s.n%d' % (rid, k), 'object', 'cup holder %d' % k,
+                        float(x + k - 1), float(y), 0.8, k)
+
+
+class Building(object):
+    """Rooms r0..r{n-1} on a line, the object in one of them; the robot drives straight lines."""
+
+    def __init__(self, n_rooms=20, object_room='r7', level_of=None):
+        self.rooms = ['r%d' % i for i in range(n_rooms)]
+        self.object_room = object_room
+        self.level_of = level_of or {}
+        self.robot = (0.0, 0.0)
+        self.level = '1'
+        self.odo = 0.0
+        self.now = 0.0
+
+    def nodes(self, rid):
+        i = int(rid[1:])
+        return [room_node(rid, 10.0 * i, 0.0, self.level_of.get(rid, '1'), k) for k in (1, 2)]
+
+
+class RankRetriever(Retriever):
+    """Answers 3 rooms in a fixed ranking, honouring the exclusions like the real retriever."""
+
+    def __init__(self, b, ranking):
+        self.b, self.ranking, self.requests, self.sweeps = b, ranking, [], []
+
+    def retrieve(self, query, mode, timeout_s, should_stop):
+        raise AssertionError('retrieve_round is used')
+
+    def retrieve_round(self, req, should_stop):
+        self.requests.append(req)
+        out = []
+        for rid in self.ranking:
+            ns = [n for n in self.b.nodes(rid) if n.node_id not in req.exclude_node_ids]
+            if ns and rid not in req.searched_room_ids:
+                out.extend(ns)
+            if len(set(n.room_id for n in out)) == 3:
+                break
+        return Answer(out, True, 'fake', 'fake')
+
+    def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
+        self.sweeps.append(list(searched_room_ids))
+        rest = [r for r in self.b.rooms if r not in searched_room_ids]
+        return [(ResponseNode(r, 'room ' + r, '1', r, 'room', 'room ' + r, 10.0 * int(r[1:]) + 0.5, 0.0),
+                 1.0 / (1 + int(r[1:]))) for r in rest]
+
+
+class Approach(Approacher):
+    def approach(self, n, timeout_s):
+        return Pose2D(n.x, n.y - 1.0, math.pi / 2)
+
+
+class LineNav(Navigator):
+    def __init__(self, b, can_change=False):
+        self.b, self.goals, self.can_change, self.changes = b, [], can_change, []
+
+    def navigate(self, pose, timeout_s, should_stop):
+        self.goals.append((pose.x, pose.y))
+        self.b.odo += math.hypot(pose.x - self.b.robot[0], pose.y - self.b.robot[1])
+        self.b.robot = (pose.x, pose.y)
+        self.b.now += 1.0
+        return NavResult(True)
+
+    def robot_pose(self):
+        return Pose2D(self.b.robot[0], self.b.robot[1], 0.0)
+
+    def can_change_level(self):
+        return self.can_change
+
+    def change_level(self, to_level, timeout_s, should_stop):
+        self.changes.append(to_level)
+        self.b.level = to_level
+        return NavResult(True)
+
+
+class RoomDetector(Detector):
+    def __init__(self, b):
+        self.b, self.calls = b, 0
+
+    def detect(self, object_name, hint, timeout_s, should_stop):
+        self.calls += 1
+        i = int(self.b.object_room[1:])
+        x = self.b.robot[0]
+        if 10.0 * i - 0.5 <= x <= 10.0 * i + 2.5:
+            return DetectResult(True, True, 'SUCCESS', 'seen', (10.0 * i + 1.0, 0.5, 0.8), 'osmag', 0.9, 1)
+        return DetectResult(False, True, 'NOT_FOUND', '')
+
+
+def run(b, ranking, cfg=None, nav=None, **kw):
+    rt = RankRetriever(b, ranking)
+    nav = nav or LineNav(b)
+    det = RoomDetector(b)
+    pl = kw.pop('path_lengths', None)
+    obs = kw.pop('observations', None)
+    sc = kw.pop('system_check', None)
+    ex = SearchExecutive(rt, Approach(), nav, det, cfg or ExecutiveConfig(), odometer=lambda: b.odo,
+                         current_level=lambda: b.level, clock=lambda: b.now, path_lengths=pl, observations=obs,
+                         system_check=sc)
+    return ex, ex.run('find the cup holder', **kw), rt, nav, det
+
+
+def test_a_later_round_finds_what_the_first_answer_missed():
+    b = Building(object_room='r7')
+    ex, res, rt, nav, _ = run(b, ['r2', 'r3', 'r4', 'r5', 'r6', 'r7', 'r8'])
+    assert res.found and res.outcome == t.SUCCESS and res.node.room_id == 'r7'
+    assert len(res.rounds) == 2 and res.rounds[0].ended == t.ROUND_EXHAUSTED and res.rounds[1].ended == t.ROUND_FOUND
+    assert res.rounds[0].room_ids == ['r2', 'r3', 'r4'] and 'r7' in res.rounds[1].room_ids
+    # the second request carried what was searched, and the robot's level
+    req = rt.requests[1]
+    assert set(req.exclude_node_ids) >= {'r2.n1', 'r2.n2', 'r3.n1', 'r4.n2'}
+    assert req.searched_room_ids == ['r2', 'r3', 'r4'] and req.robot_level == '1' and req.round == 2
+    assert res.rooms_visited == 6 and 'round 2' in res.message
+    assert all(v.round == 2 for v in res.visits[6:])
+    assert 'round 1 (retrieval): rooms [room r2, room r3, room r4]' in res.rounds[0].line()
+
+
+def test_the_sweep_finds_a_never_mapped_object():
+    b = Building(object_room='r11')
+    cfg = ExecutiveConfig(max_rounds=1, budget_rooms=15)
+    ex, res, rt, _, _ = run(b, ['r2', 'r3', 'r4'], cfg)
+    assert res.found and res.node.kind == 'room' and res.node.room_id == 'r11'
+    assert [r.source for r in res.rounds] == ['retrieval', 'sweep'] and rt.sweeps == [['r2', 'r3', 'r4']]
+    # sweep without rooms left / switched off: NOT_FOUND after the answer
+    ex, res, rt, _, _ = run(Building(object_room='r11'), ['r2', 'r3', 'r4'], ExecutiveConfig(max_rounds=1,
+                                                                                            sweep=False))
+    assert res.outcome == t.NOT_FOUND and rt.sweeps == [] and 'in 1 round(s)' in res.message
+
+
+def test_the_room_budget_ends_the_search():
+    b = Building(object_room='r19')
+    ex, res, rt, nav, _ = run(b, ['r%d' % i for i in range(1, 19)], budget_rooms=4)
+    assert res.outcome == t.BUDGET_EXHAUSTED and not res.found
+    assert res.rooms_visited == 4 and 'budget_rooms 4 spent' in res.message
+    assert len(set(round(x / 10) for x, _ in nav.goals)) == 4
+    assert res.rounds[-1].ended == t.ROUND_BUDGET
+    # the default comes from the config
+    ex, res, rt, nav, _ = run(Building(object_room='r19'), ['r%d' % i for i in range(1, 19)],
+                              ExecutiveConfig(budget_rooms=5, sweep=False))
+    assert res.outcome == t.BUDGET_EXHAUSTED and res.rooms_visited == 5
+
+
+def test_the_distance_budget_ends_the_search():
+    b = Building(object_room='r19')
+    ex, res, rt, nav, _ = run(b, ['r%d' % i for i in range(1, 19)], budget_distance_m=35.0)
+    assert res.outcome == t.BUDGET_EXHAUSTED and 'budget_distance_m 35.0 m spent' in res.message
+    assert res.path_length_m >= 35.0 and res.path_length_m < 35.0 + 12.0
+
+
+@pytest.mark.parametrize('field, value', [('budget_rooms', -1), ('budget_distance_m', float('nan')),
+                                          ('budget_distance_m', float('inf')), ('budget_distance_m', -2.0),
+                                          ('timeout_s', -1.0), ('budget_rooms', 'many')])
+def test_bad_budgets_are_bad_goal(field, value):
+    b = Building()
+    ex, res, rt, nav, _ = run(b, ['r1'], **{field: value})
+    assert res.outcome == t.BAD_GOAL and field in res.message
+    assert rt.requests == [] and nav.goals == []
+
+
+class CountingLengths(PathLengths):
+    def __init__(self, unreachable=()):
+        self.calls, self.unreachable = [], set(unreachable)
+
+    def lengths(self, start, goals, start_level='', goal_levels=None, timeout_s=5.0):
+        self.calls.append(len(goals))
+        return [-1.0 if round(g.x / 10) in self.unreachable else abs(g.x - start.x) + abs(g.y - start.y)
+                for g in goals]
+
+
+def test_cost_order_visits_a_near_likely_room_before_a_far_first_ranked_one():
+    # ranking r15, r1, r2: r15 is 150 m away, r1 10 m; the object is in r15
+    b = Building(object_room='r15')
+    pl = CountingLengths()
+    ex, res, rt, nav, _ = run(b, ['r15', 'r1', 'r2'], path_lengths=pl)
+    assert res.found
+    first_rooms = [int(round(x / 10)) for x, _ in nav.goals]
+    assert first_rooms[:2] == [1, 1] and first_rooms[-1] == 15
+    assert pl.calls == [6, 4, 2] and ex.order.calls == 3          # one call per choice of the next room
+    # rank order: the first-ranked room first, whatever the distance
+    b = Building(object_room='r15')
+    ex, res, rt, nav, _ = run(b, ['r15', 'r1', 'r2'], ExecutiveConfig(order='rank'), path_lengths=CountingLengths())
+    assert [int(round(x / 10)) for x, _ in nav.goals] == [15]
+
+
+def test_rooms_the_planner_cannot_reach_are_not_driven_to():
+    b = Building(object_room='r9')
+    ex, res, rt, nav, _ = run(b, ['r1', 'r2', 'r3'], ExecutiveConfig(max_rounds=1, sweep=False),
+                              path_lengths=CountingLengths(unreachable=[1]))
+    assert res.outcome == t.NOT_FOUND and nav.goals and all(int(round(x / 10)) != 1 for x, _ in nav.goals)
+    assert [v.status for v in res.visits if v.node.room_id == 'r1'] == [t.NAV_FAILED, t.NAV_FAILED]
+
+
+def test_a_failing_path_length_service_falls_back_to_euclidean(caplog):
+    class Broken(PathLengths):
+        def lengths(self, *a, **k):
+            raise RuntimeError('osmag/path_lengths is not available')
+    b = Building(object_room='r15')
+    ex, res, rt, nav, _ = run(b, ['r15', 'r1', 'r2'], path_lengths=Broken())
+    assert res.found and int(round(nav.goals[0][0] / 10)) == 1
+    assert sum('Euclidean' in r.getMessage() for r in caplog.records) == 1       # logged once
+
+
+def test_other_levels_come_last_or_are_named():
+    lv = {'r1': '2', 'r2': '1', 'r3': '2'}
+    b = Building(object_room='r3', level_of=lv)
+    ex, res, rt, nav, _ = run(b, ['r1', 'r2', 'r3'], ExecutiveConfig(max_rounds=1, sweep=False))
+    assert res.outcome == t.NOT_FOUND and 'not searched on other levels' in res.message and 'r3.n1' in res.message
+    assert all(int(round(x / 10)) == 2 for x, _ in nav.goals)
+    # the navigator can change level: this level's room first, then the others, through change_level
+    b = Building(object_room='r3', level_of=lv)
+    nav = LineNav(b, can_change=True)
+    ex, res, rt, nav, _ = run(b, ['r1', 'r2', 'r3'], ExecutiveConfig(skip_other_levels=False, max_rounds=1), nav=nav)
+    assert res.found and int(round(nav.goals[0][0] / 10)) == 2 and nav.changes == ['2']
+
+
+def test_a_systemic_failure_is_one_outcome():
+    class NoTf(SystemCheck):
+        def __init__(self):
+            self.timeouts = []
+
+        def wait_ready(self, timeout_s, should_stop):
+            self.timeouts.append(timeout_s)
+            return 'no tf map -> base_link after 2.0 s'
+    sc = NoTf()
+    b = Building()
+    ex, res, rt, nav, _ = run(b, ['r1'], ExecutiveConfig(system_wait_s=2.0), system_check=sc)
+    assert res.outcome == t.SYSTEM_UNAVAILABLE and 'no tf' in res.message and sc.timeouts == [2.0]
+    assert rt.requests == [] and nav.goals == []
+
+    class DeadNav(LineNav):
+        def navigate(self, pose, timeout_s, should_stop):
+            raise t.SystemUnavailable('no move_base action server (waited 10.0 s)')
+    b = Building()
+    ex, res, rt, nav, det = run(b, ['r1', 'r2', 'r3'], nav=DeadNav(b))
+    assert res.outcome == t.SYSTEM_UNAVAILABLE and 'move_base' in res.message
+    assert det.calls == 0 and [v.status for v in res.visits].count(t.INTERRUPTED) == 1
+
+
+class WatchingDetector(RoomDetector):
+    """Sees the object while driving past it (x within 1 m of it), as the WATCH mode would."""
+
+    def __init__(self, b, confirm=True):
+        RoomDetector.__init__(self, b)
+        self.confirm, self.watching, self.hit, self.hints = confirm, False, None, []
+
+    def watch_start(self, object_name, timeout_s):
+        self.watching, self.hit = True, None
+        return True
+
+    def watch_hit(self):
+        return self.hit
+
+    def watch_stop(self):
+        self.watching = False
+
+    def detect(self, object_name, hint, timeout_s, should_stop):
+        self.hints.append(hint)
+        if not self.confirm:
+            return DetectResult(False, True, 'NOT_FOUND', '')
+        return RoomDetector.detect(self, object_name, hint, timeout_s, should_stop)
+
+
+class StepNav(LineNav):
+    """Drives in 1 m steps, polling should_stop (a hit on the way stops it where it is)."""
+
+    def __init__(self, b, det):
+        LineNav.__init__(self, b)
+        self.det = det
+
+    def navigate(self, pose, timeout_s, should_stop):
+        self.goals.append((pose.x, pose.y))
+        ox = 10.0 * int(self.b.object_room[1:]) + 1.0
+        while math.hypot(pose.x - self.b.robot[0], pose.y - self.b.robot[1]) > 1e-6:
+            dx, dy = pose.x - self.b.robot[0], pose.y - self.b.robot[1]
+            d = math.hypot(dx, dy)
+            s = min(1.0, d)
+            self.b.robot = (self.b.robot[0] + dx / d * s, self.b.robot[1] + dy / d * s)
+            self.b.odo += s
+            if self.det.watching and abs(self.b.robot[0] - ox) < 1.0 and self.det.hit is None:
+                self.det.hit = DetectResult(True, True, 'SUCCESS', 'watch hit', (ox, 0.5, 0.8), 'osmag', 0.8)
+            if should_stop():
+                return NavResult(False, 'stopped')
+        return NavResult(True)
+
+
+def test_a_hit_on_the_way_stops_the_robot_and_is_confirmed():
+    b = Building(object_room='r3')
+    det = WatchingDetector(b)
+    nav = StepNav(b, det)
+    ex = SearchExecutive(RankRetriever(b, ['r5']), Approach(), nav, det, ExecutiveConfig(max_rounds=1, sweep=False),
+                         odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now)
+    res = ex.run('find the cup holder')
+    assert res.found and res.found_on_the_way and res.visits[0].on_the_way
+    assert b.robot[0] < 33.0 and res.path_length_m < 33.0              # stopped near the object, not at r5
+    assert det.hints[0] == ('osmag', (31.0, 0.5, 0.8)) and 'on the way to' in res.message
+    # an unconfirmed hit: drive on to the node and search there
+    b = Building(object_room='r3')
+    det = WatchingDetector(b, confirm=False)
+    ex = SearchExecutive(RankRetriever(b, ['r5']), Approach(), StepNav(b, det), det,
+                         ExecutiveConfig(max_rounds=1, sweep=False), odometer=lambda: b.odo,
+                         current_level=lambda: b.level, clock=lambda: b.now)
+    res = ex.run('find the cup holder')
+    assert not res.found and res.outcome == t.NOT_FOUND and b.robot[0] == pytest.approx(51.0)
+    # on_the_way off: no watch
+    b = Building(object_room='r3')
+    det = WatchingDetector(b)
+    ex = SearchExecutive(RankRetriever(b, ['r5']), Approach(), StepNav(b, det), det,
+                         ExecutiveConfig(max_rounds=1, sweep=False, on_the_way=False), odometer=lambda: b.odo,
+                         current_level=lambda: b.level, clock=lambda: b.now)
+    assert ex.run('find the cup holder').outcome == t.NOT_FOUND
+
+
+class Sink(ObservationSink):
+    def __init__(self, fail=''):
+        self.seen_, self.missed_, self.fail, self.commits = [], [], fail, 0
+
+    def seen(self, node, object_name, position, level, confidence):
+        self.seen_.append((node.node_id, object_name, position, level, confidence))
+
+    def missed(self, node, object_name):
+        self.missed_.append(node.node_id)
+
+    def commit(self):
+        self.commits += 1
+        return self.fail
+
+
+def test_observations_are_recorded_and_a_write_failure_keeps_the_result():
+    b = Building(object_room='r3')
+    sink = Sink()
+    ex, res, rt, nav, _ = run(b, ['r2', 'r3'], observations=sink)
+    assert res.found and sink.missed_ == ['r2.n1', 'r2.n2'] and sink.commits == 1
+    assert sink.seen_[0][:2] == (res.node.node_id, 'cup holder') and sink.seen_[0][2] == (31.0, 0.5, 0.8)
+    sink = Sink(fail='observations file changed underneath (hash 1234 != 5678)')
+    ex, res, rt, nav, _ = run(Building(object_room='r3'), ['r2', 'r3'], observations=sink)
+    assert res.found and res.outcome == t.SUCCESS and 'observations not written: observations file changed' \
+        in res.message and res.observation_message.startswith('observations file changed')
+    # preempted: what was recorded is still committed
+    stop = threading.Event()
+    sink = Sink()
+    b = Building(object_room='r9')
+
+    class StopAfterTwo(LineNav):
+        def navigate(self, pose, timeout_s, should_stop):
+            if len(self.goals) == 2:
+                stop.set()
+                raise t.Preempted('cancelled')
+            return LineNav.navigate(self, pose, timeout_s, should_stop)
+    ex, res, rt, nav, _ = run(b, ['r2', 'r3'], nav=StopAfterTwo(b), observations=sink, should_stop=stop.is_set)
+    assert res.outcome == t.PREEMPTED and sink.missed_ == ['r2.n1', 'r2.n2'] and sink.commits == 1
