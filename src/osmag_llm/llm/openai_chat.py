@@ -162,10 +162,10 @@ class OpenAIChat:
             lvl = "json_object" if self.cfg.response_format != "text" else "text"
         return lvl
 
-    def _response_format(self, level: str, json_schema: Optional[dict]) -> Optional[dict]:
+    def _response_format(self, level: str, json_schema: Optional[dict], strict: bool = False) -> Optional[dict]:
         if level == "json_schema":
             return {"type": "json_schema",
-                    "json_schema": {"name": self.cfg.schema_name, "schema": json_schema, "strict": False}}
+                    "json_schema": {"name": self.cfg.schema_name, "schema": json_schema, "strict": bool(strict)}}
         if level == "json_object":
             return {"type": "json_object"}
         return None
@@ -178,9 +178,12 @@ class OpenAIChat:
 
     # ---- API -----------------------------------------------------------------------------------------------------
     def complete(self, messages: List[Dict[str, Any]], json_schema: Optional[dict] = None,
-                 max_tokens: Optional[int] = None) -> ChatReply:
+                 max_tokens: Optional[int] = None, deadline: Optional[float] = None,
+                 strict: bool = False) -> ChatReply:
         """One chat completion.  ``messages`` are OpenAI-format dicts (content may be a list of parts, e.g. from
-        :func:`image_content_part`).  Raises :class:`ChatError` subclasses."""
+        :func:`image_content_part`).  ``deadline`` (``time.monotonic()``): no attempt or backoff runs past it (each
+        attempt's timeout is cut to the time left; none left -> :class:`ChatTimeout`).  ``strict``: the
+        ``json_schema`` level asks for strict structured output.  Raises :class:`ChatError` subclasses."""
         openai = _import_openai()
         client = self._get_client()
         level = self._start_level(json_schema)
@@ -195,7 +198,12 @@ class OpenAIChat:
                 kw["max_tokens"] = int(max_tokens)
             if self.cfg.seed is not None:
                 kw["seed"] = self.cfg.seed
-            rf = self._response_format(level, json_schema)
+            rf = self._response_format(level, json_schema, strict)
+            if deadline is not None:
+                left = deadline - time.monotonic()
+                if left <= 0.05:
+                    raise ChatTimeout("chat: no time left for %s within the request's deadline" % self._describe())
+                kw["timeout"] = min(self.cfg.timeout_s, left)
             if rf is not None:
                 kw["response_format"] = rf
             if self.cfg.extra_body:
@@ -203,7 +211,8 @@ class OpenAIChat:
             try:
                 resp = client.chat.completions.create(**kw)
             except openai.APITimeoutError:
-                err = ChatTimeout("chat: no answer from %s within %.1f s" % (self._describe(), self.cfg.timeout_s))
+                err = ChatTimeout("chat: no answer from %s within %.1f s" % (self._describe(),
+                                                                              kw.get("timeout", self.cfg.timeout_s)))
             except openai.APIConnectionError as e:
                 err = ChatHTTPError("chat: cannot reach %s: %s" % (self._describe(), self._short(e)), 0)
             except openai.APIStatusError as e:
@@ -239,6 +248,8 @@ class OpenAIChat:
                 raise err from None
             retries_left -= 1
             wait = backoff * (1.0 + 0.25 * random.random())
+            if deadline is not None and time.monotonic() + wait >= deadline - 0.05:
+                raise err from None
             log.warning("%s; retrying in %.2f s (%d retries left)", err, wait, retries_left)
             if wait > 0:
                 time.sleep(wait)
