@@ -377,7 +377,7 @@ class SimNode(object):
                 else:
                     m.type = Marker.TEXT_VIEW_FACING
                     m.pose.position.z = o.z + o.size[2] / 2.0 + 0.15
-                    m.scale.z = 0.18
+                    m.scale.z = 0.32  # m: >= 12 px at the rviz default view (docs/monitoring.md)
                     m.color.r = m.color.g = m.color.b = 1.0
                     m.text = o.label + {'added': ' (not in the map)', 'moved': ' (moved)'}.get(o.source, '')
                 arr.markers.append(m)
