@@ -81,12 +81,12 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
     else if (a.area_type == "outside")
     {
       ns = "areas/outside";
-      c = rgba(0.1f, 0.6f, 0.2f);
+      c = rgba(0.45f, 0.55f, 0.2f);
     }
     else if (isStairsOrElevator(a))
     {
       ns = "areas/stairs_elevator";
-      c = rgba(0.95f, 0.55f, 0.1f);
+      c = rgba(0.95f, 0.6f, 0.1f);
     }
     visualization_msgs::Marker m = base(o, stamp, ns, id++, visualization_msgs::Marker::LINE_STRIP);
     m.scale.x = o.line_width;
@@ -101,7 +101,7 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
       visualization_msgs::Marker t = base(o, stamp, "area_names", id++, visualization_msgs::Marker::TEXT_VIEW_FACING);
       t.pose.position = pt(ip.x, ip.y, 0.5);
       t.scale.z = o.text_size;
-      t.color = rgba(0.1f, 0.1f, 0.3f);
+      t.color = rgba(0.08f, 0.08f, 0.25f);
       t.text = a.name.empty() ? a.id : a.name;
       out.markers.push_back(t);
     }
@@ -110,7 +110,7 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
   visualization_msgs::Marker open = base(o, stamp, "passages/open", id++, visualization_msgs::Marker::LINE_LIST);
   visualization_msgs::Marker shut = base(o, stamp, "passages/closed", id++, visualization_msgs::Marker::LINE_LIST);
   open.scale.x = shut.scale.x = 2.0 * o.line_width;
-  open.color = rgba(0.1f, 0.8f, 0.1f);
+  open.color = rgba(1.0f, 1.0f, 1.0f);  // colour scheme: osmag_llm/monitoring/colors.py
   shut.color = rgba(0.9f, 0.1f, 0.1f);
   for (int pi : map.passagesOnLevel(level))
   {
@@ -136,7 +136,7 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
       m = base(o, stamp, "objects", id++, visualization_msgs::Marker::SPHERE);
       m.pose.position = pt(s.x, s.y, z);
       m.scale.x = m.scale.y = m.scale.z = 0.2;
-      m.color = rgba(0.85f, 0.2f, 0.6f);
+      m.color = rgba(0.6f, 0.35f, 0.15f);
     }
     else
     {
