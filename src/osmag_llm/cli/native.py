@@ -1,30 +1,9 @@
 """Dispatch of ``osmag`` subcommands implemented in C++ (``render``, ``plan``, ...) to their catkin binaries."""
-import os
 import subprocess
 import sys
-from typing import List, Optional
+from typing import List
 
-BIN_ENV = "OSMAG_LLM_BIN_DIR"
-
-
-def _candidates() -> List[str]:
-    out = []
-    if os.environ.get(BIN_ENV):
-        out.append(os.environ[BIN_ENV])
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            out.append(os.path.join(prefix, "lib", "osmag_llm"))
-    repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
-    out.append(os.path.join(repo, ".ws", "catkin", "devel", "lib", "osmag_llm"))
-    return out
-
-
-def find_binary(name: str) -> Optional[str]:
-    for d in _candidates():
-        p = os.path.join(d, name)
-        if os.path.isfile(p) and os.access(p, os.X_OK):
-            return p
-    return None
+from ..resources import BIN_ENV, find_binary  # noqa: F401 (find_binary: also imported from here)
 
 
 def run_native(subcommand: str, binary: str, args: List[str]) -> int:

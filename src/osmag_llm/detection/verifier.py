@@ -16,6 +16,7 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, Optional
 
+from ..resources import source_root
 from .boxes import crop_with_margin, iou, label_matches
 from .image_codec import FORMATS, content_part, downscale
 from .outcome import DetectionFailure, VerifierError
@@ -30,8 +31,7 @@ UNCLEAR_POLICIES = ('reject', 'accept')
 
 def default_prompt_dir():
     """``config/prompts`` of the source tree (the ROS layer passes the installed one)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    return os.path.normpath(os.path.join(here, '..', '..', '..', 'config', 'prompts'))
+    return os.path.join(source_root(), 'config', 'prompts')
 
 
 def load_prompt(path='', name=PROMPT_FILE, default=DEFAULT_PROMPT):

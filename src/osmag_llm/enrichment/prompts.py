@@ -3,19 +3,15 @@ import os
 import string
 from typing import Dict, Optional
 
+from ..resources import resource_path
+
 OBSERVED_OBJECTS = "enrich_observed_objects.txt"     # VLM: "What objects are in this image?"
 ROOM_DESCRIPTION = "enrich_room_description.txt"     # LLM: room contents -> one or two sentences
 
 
 def default_prompt_dir() -> str:
     """``config/prompts`` of the source tree (or of the installed share directory)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    cands = [os.path.join(here, "..", "..", "..", "config", "prompts"),
-             os.path.join(here, "..", "..", "..", "..", "..", "share", "osmag_llm", "config", "prompts")]
-    for c in cands:
-        if os.path.isdir(c):
-            return os.path.normpath(c)
-    return os.path.normpath(cands[0])
+    return resource_path(os.path.join("config", "prompts"), "dir", use_rospkg=False)
 
 
 def load_prompt(name: str, prompt_dir: Optional[str] = None) -> str:

@@ -13,22 +13,14 @@ import site
 import sys
 from typing import Optional
 
+from ..resources import find_resource
+
 
 def workspace_venv() -> Optional[str]:
     env = os.environ.get("OSMAG_VENV")
     if env:
         return env if os.path.isdir(env) else None
-    here = os.path.dirname(os.path.abspath(__file__))
-    cands = [os.path.normpath(os.path.join(here, "..", "..", "..", ".ws", "venv"))]
-    try:
-        import rospkg
-        cands.append(os.path.join(rospkg.RosPack().get_path("osmag_llm"), ".ws", "venv"))
-    except Exception:  # noqa: BLE001 (no ROS / package unknown)
-        pass
-    for c in cands:
-        if os.path.isdir(c):
-            return c
-    return None
+    return find_resource(os.path.join(".ws", "venv"), "dir")
 
 
 def add_workspace_venv() -> Optional[str]:

@@ -9,6 +9,8 @@ import hashlib
 import os
 from typing import List, Optional, Sequence
 
+from ..resources import find_root, source_root
+
 MODEL_FILE = "model.onnx"
 TOKENIZER_FILE = "tokenizer.json"
 DEFAULT_MODEL_NAME = "all-MiniLM-L6-v2"
@@ -24,18 +26,12 @@ def default_model_dir() -> str:
     env = os.environ.get("OSMAG_MODEL_DIR")
     if env:
         return env
-    here = os.path.dirname(os.path.abspath(__file__))
-    cands = [os.path.normpath(os.path.join(here, "..", "..", "..", ".ws", "models", DEFAULT_MODEL_NAME))]
-    try:
-        import rospkg
-        cands.append(os.path.join(rospkg.RosPack().get_path("osmag_llm"), ".ws", "models", DEFAULT_MODEL_NAME))
-    except Exception:  # noqa: BLE001 (no ROS / package unknown)
-        pass
-    cands.append(os.path.join(os.path.expanduser("~"), ".cache", "osmag_llm", "models", DEFAULT_MODEL_NAME))
-    for c in cands:
-        if os.path.isfile(os.path.join(c, MODEL_FILE)):
-            return c
-    return cands[0]
+    d = os.path.join(".ws", "models", DEFAULT_MODEL_NAME)
+    root = find_root(os.path.join(d, MODEL_FILE), "file")
+    if root:
+        return os.path.join(root, d)
+    cache = os.path.join(os.path.expanduser("~"), ".cache", "osmag_llm", "models", DEFAULT_MODEL_NAME)
+    return cache if os.path.isfile(os.path.join(cache, MODEL_FILE)) else os.path.join(source_root(), d)
 
 
 def check_model_dir(model_dir: str) -> None:

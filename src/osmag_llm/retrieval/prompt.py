@@ -29,6 +29,7 @@ from typing import Dict, Iterable, List, Optional, Set
 
 from ..map.levels import level_sort_key, same_level
 from ..map.model import OBJECT, Area, OsmagMap
+from ..resources import find_root, source_root
 from .mapindex import MapIndex, node_text, room_type_text
 
 PROMPT_FORMAT_VERSION = "1"   # bump when the simplified map format changes (part of the response-cache key)
@@ -45,20 +46,8 @@ TEMPLATE_FILES = {
 
 def default_prompt_dir() -> str:
     """``config/prompts`` of the source tree / installed share directory."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for cand in (os.path.join(here, "..", "..", "..", "config", "prompts"),      # source tree / devel space
-                 os.path.join(here, "..", "..", "..", "..", "..", "share", "osmag_llm", "config", "prompts")):
-        cand = os.path.normpath(cand)
-        if os.path.isfile(os.path.join(cand, TEMPLATE_FILES["system"])):
-            return cand
-    try:
-        import rospkg
-        cand = os.path.join(rospkg.RosPack().get_path("osmag_llm"), "config", "prompts")
-        if os.path.isdir(cand):
-            return cand
-    except Exception:  # noqa: BLE001 (rospkg absent or package not found)
-        pass
-    return os.path.normpath(os.path.join(here, "..", "..", "..", "config", "prompts"))
+    d = os.path.join("config", "prompts")
+    return os.path.join(find_root(os.path.join(d, TEMPLATE_FILES["system"]), "file") or source_root(), d)
 
 
 class PromptError(ValueError):

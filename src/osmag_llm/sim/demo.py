@@ -15,6 +15,8 @@ import subprocess
 import sys
 import time
 
+from osmag_llm.resources import find_binary, find_root, source_root
+
 DEFAULT_QUERIES = ['find the measuring cup', 'kettle']
 STAND_IN = 'sim_waypoint_move_base.py'      # test/rostest: a door-graph move_base for tests without the navigator
 
@@ -28,19 +30,11 @@ def _free_port():
 
 
 def _built(name):
-    try:
-        from osmag_llm.cli.native import find_binary
-        return bool(find_binary(name))
-    except Exception:  # noqa: BLE001
-        return False
+    return bool(find_binary(name))
 
 
 def _package_dir():
-    try:
-        import rospkg
-        return rospkg.RosPack().get_path('osmag_llm')
-    except Exception:  # noqa: BLE001 - run from the checkout
-        return os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..'))
+    return find_root(os.path.join('launch', 'sim_demo.launch'), 'file') or source_root()
 
 
 def _write_stand_in_launch(path, pkg, args):
