@@ -15,6 +15,7 @@ from osmag_llm.detection.debug_draw import draw
 from osmag_llm.detection.detector import Detector, create_detector
 from osmag_llm.detection.search import DetectionSearch
 from osmag_llm.detection.verifier import Verifier, create_verifier
+from osmag_llm.resources import find_resource
 
 from .camera import SyncedCamera
 from .conversions import image_msg, result_msg
@@ -68,11 +69,8 @@ class FailingVerifier(Verifier):
 
 
 def prompt_dir():
-    try:
-        import rospkg
-        return os.path.join(rospkg.RosPack().get_path('osmag_llm'), 'config', 'prompts')
-    except Exception:  # noqa: BLE001 - rospkg cannot find the package: the source tree's
-        return ''
+    """The package's ``config/prompts`` (source tree, install space or rospkg); '' = the verifier's default."""
+    return find_resource(os.path.join('config', 'prompts'), 'dir') or ''
 
 
 class DetectionServer(object):
