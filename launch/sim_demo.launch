@@ -17,6 +17,8 @@
   <arg name="retrieval_backend" default="offline"/>
   <arg name="retrieval_cache_dir" default=""/>     <!-- '' = ~/.cache/osmag_llm; none = memory only -->
   <arg name="output" default="screen"/>
+  <arg name="monitor_labels" default="current_room"/>  <!-- search_monitor ~labels: current_room | all | none -->
+  <arg name="rviz_config" default="$(find osmag_llm)/rviz/osmag.rviz"/>
 
   <node pkg="osmag_llm" type="osmag_sim" name="osmag_sim" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find osmag_llm)/config/sim/sim.yaml"/>
@@ -67,5 +69,13 @@
     <param unless="$(arg map_server)" name="level" value="$(arg level)"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find osmag_llm)/rviz/osmag.rviz"/>
+  <!-- text markers of the search (query, answer, reasoning, step, labels) and the robot's body (docs/monitoring.md) -->
+  <node pkg="osmag_llm" type="search_monitor" name="search_monitor" output="$(arg output)">
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="labels" value="$(arg monitor_labels)"/>
+    <param name="robot_body" value="true"/>
+    <param name="robot_radius" value="0.25"/>   <!-- config/sim/sim.yaml base/radius -->
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

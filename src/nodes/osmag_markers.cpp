@@ -86,7 +86,7 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
     else if (isStairsOrElevator(a))
     {
       ns = "areas/stairs_elevator";
-      c = rgba(0.95f, 0.6f, 0.1f);
+      c = rgba(0.8f, 0.7f, 0.35f);
     }
     visualization_msgs::Marker m = base(o, stamp, ns, id++, visualization_msgs::Marker::LINE_STRIP);
     m.scale.x = o.line_width;
@@ -147,7 +147,7 @@ visualization_msgs::MarkerArray levelMarkers(const Map& map, const std::string& 
       m.pose.orientation.w = std::cos(0.5 * yaw);
       m.scale.x = 0.5;
       m.scale.y = m.scale.z = 0.1;
-      m.color = s.has_yaw ? rgba(0.1f, 0.7f, 0.8f) : rgba(0.1f, 0.7f, 0.8f, 0.5f);
+      m.color = s.has_yaw ? rgba(0.0f, 0.55f, 0.55f) : rgba(0.0f, 0.55f, 0.55f, 0.5f);
     }
     out.markers.push_back(m);
     if (o.labels)

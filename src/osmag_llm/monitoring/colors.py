@@ -14,12 +14,12 @@ SCHEME = {
     'room': (0.15, 0.35, 0.85),             # room outlines: blue
     'structure': (0.45, 0.45, 0.45),        # structure outlines: grey
     'outside': (0.45, 0.55, 0.20),          # outside areas: olive
-    'stairs': (0.95, 0.60, 0.10),           # stairs / elevators: amber
+    'stairs': (0.80, 0.70, 0.35),           # stairs / elevators: khaki
     'area_name': (0.08, 0.08, 0.25),        # room names (on the light grid): near-black blue
     'passage_open': (1.00, 1.00, 1.00),     # open passages: white
     'passage_closed': (0.90, 0.10, 0.10),   # closed passages: red
     'map_object': (0.60, 0.35, 0.15),       # object nodes of the map: brown
-    'map_viewpoint': (0.10, 0.70, 0.80),    # viewpoint nodes of the map: teal
+    'map_viewpoint': (0.00, 0.55, 0.55),    # viewpoint nodes of the map: dark teal
     # navigation and sensors
     'plan': (0.00, 0.75, 1.00),             # the navigator's plan: azure
     'laser': (1.00, 0.40, 0.75),            # laser scan: pink
@@ -40,6 +40,10 @@ SCHEME = {
     'text': (1.00, 1.00, 1.00),             # query, answer, labels: white
     'reasoning': (0.85, 0.85, 0.70),        # the LLM's reasoning: pale yellow-grey
     'step': (1.00, 0.90, 0.00),             # the current step: yellow (= current)
+    # labels at nodes (drawn over the light grid: dark)
+    'label': (0.05, 0.05, 0.05),            # answer / node labels: black
+    'label_current': (0.55, 0.30, 0.00),    # the node being searched now: dark amber
+    'label_found': (0.00, 0.45, 0.00),      # where it was found: dark green
 }
 
 # Colours that must be told apart on screen (each pair at least MIN_DISTANCE apart in RGB).
