@@ -133,7 +133,7 @@ def test_floor_constraint_is_a_filter(demo_rt):
 def test_unknown_floor_is_reported_and_ignored(demo_rt):
     res = demo_rt.retrieve("sofa on floor 7")
     assert res.outcome == SUCCESS and res.room_names()[0] == "lounge"
-    assert "level 7 is not in the map" in res.message
+    assert "level 7 holds no room" in res.message and res.notes == [res.message]
 
 
 def test_room_constraint_by_type_and_name(demo_rt):

@@ -30,6 +30,8 @@ class RetrievalConfig:
     response_cache: bool = True
     fallback: bool = True               # offline fallback when the LLM fails
     max_output_tokens: int = 600
+    request_timeout_s: float = 25.0     # whole request when the caller gives none (timeout_s = 0)
+    fallback_reserve_s: float = 2.0     # kept for the offline fallback within a request's timeout
     chat: ChatConfig = field(default_factory=ChatConfig)
     offline: OfflineParams = field(default_factory=OfflineParams)
 
@@ -73,6 +75,11 @@ class RetrievalConfig:
                     kw[k] = int(v)
                 except (TypeError, ValueError):
                     raise ConfigError("retrieval setting '%s' must be an integer, got %r" % (k, v))
+            elif k in ("request_timeout_s", "fallback_reserve_s"):
+                try:
+                    kw[k] = float(v)
+                except (TypeError, ValueError):
+                    raise ConfigError("retrieval setting '%s' must be a number, got %r" % (k, v))
             elif k in ("response_cache", "fallback"):
                 if isinstance(v, str):
                     if v.lower() not in ("true", "false", "1", "0", "yes", "no"):
@@ -97,6 +104,12 @@ class RetrievalConfig:
                 raise ConfigError("retrieval setting '%s' must be in 1..50, got %d" % (k, v))
         if self.token_budget < 100:
             raise ConfigError("retrieval setting 'token_budget' must be >= 100, got %d" % self.token_budget)
+        if not 0.1 <= self.request_timeout_s <= 3600:
+            raise ConfigError("retrieval setting 'request_timeout_s' must be in 0.1..3600, got %r"
+                              % self.request_timeout_s)
+        if not 0 <= self.fallback_reserve_s < self.request_timeout_s:
+            raise ConfigError("retrieval setting 'fallback_reserve_s' must be >= 0 and < request_timeout_s, got %r"
+                              % self.fallback_reserve_s)
         if self.max_output_tokens < 16:
             raise ConfigError("retrieval setting 'max_output_tokens' must be >= 16, got %d" % self.max_output_tokens)
 

@@ -5,16 +5,24 @@
 
 Recognised floor/level phrases (case-insensitive; removed from the object text): ``on floor 2``, ``level -1``,
 ``on the 2nd floor``, ``second floor``, ``ground floor`` (-> "0"), ``basement`` (-> the lowest level < 0),
-``2F`` / ``F2`` / ``B1`` (-> "-1").  The level is matched to the map's level strings numerically ("2" == "2.0"); a
-level the map does not have is reported and ignored.
+``2F`` / ``F2`` / ``B1`` (-> "-1"), ``upstairs`` / ``downstairs`` (-> "up" / "down": relative to the robot's level),
+``top floor`` (-> "top").  :mod:`.floors` matches them to the levels of the map that hold rooms; a floor the map does
+not have is a note and is ignored.
+
+Purpose phrasings ("I want to toast some bread", "where can I wash my hands?") become an object and room types
+(:mod:`.purpose`, the table ``config/retrieval_purposes.json``).
 
 Room phrases: the text after ``in / inside / within / at / from / near / by [the|a|an|my|our]``.  Whether it names a
 room is decided by the caller (:class:`~osmag_llm.retrieval.backends.offline_embedding.OfflineRetriever` matches it
 against room names and types); if it does not, it stays part of the object text ("heat my lunch in a microwave").
+With exactly one candidate, ``object`` is given without it (``object_full`` keeps it, for the caller to restore when
+the phrase names no room); with several the caller decides.
 """
 import re
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
+
+from .purpose import Purpose, parse_purpose
 
 MAX_QUERY_CHARS = 500
 
@@ -33,6 +41,8 @@ _LEVEL_PATTERNS = [
                 re.I), "ord"),
     (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(ground)\s+" + _FLOORWORD + r"\b", re.I), "ground"),
     (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(basement)\b", re.I), "basement"),
+    (re.compile(r"\b(?:(?:on|at|in|from)\s+)?(?:the\s+)?(top)\s+" + _FLOORWORD + r"\b", re.I), "top"),
+    (re.compile(r"\b(upstairs|downstairs)\b", re.I), "updown"),
     # "2F", "F2" (as written in Chinese / Japanese buildings), "B1"
     (re.compile(r"(?<![\w-])(?:on\s+)?(\d+)\s?f(?![\w])", re.I), "num"),
     (re.compile(r"(?<![\w-])(?:on\s+)?f(\d+)(?![\w])", re.I), "num"),
@@ -66,10 +76,13 @@ class ParsedQuery:
     room_phrase: str = ""                       # candidate room phrase (the caller decides whether it is a room)
     room_span: Optional[Tuple[int, int]] = None
     candidates: List[Tuple[int, str]] = field(default_factory=list)  # (start, phrase) of every "in ..." tail
+    object_full: str = ""                       # the object text with any room phrase kept
+    purpose: Optional[Purpose] = None           # the activity of a purpose phrasing ("toast some bread")
+    types: List[str] = field(default_factory=list)   # room types implied by the purpose (soft prior)
 
     def object_without_room(self) -> str:
         """Object text once the room phrase is accepted as a room."""
-        return _clean_object(self._strip(self.room_span)) if self.room_span else self.object
+        return _object_of(self._strip(self.room_span))[0] if self.room_span else self.object
 
     def _strip(self, span: Optional[Tuple[int, int]]) -> str:
         t = self._no_level
@@ -87,6 +100,14 @@ def _clean_object(t: str) -> str:
         t = _LEAD.sub("", t).strip()
         t = _ARTICLE.sub("", t).strip()
     return t
+
+
+def _object_of(t: str) -> Tuple[str, Optional[Purpose]]:
+    """The object of a text (purpose phrasings through the table, else fillers removed)."""
+    pp = parse_purpose(" ".join(t.split()))
+    if pp is not None:
+        return pp.object, pp
+    return _clean_object(t), None
 
 
 def normalise(query: str) -> str:
@@ -121,6 +142,10 @@ def parse_query(query: str) -> ParsedQuery:
             level_text = "0"
         elif kind == "basement":
             level_text = "basement"
+        elif kind == "top":
+            level_text = "top"
+        elif kind == "updown":
+            level_text = "up" if g == "upstairs" else "down"
         elif kind == "neg":
             level_text = "-" + str(int(g))
         else:
@@ -135,8 +160,15 @@ def parse_query(query: str) -> ParsedQuery:
         tail = _TRAIL.sub("", rest_n[mo.end():]).strip()
         if tail:
             cands.append((mo.start(), tail))
-    pq = ParsedQuery(text=q, object=_clean_object(rest_n) or _clean_object(q) or q, level_text=level_text,
-                     level_kind=level_kind, level_span=level_span, candidates=cands)
+    full, pp = _object_of(rest_n)
+    full = full or _clean_object(q) or q
+    obj = full
+    if len(cands) == 1:
+        without, pp1 = _object_of(rest_n[:cands[0][0]])
+        if without:
+            obj, pp = without, pp1 or pp
+    pq = ParsedQuery(text=q, object=obj, level_text=level_text, level_kind=level_kind, level_span=level_span,
+                     candidates=cands, object_full=full, purpose=pp, types=list(pp.types) if pp else [])
     pq._no_level = rest_n
     return pq
 
@@ -145,6 +177,14 @@ def accept_room(pq: ParsedQuery, start: int, phrase: str) -> None:
     """Record that the tail starting at ``start`` names a room: it leaves the object text."""
     pq.room_phrase = phrase
     pq.room_span = (start, len(pq._no_level))
-    obj = pq.object_without_room()
+    obj, pp = _object_of(pq._strip(pq.room_span))
     if obj:
         pq.object = obj
+        if pp is not None:
+            pq.purpose, pq.types = pp, list(pp.types)
+
+
+def reject_rooms(pq: ParsedQuery) -> None:
+    """No candidate names a room: the object text keeps the phrase ("heat my lunch in a microwave")."""
+    if pq.object_full and pq.room_span is None:
+        pq.object = pq.object_full

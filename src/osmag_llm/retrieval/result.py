@@ -55,7 +55,9 @@ class RetrievalResult:
     mode: str = ""                    # one_stage | two_stage | offline
     cached: bool = False
     warnings: List[str] = field(default_factory=list)
+    notes: List[str] = field(default_factory=list)   # what was not used / understood differently (srv notes)
     prompt_tokens_estimated: Optional[int] = None   # our own count of the prompt (tiktoken or estimate)
+    invalid_ids: int = 0              # ids in the LLM's raw answers that are not in the map / not in their room
 
     @property
     def outcome_name(self) -> str:

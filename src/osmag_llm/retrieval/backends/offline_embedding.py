@@ -30,19 +30,21 @@ import os
 import re
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from ...map.model import OBJECT
 from .. import room_types as RT
 from ..embedder import Embedder, texts_key
 from ..mapindex import MapIndex, response_nodes, room_type_text
-from ..query import ParsedQuery, accept_room, parse_query
+from ..floors import resolve_floor, resolve_robot_level, room_levels
+from ..query import ParsedQuery, accept_room, parse_query, reject_rooms
+from ..room_typing import VERSION as TYPING_VERSION, RoomTypes
 from ..result import BAD_QUERY, NO_MATCH, SUCCESS, RetrievalResult
 
 log = logging.getLogger("osmag_llm.retrieval")
 
-ALGO_VERSION = "2"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
+ALGO_VERSION = "3"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
 _WORD = re.compile(r"[a-z0-9]+")
 
 
@@ -58,6 +60,12 @@ class OfflineParams:
     gate_low: float = 0.6          # best node score at or below which description + prior weigh fully ...
     gate_high: float = 0.95        # ... and at or above which they weigh gate_floor of that
     gate_floor: float = 0.25
+    room_type_weight: float = 0.6  # times log(P(type|room) / max over rooms) for a room type named by the query
+    type_note_below: float = 0.35  # a named room type that no room has with at least this probability -> a note
+    purpose_weight: float = 0.4    # times P(purpose types | room) for a purpose phrasing ("I want to toast ...")
+    specificity_weight: float = 0.03   # malus of a viewpoint listing the object late or among many items
+    searched_penalty: float = 1.0  # malus of rooms already searched (searched_room_ids)
+    level_bonus: float = 0.1       # bonus of rooms on the robot's level (when the query names no floor)
 
 
 def _stem(w: str) -> str:
@@ -135,7 +143,7 @@ class OfflineRetriever:
         room_rows = []  # type: List[List[int]]
         self.room_name_row = []  # type: List[int]
         self.room_desc_row = []  # type: List[int]
-        self.room_content_row = []  # type: List[int]
+        self.room_item_rows = []  # type: List[List[int]]
         for a in self.rooms:
             t = room_type_text(a)
             name_text = a.name if not t or t.lower() == a.name.lower() else "%s (%s)" % (a.name, t)
@@ -145,12 +153,14 @@ class OfflineRetriever:
                 rows.append(rid(a.description))
             room_rows.append(rows)
             self.room_desc_row.append(rid(a.description) if a.description else -1)
-            labels = []  # type: List[str]
+            items = []  # type: List[int]
             for s in ix.nodes_in(a):
                 for it in ([s.label] if s.kind == OBJECT else s.observed):
-                    if it not in labels:
-                        labels.append(it)
-            self.room_content_row.append(rid("a room with " + ", ".join(labels[:24])) if labels else -1)
+                    if it.strip():
+                        r = rid(it)
+                        if r not in items:
+                            items.append(r)
+            self.room_item_rows.append(items)
         # room-type prototypes
         self.types = RT.type_names()
         self.type_rows = []  # type: List[List[int]]
@@ -180,6 +190,8 @@ class OfflineRetriever:
             k += len(rows)
         self._node_starts = np.array(starts, dtype=np.int64)
         self._node_room = np.array(node_room, dtype=np.int64)
+        self._node_len = np.array([len(rows) for rows in node_rows], dtype=np.float32)
+        self._node_is_vp = np.array([s.kind != OBJECT for s in self.nodes], dtype=bool)
         self._node_vp_discount = np.array([0.0 if s.kind == OBJECT else self.p.viewpoint_discount
                                            for s in self.nodes], dtype=np.float32)
 
@@ -187,8 +199,8 @@ class OfflineRetriever:
         if not self.cache_dir:
             return None
         h = (self.ix.map.content_hash or "nohash")[:16]
-        return os.path.join(self.cache_dir, "embeddings", "%s-%s-a%s-%s-%s.npz"
-                            % (h, self.emb.key, ALGO_VERSION, RT.table_hash(), texts_key(self.texts)))
+        return os.path.join(self.cache_dir, "embeddings", "%s-%s-a%s.%s-%s-%s.npz"
+                            % (h, self.emb.key, ALGO_VERSION, TYPING_VERSION, RT.table_hash(), texts_key(self.texts)))
 
     def _embed_all(self) -> None:
         np = self._np
@@ -216,46 +228,16 @@ class OfflineRetriever:
                 log.warning("offline retriever: cannot write embedding cache %s: %s", path, e)
 
     def _infer_types(self) -> None:
-        """``self.ptype``: [rooms, types] = P(type | room)."""
+        """``self.typing`` (:class:`~..room_typing.RoomTypes`), ``self.ptype``: [rooms, types] = P(type | room)."""
         np = self._np
-        syn = RT.synonym_index()
-        syn_sorted = sorted(syn, key=lambda s: -len(s))
-        T = len(self.types)
-        tdesc = self.vecs[self.type_desc_row]                         # [T, d]
-        P = np.zeros((len(self.rooms), T), dtype=np.float32)
-        self.room_type_named = []  # type: List[Optional[str]]
-        for i, a in enumerate(self.rooms):
-            named = None
-            for src in ((a.usage or "").replace("_", " ").lower(), (a.name or "").replace("_", " ").lower()):
-                if not src:
-                    continue
-                for s in syn_sorted:
-                    if re.search(r"(?<![a-z])" + re.escape(s) + r"(?![a-z])", src):
-                        named = syn[s]
-                        break
-                if named:
-                    break
-            if named is None and a.area_type == "outside":
-                named = "outside"
-            self.room_type_named.append(named)
-            soft = np.zeros(T, dtype=np.float32)
-            n = 0
-            for r in (self.room_desc_row[i], self.room_content_row[i], self.room_name_row[i]):
-                if r >= 0:
-                    soft += tdesc @ self.vecs[r]
-                    n += 1
-            soft /= max(n, 1)
-            e = np.exp((soft - soft.max()) * 12.0)
-            soft = e / e.sum()
-            if named is not None:
-                hard = np.zeros(T, dtype=np.float32)
-                hard[self.types.index(named)] = 1.0
-                P[i] = 0.75 * hard + 0.25 * soft
-            else:
-                P[i] = soft
-        self.ptype = P
+        self.typing = RoomTypes(np, self.rooms, self.vecs, self.room_name_row, self.room_desc_row, self.room_item_rows,
+                                self.type_desc_row, self.type_rows)
+        self.ptype = P = self.typing.P
+        self.room_type_named = self.typing.named
         self.transit = np.array([sum(P[i, self.types.index(t)] for t in RT.TRANSIT_TYPES)
                                  for i in range(len(self.rooms))], dtype=np.float32)
+        self.room_levels = room_levels(self.ix)
+        self._room_on = {}  # type: Dict[str, object]
 
     def room_type(self, room_sid: str) -> str:
         """The most likely type of a room."""
@@ -283,15 +265,17 @@ class OfflineRetriever:
                 lex[r] = 0.9 * len(qs) / float(len(tw))
         return lex
 
-    def _match_rooms(self, pq: ParsedQuery, level: Optional[str]) -> Dict[int, float]:
-        """Rooms named by the query's room phrase: room index -> weight (and accept the phrase)."""
+    def _match_rooms(self, pq: ParsedQuery, notes: List[str]) -> Tuple[Dict[int, float], Optional[str]]:
+        """Rooms the query's room phrase names: ``({room index: weight} for names, room type or None)``; accepts
+        the phrase; a phrase naming nothing leaves the object text whole and, when it is no object either, a note."""
         np = self._np
         syn = RT.synonym_index()
+        unmatched = []  # type: List[str]
         for start, phrase in pq.candidates:
             p = phrase.lower().strip()
             pw = " ".join(words(p))
             hits = {}  # type: Dict[int, float]
-            ptype = syn.get(p) or syn.get(pw)
+            ptype = syn.get(p) or syn.get(pw) or syn.get(" ".join(w for w in p.split() if w not in _DET))
             for i, a in enumerate(self.rooms):
                 nm = (a.name or "").lower().strip()
                 nw = " ".join(words(nm))
@@ -300,9 +284,15 @@ class OfflineRetriever:
                 elif nw and (re.search(r"(?<![a-z0-9])" + re.escape(pw) + r"(?![a-z0-9])", nw)
                              or re.search(r"(?<![a-z0-9])" + re.escape(nw) + r"(?![a-z0-9])", pw)):
                     hits[i] = max(hits.get(i, 0.0), 0.9)
-                if ptype is not None and (self.room_type_named[i] == ptype
-                                          or (self.room_type_named[i] is None and self.room_type(a.sid) == ptype)):
-                    hits[i] = max(hits.get(i, 0.0), 0.85)
+            if ptype is not None and not any(w >= 1.0 for w in hits.values()):
+                accept_room(pq, start, phrase)
+                col = self.ptype[:, self.types.index(ptype)]
+                if float(col.max()) < self.p.type_note_below:
+                    j = int(col.argmax())
+                    notes.append("room type '%s' (from '%s'): no room is clearly of that type (most likely: %s %s, "
+                                 "p=%.2f); ranked by type probability" % (ptype, phrase, self.rooms[j].name,
+                                                                         self.rooms[j].sid, float(col[j])))
+                return {i: w for i, w in hits.items() if w >= 0.9}, ptype
             if not hits:
                 e = self.emb.encode_one(phrase)
                 sims = self.vecs[self.room_name_row] @ e
@@ -310,31 +300,72 @@ class OfflineRetriever:
                 if best >= self.p.room_phrase_min_sim:
                     for i in np.nonzero(sims >= max(self.p.room_phrase_min_sim, best - 0.05))[0]:
                         hits[int(i)] = 0.8 * float(sims[i]) / best
+                elif not len(self._node_flat) or float((self.vecs[self._node_flat] @ e).max()) < 0.7:
+                    unmatched.append(phrase)
             if hits:
                 accept_room(pq, start, phrase)
-                return hits
-        return {}
+                return hits, None
+        reject_rooms(pq)
+        for ph in unmatched[-1:]:
+            notes.append("room phrase '%s' matches no room name or room type; searched every room" % ph)
+        return {}, None
 
-    def resolve_level(self, pq: ParsedQuery) -> Tuple[Optional[str], str]:
-        """``(map level or None, note)``."""
-        if pq.level_text is None:
-            return None, ""
-        if pq.level_text == "basement":
-            neg = [lv for lv in self.ix.levels if _num(lv) is not None and _num(lv) < 0]  # type: ignore[operator]
-            if neg:
-                return max(neg, key=lambda lv: _num(lv)), ""  # type: ignore[arg-type,return-value]
-            return None, "the map has no basement level (levels: %s); floor ignored" % ", ".join(self.ix.levels)
-        lv = self.ix.find_level(pq.level_text)
-        if lv is None and pq.level_kind == "ground":
-            nums = [x for x in self.ix.levels if _num(x) is not None and _num(x) >= 0]  # type: ignore[operator]
-            if nums:
-                lv = min(nums, key=lambda x: _num(x))  # type: ignore[arg-type,return-value]
-        if lv is None:
-            return None, "level %s is not in the map (levels: %s); floor ignored" % (pq.level_text,
-                                                                                     ", ".join(self.ix.levels))
-        return lv, ""
+    def resolve_level(self, pq: ParsedQuery, robot_level: str = "") -> Tuple[Optional[str], str]:
+        """``(map level or None, note)`` of the floor the query names (:func:`..floors.resolve_floor`)."""
+        return resolve_floor(self.room_levels, pq.level_text, pq.level_kind, robot_level)
 
-    def retrieve(self, query: str, max_rooms: int = 3, max_nodes: int = 3) -> RetrievalResult:
+    def _on_level(self, level: str):
+        """(rooms on the level, nodes on the level) as boolean arrays (cached per level)."""
+        np = self._np
+        hit = self._room_on.get(level)
+        if hit is None:
+            hit = (np.array([self.ix.room_on(a, level) for a in self.rooms], dtype=bool),
+                   np.array([_same(self.ix.node_level(s), level) for s in self.nodes], dtype=bool))
+            self._room_on[level] = hit
+        return hit
+
+    def _purpose_types(self, pq: ParsedQuery):
+        idx = [self.types.index(t) for t in pq.types if t in self.types]
+        return self.ptype[:, idx].sum(axis=1).clip(0.0, 1.0) if idx else None
+
+    # ---- score terms (named, documented in docs/retrieval.md; add new terms here) -------------------------------
+    def room_terms(self, ctx: "QueryContext") -> Dict[str, object]:
+        """Named additive terms of the room score (arrays over rooms).  Other parts add theirs here."""
+        np = self._np
+        p = self.p
+        out = {}  # type: Dict[str, object]
+        out["transit"] = -p.transit_penalty * self.transit
+        for i, w in ctx.room_hits.items():
+            out.setdefault("room_name", np.zeros(len(self.rooms), dtype=np.float32))
+            out["room_name"][i] += p.room_boost * w  # type: ignore[index]
+        if ctx.room_type is not None:
+            col = self.ptype[:, self.types.index(ctx.room_type)]
+            out["room_type"] = p.room_type_weight * np.log(np.maximum(col, 0.02) / max(float(col.max()), 0.02))
+        if ctx.purpose_p is not None:
+            out["purpose"] = p.purpose_weight * ctx.purpose_p
+        if ctx.searched.any():
+            out["searched"] = -p.searched_penalty * ctx.searched
+        if ctx.robot_level is not None:
+            out["robot_level"] = p.level_bonus * self._on_level(ctx.robot_level)[0]
+        return out
+
+    def node_terms(self, ctx: "QueryContext") -> Dict[str, object]:
+        """Named additive terms of the node score (arrays over nodes)."""
+        return {"viewpoint": -self._node_vp_discount,
+                "specificity": -self.p.specificity_weight * self._node_spec(ctx)}
+
+    def _node_spec(self, ctx: "QueryContext"):
+        """Per viewpoint node, how unspecific its listing of the object is: 0.5 * (position of the best item in
+        the list) / items + 0.5 * min(items, 20) / 20; 0 for object nodes."""
+        np = self._np
+        best = ctx.item_best            # row index (within the node) of the best item
+        return np.where(self._node_is_vp, 0.5 * best / self._node_len + 0.5 * np.minimum(self._node_len, 20) / 20.0,
+                        0.0).astype(np.float32)
+
+    def retrieve(self, query: str, max_rooms: int = 3, max_nodes: int = 3, robot_level: str = "",
+                 exclude: Sequence[str] = (), searched: Sequence[str] = ()) -> RetrievalResult:
+        """Answer a query.  ``robot_level``: the robot's level (its rooms come first when the query names no
+        floor); ``exclude``: node (or room) stable ids never to answer; ``searched``: room ids ranked lower."""
         from ..query import BadQuery
         np = self._np
         t0 = time.monotonic()
@@ -344,10 +375,14 @@ class OfflineRetriever:
         except BadQuery as e:
             res.outcome, res.message = BAD_QUERY, str(e)
             return res
-        level, note = self.resolve_level(pq)
+        notes = []  # type: List[str]
+        rlevel, note = resolve_robot_level(self.room_levels, robot_level)
         if note:
-            res.warnings.append(note)
-        room_hits = self._match_rooms(pq, level)
+            notes.append(note)
+        level, note = self.resolve_level(pq, rlevel or "")
+        if note:
+            notes.append(note)
+        room_hits, room_type = self._match_rooms(pq, notes)
         obj = pq.object
         e = self.emb.encode_one(obj)
         sims = self.vecs @ e                                           # [texts]
@@ -355,22 +390,27 @@ class OfflineRetriever:
         tscore = sims + self.p.lexical_weight * lex
         R = len(self.rooms)
         nN = len(self.nodes)
-        # node scores: max over each node's rows
+        ctx = QueryContext(pq=pq, level=level, robot_level=rlevel if level is None else None, room_hits=room_hits,
+                           room_type=room_type, purpose_p=self._purpose_types(pq))
+        # node scores: max over each node's rows (+ which item was best, for the specificity term)
         if nN:
-            node_s = np.maximum.reduceat(tscore[self._node_flat], self._node_starts) - self._node_vp_discount
+            per_row = tscore[self._node_flat]
+            node_raw = np.maximum.reduceat(per_row, self._node_starts)
+            is_best = per_row >= np.repeat(node_raw, self._node_len.astype(np.int64)) - 1e-6
+            pos = np.arange(len(per_row)) - np.repeat(self._node_starts, self._node_len.astype(np.int64))
+            ctx.item_best = np.minimum.reduceat(np.where(is_best, pos, 10 ** 6), self._node_starts).astype(np.float32)
+            node_s = node_raw + sum(self.node_terms(ctx).values())
         else:
             node_s = np.zeros(0, dtype=np.float32)
         node_ok = np.ones(nN, dtype=bool)
         room_ok = np.ones(R, dtype=bool)
         if level is not None:
-            room_ok = np.array([self.ix.room_on(a, level) for a in self.rooms], dtype=bool)
-            node_ok = np.array([self.ix.node_level(s) == level or _same(self.ix.node_level(s), level)
-                                for s in self.nodes], dtype=bool)
-            if not room_ok.any():
-                res.warnings.append("no room on level %s; floor ignored" % level)
-                room_ok[:] = True
-                node_ok[:] = True
-                level = None
+            room_ok, node_ok = (x.copy() for x in self._on_level(level))
+        excl = set(x for x in exclude if x)
+        searched_ids = set(x for x in searched if x) | set(x for x in excl if x in self.room_pos)
+        if excl:
+            node_ok &= np.array([s.sid not in excl for s in self.nodes], dtype=bool)
+        ctx.searched = np.array([a.sid in searched_ids for a in self.rooms], dtype=np.float32)
         # room evidence
         node_max = np.full(R, -1.0, dtype=np.float32)
         if nN:
@@ -391,37 +431,60 @@ class OfflineRetriever:
         best = float(node_max[room_ok].max()) if room_ok.any() else 0.0
         g = min(1.0, max(0.0, (best - self.p.gate_low) / max(1e-6, self.p.gate_high - self.p.gate_low)))
         gate = 1.0 - (1.0 - self.p.gate_floor) * g
-        score = (node_ev + gate * (self.p.desc_weight * desc + self.p.prior_weight * prior)
-                 - self.p.transit_penalty * self.transit)
-        for i, w in room_hits.items():
-            score[i] += self.p.room_boost * w
+        score = node_ev + gate * (self.p.desc_weight * desc + self.p.prior_weight * prior)
+        for term in self.room_terms(ctx).values():
+            score = score + term
         score = np.where(room_ok, score, -1e9)
         order = [int(i) for i in np.argsort(-score, kind="stable") if room_ok[int(i)]][:max(1, max_rooms)]
         if not order:
             res.outcome, res.message = NO_MATCH, "the map has no rooms"
             res.latency_s = time.monotonic() - t0
             return res
-        # nodes per room
+        if ctx.robot_level is not None:   # the chosen rooms on the robot's level first, then the others
+            on = self._on_level(ctx.robot_level)[0]
+            order = [i for i in order if on[i]] + [i for i in order if not on[i]]
+        # nodes per room: score, then stable id
         by_room = {}  # type: Dict[int, List[Tuple[float, int]]]
-        for k in range(nN):
-            if node_ok[k]:
-                by_room.setdefault(int(self._node_room[k]), []).append((float(node_s[k]), k))
+        for k in np.nonzero(node_ok)[0]:
+            by_room.setdefault(int(self._node_room[k]), []).append((float(node_s[k]), int(k)))
         choices = []
         for i in order:
-            lst = sorted(by_room.get(i, []), key=lambda t: (-t[0], self.nodes[t[1]].sid))[:max(1, max_nodes)]
+            lst = sorted(by_room.get(i, []), key=lambda t: (-round(t[0], 6), self.nodes[t[1]].sid))[:max(1, max_nodes)]
             choices.append((self.rooms[i].sid, [self.nodes[k].sid for _, k in lst]))
         res.nodes = response_nodes(self.ix, choices)
-        res.reasoning = self._explain(pq, level, room_hits, order, by_room, node_s, prior, score)
+        res.reasoning = self._explain(pq, level, room_hits, room_type, order, by_room)
+        res.notes = notes
+        res.warnings = list(notes)
         res.outcome = SUCCESS
         res.latency_s = time.monotonic() - t0
         return res
 
-    def _explain(self, pq, level, room_hits, order, by_room, node_s, prior, score) -> str:
+    def type_probabilities(self, query: str) -> Dict[str, float]:
+        """See :func:`..room_typing.room_type_probabilities`."""
+        np = self._np
+        pq = parse_query(query)
+        _, ptype = self._match_rooms(pq, [])
+        if ptype is not None:
+            col = self.ptype[:, self.types.index(ptype)]
+        elif pq.types:
+            col = self._purpose_types(pq)
+        else:
+            sims = self.vecs @ self.emb.encode_one(pq.object)
+            plaus = np.array([float(sims[rows].max()) for rows in self.type_rows], dtype=np.float32)
+            q = np.exp((plaus - plaus.max()) / 0.05)
+            col = self.ptype @ (q / q.sum())
+        return {a.sid: float(col[i]) for i, a in enumerate(self.rooms)}
+
+    def _explain(self, pq, level, room_hits, room_type, order, by_room) -> str:
         bits = ["offline: looked for '%s'" % pq.object]
+        if pq.purpose is not None:
+            bits.append("for '%s'" % pq.purpose.activity)
         if level is not None:
             bits.append("on level %s" % level)
         if room_hits:
             bits.append("in rooms named '%s'" % pq.room_phrase)
+        if room_type is not None:
+            bits.append("in rooms of type %s" % room_type)
         top = order[0]
         a = self.rooms[top]
         best = sorted(by_room.get(top, []), key=lambda t: -t[0])
@@ -433,6 +496,22 @@ class OfflineRetriever:
             bits.append("no close node match; %s ranked by description and room-type prior (%s)"
                         % (a.name, self.room_type(a.sid)))
         return "; ".join(bits)
+
+
+@dataclass
+class QueryContext:
+    """What one query knows when the score terms are computed."""
+    pq: ParsedQuery
+    level: Optional[str] = None                  # the floor the query names (hard filter)
+    robot_level: Optional[str] = None            # the robot's level when the query names no floor
+    room_hits: Dict[int, float] = field(default_factory=dict)   # rooms named by the query -> match weight
+    room_type: Optional[str] = None              # room type named by the query
+    purpose_p: object = None                     # [rooms] P(purpose types | room), or None
+    searched: object = None                      # [rooms] 1.0 for rooms already searched
+    item_best: object = None                     # [nodes] index of the best-matching item in a node's list
+
+
+_DET = {"the", "a", "an", "my", "our", "some", "any"}
 
 
 def _num(lv: str) -> Optional[float]:
