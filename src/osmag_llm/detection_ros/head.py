@@ -28,6 +28,7 @@ from osmag_llm.detection import outcome as oc
 from osmag_llm.detection.interfaces import Head
 from osmag_llm.detection.schedule import View, clamp
 from osmag_llm.detection.settle import SettleDetector
+from osmag_llm.pose import wrap_angle as _wrap, yaw_of
 
 from .tf_bridge import lookup, transform_point
 
@@ -244,12 +245,7 @@ class PointHeadHead(_RosHead):
 
 
 def _yaw(tf):
-    q = tf.transform.rotation
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def _wrap(a):
-    return math.atan2(math.sin(a), math.cos(a))
+    return yaw_of(tf.transform.rotation)
 
 
 class BaseRotationHead(_RosHead):

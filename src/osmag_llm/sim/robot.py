@@ -8,10 +8,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from osmag_llm.map.walls import distance_to_walls
-
-
-def wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
+from osmag_llm.pose import wrap_angle as wrap
 
 
 def _approach(cur: float, target: float, max_step: float) -> float:

@@ -13,6 +13,8 @@ import threading
 import numpy as np
 import rospy
 
+from osmag_llm.pose import quaternion_from_yaw as _quat_yaw, yaw_of as _yaw_of
+
 from . import camera as cam
 from .simulator import SimParams, Simulator, Transform2D
 from .world import WorldError, load_world
@@ -22,14 +24,6 @@ NODE_NAME = 'osmag_sim'
 
 class _Fatal(Exception):
     pass
-
-
-def _quat_yaw(yaw):
-    return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-
-
-def _yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def _tf(parent, child, xyz, q, stamp):
