@@ -21,7 +21,8 @@ def test_demo_query_file_loads_and_matches_the_map():
     qs = load_queries(DEMO_Q)
     assert len(qs) == 79
     counts = {k: sum(1 for q in qs if q.kind == k) for k in KINDS}
-    assert counts == {"static": 33, "constrained": 18, "viewpoint_only": 15, "unmapped": 13}   # maps/demo_building.md
+    assert counts == {"static": 33, "constrained": 18, "viewpoint_only": 15, "unmapped": 13,   # maps/demo_building.md
+                      "relocated": 0}
     assert all(q.level is None for q in qs if q.kind != "constrained")
     check_against_map(qs, load_map(DEMO_MAP), DEMO_Q)
     assert qs[0].to_dict() == json.load(open(DEMO_Q, encoding="utf-8"))[0]
@@ -36,7 +37,7 @@ def test_level_normalised_to_string():
 @pytest.mark.parametrize("entry,needle", [
     ({"kind": "static", "object": "x", "rooms": ["a"]}, "entry 0: field 'query': missing"),
     (dict(GOOD, query="  "), "field 'query': must be a non-empty string"),
-    (dict(GOOD, kind="moved"), "field 'kind': 'moved' is not one of static, constrained, viewpoint_only, unmapped"),
+    (dict(GOOD, kind="moved"), "field 'kind': 'moved' is not one of static, constrained, viewpoint_only, unmapped, relocated"),
     (dict(GOOD, object=3), "entry 0 ('kettle'): field 'object': must be a non-empty string"),
     (dict(GOOD, rooms="kitchen"), "field 'rooms': must be a non-empty list"),
     (dict(GOOD, rooms=[]), "field 'rooms': must be a non-empty list"),

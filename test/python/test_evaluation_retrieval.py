@@ -118,11 +118,26 @@ def test_cli_bad_query_file_is_one_error_line(tmp_path):
     rc, out, err = _run("eval", DEMO_MAP, str(bad))
     assert rc == 1 and out == ""
     assert err.strip() == ("osmag eval: error: %s: entry 0 ('kettle'): field 'kind': 'moved' is not one of static, "
-                           "constrained, viewpoint_only, unmapped" % bad)
+                           "constrained, viewpoint_only, unmapped, relocated" % bad)
     unknown_room = tmp_path / "room.json"
     unknown_room.write_text(json.dumps([{"query": "kettle", "kind": "static", "object": "kettle", "rooms": ["kichen"]}]))
     rc, _, err = _run("eval", DEMO_MAP, str(unknown_room))
     assert rc == 1 and "'kichen' is not an area name of the map" in err and "Traceback" not in err
+
+
+def test_cli_refuses_to_overwrite_its_inputs(tmp_path):
+    import shutil
+    m = str(tmp_path / "m.osm")
+    q = str(tmp_path / "q.json")
+    shutil.copy(DEMO_MAP, m)
+    shutil.copy(DEMO_Q, q)
+    before = (open(m, "rb").read(), open(q, "rb").read())
+    for opt, target, what in (("--json", q, "query file"), ("--markdown", m, "map"), ("--json", m, "map")):
+        rc, out, err = _run("eval", m, q, opt, target)
+        assert rc == 1 and out == "", (opt, target, err)
+        assert err.strip() == "osmag eval: error: %s %s: is the %s (an input); refusing to overwrite it" % (
+            opt, target, what)
+    assert (open(m, "rb").read(), open(q, "rb").read()) == before
 
 
 def test_cli_missing_model_dir(tmp_path):

@@ -139,6 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_enrich_parser(sub)
     from ..evaluation.cli import add_parser as add_eval_parser
     add_eval_parser(sub)
+    from ..benchmark.cli import add_parser as add_benchmark_parser
+    add_benchmark_parser(sub)
     for name in NATIVE:
         s = sub.add_parser(name, help="(C++) see `osmag %s --help`" % name, add_help=False)
         s.set_defaults(native=name)

@@ -31,10 +31,21 @@ def add_parser(sub) -> None:
     sp.set_defaults(fn=cmd_eval)
 
 
+def refuse_inputs(outputs, inputs) -> None:
+    """ValueError when an output path (option -> path or None) is one of the inputs (what -> path)."""
+    for opt, out in outputs.items():
+        if not out:
+            continue
+        for what, path in inputs.items():
+            if path and os.path.exists(path) and os.path.realpath(out) == os.path.realpath(path):
+                raise ValueError("%s %s: is the %s (an input); refusing to overwrite it" % (opt, out, what))
+
+
 def cmd_eval(args) -> int:
     from ..llm.venv import add_workspace_venv
     add_workspace_venv()      # `osmag` runs with the system python: make .ws/venv's packages importable
     from ..map import load_map
+    from ..map.xml_io import write_atomic
     from ..retrieval.config import RetrievalConfig, load_yaml
     from ..retrieval.embedder import ModelDirError
     from ..retrieval.retriever import Retriever
@@ -42,6 +53,8 @@ def cmd_eval(args) -> int:
     from .report import report_json, report_markdown
     from .retrieval_eval import evaluate_retrieval
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s %(message)s")
+    refuse_inputs({"--json": args.json if args.json != "-" else None, "--markdown": args.markdown},
+                  {"map": args.map, "query file": args.queries})
     queries = load_queries(args.queries)
     m = load_map(args.map, max_bytes=int(args.max_mb * 1024 * 1024))
     check_against_map(queries, m, args.queries)
@@ -71,11 +84,9 @@ def cmd_eval(args) -> int:
     else:
         sys.stdout.write(md)
         if args.json:
-            with open(args.json, "w", encoding="utf-8") as f:
-                f.write(report_json(rep) + "\n")
+            write_atomic(args.json, (report_json(rep) + "\n").encode("utf-8"))
     if args.markdown:
-        with open(args.markdown, "w", encoding="utf-8") as f:
-            f.write(report_markdown(rep) + ("" if md.endswith("\n") else "\n"))
+        write_atomic(args.markdown, (report_markdown(rep) + ("" if md.endswith("\n") else "\n")).encode("utf-8"))
     errors = rep.summary["all"]["errors"]
     if errors:
         sys.stderr.write("osmag eval: %d of %d queries did not succeed (see the misses)\n"

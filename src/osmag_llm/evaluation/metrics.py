@@ -12,7 +12,7 @@ SPL = 1/N sum_i S_i * l_i / max(p_i, l_i) over :class:`Episode` records (:func:`
 the mean number of nodes visited.
 """
 import re
-from typing import Callable, Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 KIND_OBJECT = "object"
 KIND_VIEWPOINT = "viewpoint"
@@ -20,17 +20,23 @@ KIND_ROOM = "room"
 
 
 # ---- room level --------------------------------------------------------------------------------------------------
-def room_acceptable(name: str, level: str, rooms: Sequence[str], want_level: Optional[str] = None) -> bool:
+def room_acceptable(name: str, level: str, rooms: Sequence[Any], want_level: Optional[str] = None) -> bool:
     """``name`` is one of the acceptable ``rooms`` and, when ``want_level`` is given, the room's level string
-    (``"1"``, ``"1;2"``) contains that level."""
-    if name not in rooms:
+    (``"1"``, ``"1;2"``) contains that level.  A room of ``rooms`` is a name, or a ``(name, level)`` pair (level
+    None = any) that also pins the level (a name used on several levels)."""
+    levels = [s.strip() for s in str(level).split(";")]
+    if want_level is not None and str(want_level) not in levels:
         return False
-    if want_level is None:
-        return True
-    return str(want_level) in [s.strip() for s in str(level).split(";")]
+    for r in rooms:
+        if isinstance(r, (tuple, list)):
+            if r[0] == name and (r[1] is None or str(r[1]) in levels):
+                return True
+        elif r == name:
+            return True
+    return False
 
 
-def first_acceptable_rank(ranked: Sequence[Tuple[str, str]], rooms: Sequence[str],
+def first_acceptable_rank(ranked: Sequence[Tuple[str, str]], rooms: Sequence[Any],
                           want_level: Optional[str] = None) -> Optional[int]:
     """1-based rank of the first acceptable room in ``ranked`` (``(name, level)`` pairs, answer order, each room
     once), or ``None`` when no returned room is acceptable."""
@@ -100,7 +106,7 @@ def label_matches(obj: str, label: str, kind: str = KIND_OBJECT) -> bool:
     return any(_contains_run(_words(it), want) for it in items)
 
 
-def node_hit(nodes: Iterable[Tuple[str, str, str, str]], obj: str, rooms: Sequence[str],
+def node_hit(nodes: Iterable[Tuple[str, str, str, str]], obj: str, rooms: Sequence[Any],
              want_level: Optional[str] = None, k: Optional[int] = None) -> bool:
     """Node-level hit: among the first ``k`` returned nodes (all when ``k`` is None) — given as
     ``(room_name, room_level, kind, label)`` in rank order — one lies in an acceptable room (and on ``want_level``)

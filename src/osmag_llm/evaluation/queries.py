@@ -4,13 +4,21 @@ A query file is a JSON list of entries::
 
     {"query": "pillow in the lounge on floor 1", "kind": "constrained", "object": "pillow",
      "rooms": ["lounge"], "level": "1"}
+    {"query": "find the kettle", "kind": "relocated", "object": "kettle", "rooms": [{"name": "pantry", "level": "1"}],
+     "goals": ["ocf410c"], "stale": ["ocf410c"]}
 
 * ``query`` (non-empty string): what the user says;
 * ``kind``: ``static`` (mapped as object node(s)), ``constrained`` (object + room and/or floor),
-  ``viewpoint_only`` (named only in viewpoint lists) or ``unmapped`` (named nowhere in the map);
-* ``object`` (non-empty string): the object itself (used by the node-level hit);
-* ``rooms`` (non-empty list of distinct non-empty strings): acceptable room names, best first;
-* ``level`` (optional string, or a number written as a string): the level the right room must be on.
+  ``viewpoint_only`` (named only in viewpoint lists), ``unmapped`` (named nowhere in the map) or ``relocated``
+  (mapped, but moved since: its nodes in the map are stale);
+* ``object`` (non-empty string): the object itself (used by the node-level hit; a display label otherwise);
+* ``rooms`` (non-empty list of distinct entries): acceptable rooms, best first; each a room name, or
+  ``{"name": NAME, "level": LEVEL}`` to pin a name that is used on several levels;
+* ``level`` (optional string, or a number written as a string): the level the right room must be on;
+* ``goals`` (optional non-empty list of distinct non-empty strings): the world-object ids that end a search
+  (``osmag_llm.sim.world`` ids; without it a search is ended by any world object whose label names ``object``);
+* ``stale`` (optional list of node stable ids, ``relocated`` only): the map's nodes of the object that are out of
+  date.
 
 Unknown fields are errors (a typo such as ``"room"`` would otherwise silently drop the ground truth).  Every error
 is a :class:`QueryFileError` (a ``ValueError``) naming the file, the entry (0-based index and its query) and the
@@ -19,8 +27,8 @@ field.
 import json
 from typing import Any, Dict, List, Optional, Sequence
 
-KINDS = ("static", "constrained", "viewpoint_only", "unmapped")
-_FIELDS = ("query", "kind", "object", "rooms", "level")
+KINDS = ("static", "constrained", "viewpoint_only", "unmapped", "relocated")
+_FIELDS = ("query", "kind", "object", "rooms", "level", "goals", "stale")
 
 
 class QueryFileError(ValueError):
@@ -28,21 +36,32 @@ class QueryFileError(ValueError):
 
 
 class Query(object):
-    __slots__ = ("query", "kind", "object", "rooms", "level", "index")
+    """One entry.  ``rooms``: the acceptable room names; ``room_specs``: ``(name, level or None)`` per room (the
+    level of a ``{name, level}`` entry); ``goals`` / ``stale``: lists (empty when absent)."""
+    __slots__ = ("query", "kind", "object", "rooms", "room_specs", "level", "goals", "stale", "index", "_raw_rooms")
 
-    def __init__(self, query: str, kind: str, object: str, rooms: Sequence[str], level: Optional[str] = None,
-                 index: int = -1):
+    def __init__(self, query: str, kind: str, object: str, rooms: Sequence[Any], level: Optional[str] = None,
+                 index: int = -1, goals: Sequence[str] = (), stale: Sequence[str] = ()):
         self.query = query
         self.kind = kind
         self.object = object
-        self.rooms = list(rooms)
+        self._raw_rooms = [dict(r) if isinstance(r, dict) else r for r in rooms]
+        self.room_specs = [(r["name"], str(r["level"])) if isinstance(r, dict) else (r, None) for r in rooms]
+        self.rooms = [n for n, _ in self.room_specs]
         self.level = level
+        self.goals = list(goals)
+        self.stale = list(stale)
         self.index = index
 
     def to_dict(self) -> Dict[str, Any]:
-        d = {"query": self.query, "kind": self.kind, "object": self.object, "rooms": list(self.rooms)}
+        d = {"query": self.query, "kind": self.kind, "object": self.object,
+             "rooms": [dict(r) if isinstance(r, dict) else r for r in self._raw_rooms]}
         if self.level is not None:
             d["level"] = self.level
+        if self.goals:
+            d["goals"] = list(self.goals)
+        if self.stale:
+            d["stale"] = list(self.stale)
         return d
 
     def __repr__(self) -> str:
@@ -87,10 +106,23 @@ def parse_queries(data: Any, source: str = "<queries>") -> List[Query]:
         rooms = e["rooms"]
         if not isinstance(rooms, list) or not rooms:
             raise QueryFileError("%s: field 'rooms': must be a non-empty list of room names, got %r" % (w, rooms))
+        keys = []
         for r in rooms:
-            if not _nonempty_str(r):
-                raise QueryFileError("%s: field 'rooms': every room must be a non-empty string, got %r" % (w, r))
-        if len(set(rooms)) != len(rooms):
+            if isinstance(r, dict):
+                bad = sorted(k for k in r if k not in ("name", "level"))
+                if bad or not _nonempty_str(r.get("name")) or "level" not in r:
+                    raise QueryFileError("%s: field 'rooms': a room object is {\"name\": NAME, \"level\": LEVEL}, "
+                                         "got %r" % (w, r))
+                lv = r["level"]
+                if isinstance(lv, bool) or not isinstance(lv, (str, int, float)) or not str(lv).strip():
+                    raise QueryFileError("%s: field 'rooms': level of %r must be a string such as \"1\"" % (w, r))
+                keys.append((r["name"], str(lv).strip()))
+            elif not _nonempty_str(r):
+                raise QueryFileError("%s: field 'rooms': every room must be a non-empty string or "
+                                     "{\"name\", \"level\"}, got %r" % (w, r))
+            else:
+                keys.append((r, None))
+        if len(set(keys)) != len(keys):
             raise QueryFileError("%s: field 'rooms': repeated room name in %r" % (w, rooms))
         level = e.get("level")
         if level is not None:
@@ -99,7 +131,21 @@ def parse_queries(data: Any, source: str = "<queries>") -> List[Query]:
             level = ("%g" % level) if not isinstance(level, str) else level.strip()
             if not level:
                 raise QueryFileError("%s: field 'level': empty" % w)
-        out.append(Query(e["query"], e["kind"], e["object"], rooms, level, i))
+        lists = {}
+        for key in ("goals", "stale"):
+            v = e.get(key)
+            if v is None:
+                lists[key] = []
+                continue
+            if not isinstance(v, list) or not v or not all(_nonempty_str(x) for x in v):
+                raise QueryFileError("%s: field %r: must be a non-empty list of ids, got %r" % (w, key, v))
+            if len(set(v)) != len(v):
+                raise QueryFileError("%s: field %r: repeated id in %r" % (w, key, v))
+            lists[key] = [x.strip() for x in v]
+        if lists["stale"] and e["kind"] != "relocated":
+            raise QueryFileError("%s: field 'stale': only a 'relocated' query has stale nodes" % w)
+        rooms = [{"name": r["name"], "level": str(r["level"]).strip()} if isinstance(r, dict) else r for r in rooms]
+        out.append(Query(e["query"], e["kind"], e["object"], rooms, level, i, lists["goals"], lists["stale"]))
     return out
 
 
@@ -121,14 +167,21 @@ def check_against_map(queries: Sequence[Query], m, source: str = "<queries>") ->
     """Every acceptable room must name an area of the map ``m`` (an OsmagMap) and every level must be one of its
     levels; raises :class:`QueryFileError` naming the first bad entry."""
     names = set(a.name for a in m.areas.values() if a.name)
+    named = set((a.name, lv) for a in m.areas.values() if a.name for lv in a.levels)
     levels = set()
     for lv in m.levels():
         levels.update(str(lv).split(";"))
+    nodes = set(sn.sid for sn in m.semantic_nodes.values())
     for q in queries:
         w = "%s: entry %d (%r)" % (source, q.index, q.query)
-        for r in q.rooms:
+        for r, lv in q.room_specs:
             if r not in names:
                 raise QueryFileError("%s: field 'rooms': %r is not an area name of the map" % (w, r))
+            if lv is not None and (r, lv) not in named:
+                raise QueryFileError("%s: field 'rooms': the map has no area %r on level %s" % (w, r, lv))
         if q.level is not None and q.level not in levels:
             raise QueryFileError("%s: field 'level': %r is not a level of the map (%s)"
                                  % (w, q.level, ", ".join(sorted(levels))))
+        for sid in q.stale:
+            if sid not in nodes:
+                raise QueryFileError("%s: field 'stale': %r is not a semantic node of the map" % (w, sid))

@@ -9,7 +9,7 @@ from typing import Any, Dict, List, Optional, Sequence
 from . import metrics
 
 KIND_TITLES = {"static": "static", "constrained": "constrained", "viewpoint_only": "viewpoint only",
-               "unmapped": "unmapped", "all": "**all**"}
+               "unmapped": "unmapped", "relocated": "relocated", "all": "**all**"}
 
 
 def pct(v: Optional[float]) -> str:
@@ -34,7 +34,10 @@ def summary_table(summary: Dict[str, Dict[str, Any]], ks: Sequence[int]) -> str:
         row = [KIND_TITLES.get(kind, kind), str(r["n"]),
                "%d/%d (%s)" % (r["first_room_count"], r["n"], pct(r["first_room"]))]
         row += [pct(r["success@%d" % k]) for k in ks if k != 1]
-        row += [_num(r["mrr"]), ("%s (n=%d)" % (pct(r["node_hit"]), r["node_n"])) if r["node_n"] else "–"]
+        node = ("%s (n=%d)" % (pct(r["node_hit"]), r["node_n"])) if r["node_n"] else "–"
+        if "stale_hit" in r:
+            node = "stale node returned: %s" % pct(r["stale_hit"])
+        row += [_num(r["mrr"]), node]
         rows.append(row)
     return table(header, rows)
 

@@ -6,8 +6,9 @@
 
 A query whose retrieval does not succeed (BAD_QUERY, BACKEND_ERROR, NO_MATCH) counts as a miss (no rooms), and is
 listed in ``errors``.  The metrics are those of :mod:`.metrics`; a constrained query with a ``level`` needs the room
-on that level.  The node-level hit is not defined for ``unmapped`` queries (no node can name the object) and is
-left out of their mean.
+on that level.  The node-level hit is not defined for ``unmapped`` queries (no node can name the object) nor for
+``relocated`` ones (no node names it where it is now) and is left out of their mean; for ``relocated`` queries
+``stale_hit`` says whether the answer holds one of the query's ``stale`` nodes (it trusted the out-of-date map).
 """
 import time
 from typing import Any, Dict, List, Optional, Sequence
@@ -35,6 +36,7 @@ class QueryScore(object):
         self.backend = backend
         self.fallback_used = fallback_used
         self.latency_s = latency_s
+        self.stale_hit = None  # type: Optional[bool]
 
     @property
     def kind(self) -> str:
@@ -46,6 +48,8 @@ class QueryScore(object):
                   "first_node": self.first_node, "outcome": self.outcome, "message": self.message,
                   "backend": self.backend, "fallback_used": self.fallback_used,
                   "latency_s": round(self.latency_s, 6)})
+        if self.stale_hit is not None:
+            d["stale_hit"] = self.stale_hit
         return d
 
 
@@ -58,17 +62,20 @@ def score_result(q: Query, res) -> QueryScore:
             seen.add(n.room_id)
             ranked.append((n.room_name, n.level))
     ok = res.outcome == 0
-    rank = metrics.first_acceptable_rank(ranked, q.rooms, q.level) if ok else None
+    rank = metrics.first_acceptable_rank(ranked, q.room_specs, q.level) if ok else None
     hit = None  # type: Optional[bool]
-    if q.kind != "unmapped":
+    if q.kind not in ("unmapped", "relocated"):
         hit = ok and metrics.node_hit([(n.room_name, n.level, n.kind, n.label) for n in res.nodes], q.object,
-                                      q.rooms, q.level)
+                                      q.room_specs, q.level)
     first = ""
     if res.nodes:
         n = res.nodes[0]
         first = "%s: %s %s" % (n.room_name, n.kind, n.label if len(n.label) <= 60 else n.label[:57] + "...")
-    return QueryScore(q, [r for r, _ in ranked], rank, hit, first, res.outcome_name, res.message, res.backend,
-                      res.fallback_used, res.latency_s)
+    sc = QueryScore(q, [r for r, _ in ranked], rank, hit, first, res.outcome_name, res.message, res.backend,
+                    res.fallback_used, res.latency_s)
+    if q.stale:
+        sc.stale_hit = ok and any(n.node_id in q.stale for n in res.nodes)
+    return sc
 
 
 def summarise(scores: Sequence[QueryScore], ks: Sequence[int]) -> Dict[str, Dict[str, Any]]:
@@ -86,6 +93,9 @@ def summarise(scores: Sequence[QueryScore], ks: Sequence[int]) -> Dict[str, Dict
                "node_n": len(nh), "node_hit": (sum(1.0 for h in nh if h) / len(nh)) if nh else None,
                "errors": sum(1 for s in g if s.outcome != "SUCCESS"),
                "latency_mean_s": sum(s.latency_s for s in g) / len(g)}
+        st = [s.stale_hit for s in g if s.stale_hit is not None]
+        if st:
+            row["stale_hit"] = sum(1.0 for h in st if h) / len(st)
         for k in ks:
             row["success@%d" % k] = metrics.success_at_k(ranks, k)
         out[name] = row
