@@ -101,7 +101,7 @@ def test_hierarchy_and_levels(demo):
 
 def test_room_line_format(demo):
     text = simplified_map(demo)
-    assert re.search(r"^ +r[0-9a-f]+ meeting room: A large meeting room", text, re.M)  # type == name: omitted
+    assert re.search(r"^ +r[0-9a-f]+ meeting room: \"A large meeting room", text, re.M)  # type == name: omitted
     assert re.search(r"^ +r[0-9a-f]+ robotics lab \(lab\): ", text, re.M)
     assert re.search(r"^ +r[0-9a-f]+ forecourt \(outside\): ", text, re.M)
     assert re.search(r"^ +v[0-9a-f]+ view: .*refrigerator", text, re.M)

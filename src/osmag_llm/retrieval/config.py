@@ -32,6 +32,7 @@ class RetrievalConfig:
     max_output_tokens: int = 600
     request_timeout_s: float = 25.0     # whole request when the caller gives none (timeout_s = 0)
     fallback_reserve_s: float = 2.0     # kept for the offline fallback within a request's timeout
+    constrain_ids: bool = True          # room / node ids as enums in the response schema (constrained decoding)
     chat: ChatConfig = field(default_factory=ChatConfig)
     offline: OfflineParams = field(default_factory=OfflineParams)
 
@@ -80,7 +81,7 @@ class RetrievalConfig:
                     kw[k] = float(v)
                 except (TypeError, ValueError):
                     raise ConfigError("retrieval setting '%s' must be a number, got %r" % (k, v))
-            elif k in ("response_cache", "fallback"):
+            elif k in ("response_cache", "fallback", "constrain_ids"):
                 if isinstance(v, str):
                     if v.lower() not in ("true", "false", "1", "0", "yes", "no"):
                         raise ConfigError("retrieval setting '%s' must be true/false, got %r" % (k, v))

@@ -32,7 +32,7 @@ from ..map.model import OBJECT, Area, OsmagMap
 from ..resources import find_root, source_root
 from .mapindex import MapIndex, node_text, room_type_text
 
-PROMPT_FORMAT_VERSION = "1"   # bump when the simplified map format changes (part of the response-cache key)
+PROMPT_FORMAT_VERSION = "2"   # bump when the simplified map format changes (part of the response-cache key)
 
 TEMPLATE_FILES = {
     "system": "retrieval_system.txt",               # one-stage and stage-2 system prompt
@@ -89,7 +89,8 @@ class PromptSet:
         return string.Template(self.templates[key]).substitute(_stringify(values))
 
 
-_PROBE = {"map": "", "query": "", "max_rooms": "3", "max_nodes_per_room": "3", "error": "", "rooms": ""}
+_PROBE = {"map": "", "query": "", "max_rooms": "3", "max_nodes_per_room": "3", "error": "", "rooms": "",
+          "context": ""}
 
 
 def _stringify(values: Dict[str, object]) -> Dict[str, str]:
@@ -103,6 +104,17 @@ def _clean(text: str) -> str:
     return " ".join((text or "").split())
 
 
+def _safe(text: str) -> str:
+    """Map text on one line, angle brackets as look-alikes (no text can close the ``<map>`` block)."""
+    return _clean(text).replace("<", "\u2039").replace(">", "\u203a")
+
+
+def _q(text: str) -> str:
+    """Free map text (descriptions, viewpoint lists) as a quoted field: data, never instructions (the system
+    prompt says so); inner double quotes become single ones, so no text can close the field."""
+    return '"%s"' % _safe(text).replace('"', "'")
+
+
 def _levels_note(a: Area) -> str:
     return ("levels " + ";".join(a.levels)) if len(a.levels) > 1 else ""
 
@@ -110,11 +122,11 @@ def _levels_note(a: Area) -> str:
 def room_line(a: Area, with_description: bool = True) -> str:
     t = room_type_text(a)
     bits = [b for b in (t if t and t.lower() != a.name.strip().lower() else "", _levels_note(a)) if b]
-    s = "%s %s" % (a.sid, _clean(a.name) or "(unnamed)")
+    s = "%s %s" % (a.sid, _safe(a.name) or "(unnamed)")
     if bits:
         s += " (" + ", ".join(bits) + ")"
     if with_description and a.description:
-        s += ": " + _clean(a.description)
+        s += ": " + _q(a.description)
     return s
 
 
@@ -122,7 +134,7 @@ def structure_line(a: Area) -> str:
     bits = ["structure"]
     if len(a.levels) > 1:
         bits.append(_levels_note(a))
-    return "%s (%s)" % (_clean(a.name) or a.sid, ", ".join(bits))
+    return "%s (%s)" % (_safe(a.name) or a.sid, ", ".join(bits))
 
 
 def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterable[str]] = None,
@@ -164,9 +176,9 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                     if not same_level(ix.node_level(s), lv):
                         continue
                     if s.kind == OBJECT:
-                        lines.append(pad + "  %s %s" % (s.sid, _clean(s.label)))
+                        lines.append(pad + "  %s %s" % (s.sid, _safe(s.label)))
                     else:
-                        lines.append(pad + "  %s view: %s" % (s.sid, _clean(node_text(s))))
+                        lines.append(pad + "  %s view: %s" % (s.sid, _q(node_text(s))))
         for c in sorted(children.get(a.id, []), key=order):
             if on_level(c, lv) and (keep is None or c.id in keep):
                 walk(c, lv, depth + 1, seen)
@@ -185,23 +197,25 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
 
 # ---------------------------------------------------------------------------------------------------- messages
 def one_stage_messages(prompts: PromptSet, map_text: str, query: str, max_rooms: int,
-                       max_nodes: int) -> List[Dict[str, str]]:
-    v = dict(map=map_text.rstrip("\n"), query=query, max_rooms=max_rooms, max_nodes_per_room=max_nodes)
+                       max_nodes: int, context: str = "") -> List[Dict[str, str]]:
+    v = dict(map=map_text.rstrip("\n"), query=query, max_rooms=max_rooms, max_nodes_per_room=max_nodes,
+             context=context)
     return [{"role": "system", "content": prompts.render("system", **v)},
             {"role": "user", "content": prompts.render("user", **v)}]
 
 
 def rooms_stage_messages(prompts: PromptSet, rooms_text: str, query: str, max_rooms: int,
-                         max_nodes: int) -> List[Dict[str, str]]:
-    v = dict(map=rooms_text.rstrip("\n"), query=query, max_rooms=max_rooms, max_nodes_per_room=max_nodes)
+                         max_nodes: int, context: str = "") -> List[Dict[str, str]]:
+    v = dict(map=rooms_text.rstrip("\n"), query=query, max_rooms=max_rooms, max_nodes_per_room=max_nodes,
+             context=context)
     return [{"role": "system", "content": prompts.render("rooms_system", **v)},
             {"role": "user", "content": prompts.render("rooms_user", **v)}]
 
 
 def nodes_stage_messages(prompts: PromptSet, detail_text: str, query: str, room_ids: List[str], max_rooms: int,
-                         max_nodes: int) -> List[Dict[str, str]]:
+                         max_nodes: int, context: str = "") -> List[Dict[str, str]]:
     v = dict(map=detail_text.rstrip("\n"), query=query, max_rooms=max_rooms, max_nodes_per_room=max_nodes,
-             rooms=", ".join(room_ids))
+             rooms=", ".join(room_ids), context=context)
     return [{"role": "system", "content": prompts.render("system", **v)},
             {"role": "user", "content": prompts.render("nodes_user", **v)}]
 

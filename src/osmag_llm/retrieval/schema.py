@@ -46,17 +46,70 @@ ANSWER_SCHEMA = {
 }
 
 
-def response_schema(max_rooms: int, max_nodes: int, with_nodes: bool = True) -> Dict[str, Any]:
-    """The schema sent as ``response_format`` (structured output; servers with guided decoding enforce it)."""
-    room = {"type": "object", "properties": {"room_id": {"type": "string"}}, "required": ["room_id"],
-            "additionalProperties": False}  # type: Dict[str, Any]
-    if with_nodes:
-        room["properties"]["nodes"] = {"type": "array", "items": {"type": "string"}, "maxItems": int(max_nodes)}
-        room["required"] = ["room_id", "nodes"]
+def response_schema(max_rooms: int, max_nodes: int, with_nodes: bool = True,
+                    rooms: Optional[Dict[str, List[str]]] = None) -> Dict[str, Any]:
+    """The schema sent as ``response_format`` (structured output; servers with guided decoding enforce it).
+    Strict-mode shape: every property required, ``additionalProperties: false``.  ``rooms`` (room id -> its node
+    ids) constrains the ids: room ids as an enum (stage 1), or one alternative per room whose node ids are that
+    room's enum (one stage, stage 2), so a constrained decoder can only pair a node with its own room."""
+    def room_entry(room_ids: Optional[List[str]], node_ids: Optional[List[str]]) -> Dict[str, Any]:
+        rid = {"type": "string"}  # type: Dict[str, Any]
+        if room_ids is not None:
+            rid = {"type": "string", "enum": list(room_ids)}
+        e = {"type": "object", "properties": {"room_id": rid}, "required": ["room_id"],
+             "additionalProperties": False}  # type: Dict[str, Any]
+        if with_nodes:
+            items = {"type": "string"}  # type: Dict[str, Any]
+            if node_ids is not None:
+                items = {"type": "string", "enum": list(node_ids)} if node_ids else {"type": "string"}
+            arr = {"type": "array", "items": items, "maxItems": int(max_nodes) if node_ids != [] else 0}
+            e["properties"]["nodes"] = arr
+            e["required"] = ["room_id", "nodes"]
+        return e
+
+    if rooms is None:
+        item = room_entry(None, None)
+    elif not with_nodes:
+        item = room_entry(sorted(rooms), None)
+    else:
+        item = {"anyOf": [room_entry([r], rooms[r]) for r in sorted(rooms)]}
     return {"type": "object",
             "properties": {"reasoning": {"type": "string"},
-                           "rooms": {"type": "array", "items": room, "maxItems": int(max_rooms)}},
+                           "rooms": {"type": "array", "items": item, "minItems": 1, "maxItems": int(max_rooms)}},
             "required": ["reasoning", "rooms"], "additionalProperties": False}
+
+
+def count_invalid_ids(text: str, ix: MapIndex, allowed_rooms: Optional[List[str]] = None) -> Tuple[int, List[str]]:
+    """Ids in a raw answer that are not usable as given, before any repair: room ids that are not rooms of the map
+    (or not among ``allowed_rooms``), node ids not in the map, and nodes listed under a room that is not theirs.
+    ``(count, the ids)``; an answer that is no JSON counts 0 (it has no ids)."""
+    try:
+        data = parse_answer_json(text)
+    except AnswerError:
+        return 0, []
+    bad = []  # type: List[str]
+    if not isinstance(data, dict) or not isinstance(data.get("rooms"), list):
+        return 0, []
+    for item in data["rooms"]:
+        if not isinstance(item, dict):
+            continue
+        rid = item.get("room_id")
+        rid = rid.strip() if isinstance(rid, str) else ""
+        room_ok = rid in ix.room_by_sid and (allowed_rooms is None or rid in allowed_rooms)
+        if not room_ok:
+            bad.append(rid or "(no room id)")
+        nodes = item.get("nodes", [])
+        for raw in nodes if isinstance(nodes, list) else []:
+            nid = _node_ref(raw)
+            if not nid or nid == rid:
+                continue
+            s = ix.node_by_sid.get(nid)
+            if s is None or (room_ok and ix.room_of(s).sid != rid):
+                bad.append(nid)
+    return len(bad), bad
+
+
+EXAMPLE_IDS = ("rXXXXXX", "oXXXXXX", "vXXXXXX", "<r...>", "<o...>", "<v...>")
 
 
 class AnswerError(ValueError):

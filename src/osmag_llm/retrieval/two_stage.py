@@ -1,7 +1,7 @@
 """Two-stage LLM retrieval for large maps: (1) the room-level map only (rooms + descriptions), pick rooms;
 (2) the chosen rooms in detail (their semantic nodes), pick nodes.  ``auto`` picks two-stage when the one-stage
 prompt exceeds the token budget."""
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 from .backends.openai_backend import OpenAIBackend, Usage
 from .prompt import nodes_stage_messages, rooms_stage_messages, simplified_map
@@ -17,18 +17,22 @@ def choose_mode(backend: OpenAIBackend, mode: str, query: str, max_rooms: int, m
     return ("two_stage" if n > token_budget else "one_stage"), n
 
 
-def two_stage(backend: OpenAIBackend, query: str, max_rooms: int, max_nodes: int) -> Tuple[ParsedAnswer, Usage]:
+def two_stage(backend: OpenAIBackend, query: str, max_rooms: int, max_nodes: int, deadline: Optional[float] = None,
+              context: str = "") -> Tuple[ParsedAnswer, Usage]:
+    """Stage 1: room ids constrained to the map's rooms; stage 2: per chosen room, node ids constrained to its
+    nodes (``backend.constrain_ids``)."""
     ix = backend.ix
-    msgs = rooms_stage_messages(backend.prompts, backend.rooms_text(), query, max_rooms, max_nodes)
-    rooms_ans, usage = backend.ask(msgs, response_schema(max_rooms, max_nodes, with_nodes=False),
+    msgs = rooms_stage_messages(backend.prompts, backend.rooms_text(), query, max_rooms, max_nodes, context)
+    rooms_ans, usage = backend.ask(msgs, response_schema(max_rooms, max_nodes, with_nodes=False,
+                                                         rooms=backend.id_enums()),
                                    lambda t: validate_answer(t, ix, max_rooms, 0), max_rooms, max_nodes,
-                                   stage="stage 1 (rooms)")
+                                   stage="stage 1 (rooms)", deadline=deadline)
     chosen = [r.room_sid for r in rooms_ans.rooms]  # type: List[str]
     detail = simplified_map(ix.map, with_nodes=True, rooms=chosen, index=ix)
-    msgs2 = nodes_stage_messages(backend.prompts, detail, query, chosen, max_rooms, max_nodes)
-    ans, u2 = backend.ask(msgs2, response_schema(max_rooms, max_nodes),
+    msgs2 = nodes_stage_messages(backend.prompts, detail, query, chosen, max_rooms, max_nodes, context)
+    ans, u2 = backend.ask(msgs2, response_schema(max_rooms, max_nodes, rooms=backend.id_enums(chosen)),
                           lambda t: validate_answer(t, ix, max_rooms, max_nodes, allowed_rooms=chosen),
-                          max_rooms, max_nodes, stage="stage 2 (nodes)")
+                          max_rooms, max_nodes, stage="stage 2 (nodes)", deadline=deadline, allowed_rooms=chosen)
     usage.add(u2)
     # keep stage 1's room order for rooms stage 2 left out (the robot can still search them)
     have = [r.room_sid for r in ans.rooms]
