@@ -331,7 +331,7 @@ class Sink(ObservationSink):
     def __init__(self, fail=''):
         self.seen_, self.missed_, self.fail, self.commits = [], [], fail, 0
 
-    def seen(self, node, object_name, position, level, confidence):
+    def seen(self, node, object_name, position, level, confidence, frame_id=''):
         self.seen_.append((node.node_id, object_name, position, level, confidence))
 
     def missed(self, node, object_name):

@@ -139,6 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_enrich_parser(sub)
     from ..evaluation.cli import add_parser as add_eval_parser
     add_eval_parser(sub)
+    from ..executive.history_cli import add_parser as add_history_parser
+    add_history_parser(sub)
     from ..benchmark.cli import add_parser as add_benchmark_parser
     add_benchmark_parser(sub)
     for name in NATIVE:

@@ -143,8 +143,9 @@ class ObservationSink(object):
     """Where the search's outcomes go (the observations file beside the map, docs/executive.md)."""
 
     def seen(self, node: ResponseNode, object_name: str, position: Tuple[float, float, float], level: str,
-             confidence: float) -> None:
-        """The object was seen at ``position`` (map frame), from response node ``node``."""
+             confidence: float, frame_id: str = '') -> None:
+        """The object was seen at ``position`` (in ``frame_id``; '' = the node's frame), from response node
+        ``node``."""
 
     def missed(self, node: ResponseNode, object_name: str) -> None:
         """The robot looked at ``node`` (where the map puts it) and did not see it."""

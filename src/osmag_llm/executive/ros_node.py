@@ -11,14 +11,14 @@ import copy
 import logging
 import math
 import sys
-import threading
 import time
 
 import rospy
 
 from . import types as t
 from .approach import MapApproacher, NodeApproacher
-from .interfaces import Approacher, Detector, Navigator, Retriever
+from .ros_steps import (RosDetector, RosNavigator, RosPathLengths, RosRetriever, RosSystemCheck, ServiceApproacher,
+                        TfOdometer)
 from .search import ExecutiveConfig, SearchExecutive
 
 NODE_NAME = 'search_executive'
@@ -27,7 +27,7 @@ CONFIG_KEYS = [k for k in ExecutiveConfig().__dict__]
 STATUS_COLORS = {t.PENDING: (0.6, 0.6, 0.6), t.FOUND: (0.1, 0.9, 0.1), t.SEARCHED: (0.9, 0.15, 0.1),
                  t.NAV_FAILED: (1.0, 0.5, 0.0), t.APPROACH_FAILED: (1.0, 0.5, 0.0), t.DETECT_FAILED: (0.8, 0.0, 0.8),
                  t.SKIPPED_LEVEL: (0.3, 0.3, 0.8), t.SKIPPED_REVISIT: (0.5, 0.3, 0.3),
-                 t.INTERRUPTED: (0.4, 0.4, 0.4)}
+                 t.INTERRUPTED: (0.4, 0.4, 0.4), t.SKIPPED_BUDGET: (0.45, 0.45, 0.45)}
 CURRENT_COLOR = (1.0, 0.9, 0.0)
 
 
@@ -44,285 +44,6 @@ class RosLogHandler(logging.Handler):
         (rospy.logerr if record.levelno >= logging.ERROR else
          rospy.logwarn if record.levelno >= logging.WARNING else
          rospy.loginfo if record.levelno >= logging.INFO else rospy.logdebug)(msg)
-
-
-def _wait(fn_done, timeout_s, should_stop, poll=0.02):
-    """Poll until fn_done() or the timeout / stop; returns 'done' | 'timeout' | 'stopped'."""
-    end = time.monotonic() + timeout_s
-    while True:
-        if fn_done():
-            return 'done'
-        if should_stop() or rospy.is_shutdown():
-            return 'stopped'
-        if time.monotonic() >= end:
-            return 'timeout'
-        time.sleep(poll)
-
-
-def _yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def node_from_msg(m):
-    p = m.position
-    return t.ResponseNode(m.room_id, m.room_name, m.level, m.node_id, m.kind, m.label, p.point.x, p.point.y,
-                          p.point.z, int(m.rank), p.header.frame_id or 'osmag', m)
-
-
-# ---------------------------------------------------------------------------------------------- step adapters
-class RosRetriever(Retriever):
-
-    def __init__(self, service='retrieve_nodes', max_rooms=0, max_nodes_per_room=0):
-        from osmag_llm.srv import RetrieveNodes
-        self.service = service
-        self.max_rooms, self.max_nodes_per_room = int(max_rooms), int(max_nodes_per_room)
-        self.proxy = rospy.ServiceProxy(service, RetrieveNodes)
-
-    def retrieve(self, query, mode, timeout_s, should_stop):
-        from osmag_llm.srv import RetrieveNodesRequest, RetrieveNodesResponse
-        end = time.monotonic() + timeout_s
-        name = rospy.resolve_name(self.service)
-        while True:
-            try:
-                rospy.wait_for_service(self.service, timeout=0.2)
-                break
-            except rospy.ROSException:
-                if should_stop():
-                    raise t.Preempted('while waiting for %s' % name)
-                if time.monotonic() >= end or rospy.is_shutdown():
-                    raise t.RetrievalError('service %s is not available (waited %.1f s)' % (name, timeout_s))
-        box = {}
-
-        def call():
-            try:
-                box['resp'] = self.proxy(RetrieveNodesRequest(query=query, mode=mode, max_rooms=self.max_rooms,
-                                                              max_nodes_per_room=self.max_nodes_per_room))
-            except Exception as exc:  # noqa: BLE001 - service errors become a retrieval failure
-                box['error'] = exc
-        th = threading.Thread(target=call, name='retrieve_nodes_call')
-        th.daemon = True
-        th.start()
-        state = _wait(lambda: not th.is_alive(), max(0.0, end - time.monotonic()), should_stop)
-        if state == 'stopped':
-            raise t.Preempted('during retrieval')
-        if state == 'timeout':
-            raise t.RetrievalError('%s did not answer within %.1f s' % (name, timeout_s))
-        if 'error' in box:
-            raise t.RetrievalError('%s failed: %s' % (name, box['error']))
-        resp = box['resp']
-        R = RetrieveNodesResponse
-        if resp.outcome == R.BAD_QUERY:
-            raise t.BadQuery(resp.message or 'bad query')
-        if resp.outcome not in (R.SUCCESS, R.NO_MATCH):
-            raise t.RetrievalError('outcome %d: %s' % (resp.outcome, resp.message))
-        nodes = [node_from_msg(m) for m in resp.nodes]
-        msg = resp.message or resp.reasoning
-        return t.Answer(nodes, True, msg, resp.backend, bool(resp.fallback_used))
-
-
-class ServiceApproacher(Approacher):
-    """``osmag/approach_pose`` (osmag_llm/ApproachPose, served by osmag_navigator) when it runs; ``fallback`` (the
-    map-based approach poses) when it does not.  The request names the node by its stable id (rooms, which are not
-    semantic nodes, by their position) and asks for reachability from the robot's current pose."""
-
-    def __init__(self, service, fallback, from_robot=True):
-        self.service = service
-        self.fallback = fallback
-        self.from_robot = bool(from_robot)
-        try:
-            from osmag_llm.srv import ApproachPose
-            self.proxy = rospy.ServiceProxy(service, ApproachPose)
-        except ImportError:        # a build without the navigator's service definition
-            self.proxy = None
-        self.source = None
-
-    def available(self):
-        if self.proxy is None:
-            return False
-        try:
-            rospy.wait_for_service(self.service, timeout=0.05)
-            return True
-        except rospy.ROSException:
-            return False
-
-    def approach(self, node, timeout_s=0.0):
-        if not self.available():
-            if self.source != 'fallback':
-                rospy.loginfo('search_executive: %s is not available: approach poses from the map (%s)',
-                              rospy.resolve_name(self.service), type(self.fallback).__name__)
-                self.source = 'fallback'
-            return self.fallback.approach(node, timeout_s)
-        if self.source != 'service':
-            rospy.loginfo('search_executive: approach poses from %s', rospy.resolve_name(self.service))
-            self.source = 'service'
-        from osmag_llm.srv import ApproachPoseRequest
-        req = ApproachPoseRequest()
-        if node.kind in ('object', 'viewpoint'):
-            req.node_id = node.node_id
-        req.target.header.frame_id = node.frame_id
-        req.target.point.x, req.target.point.y, req.target.point.z = node.x, node.y, node.z
-        req.from_robot = self.from_robot
-        box = {}
-
-        def call():
-            try:
-                box['resp'] = self.proxy(req)
-            except Exception as exc:  # noqa: BLE001
-                box['error'] = exc
-        th = threading.Thread(target=call, name='approach_pose_call')
-        th.daemon = True
-        th.start()
-        th.join(max(0.1, timeout_s))
-        if th.is_alive():
-            raise t.StepError('%s did not answer within %.1f s' % (self.service, timeout_s))
-        if 'error' in box:
-            raise t.StepError('%s failed: %s' % (self.service, box['error']))
-        resp = box['resp']
-        if not resp.success:
-            raise t.StepError(resp.message or 'no approach pose')
-        ps = resp.pose
-        return t.Pose2D(ps.pose.position.x, ps.pose.position.y, _yaw_of(ps.pose.orientation),
-                        ps.header.frame_id or node.frame_id, 'service', resp.message)
-
-
-class RosNavigator(Navigator):
-
-    def __init__(self, action, tf_buffer, goal_frame='map', wait_server_s=10.0):
-        import actionlib
-        from move_base_msgs.msg import MoveBaseAction
-        self.action = action
-        self.client = actionlib.SimpleActionClient(action, MoveBaseAction)
-        self.tf_buffer = tf_buffer
-        self.goal_frame = goal_frame
-        self.wait_server_s = float(wait_server_s)
-
-    def to_goal_frame(self, pose):
-        """(frame, x, y, yaw) of the pose in ``goal_frame`` (unchanged when tf cannot tell)."""
-        if not self.goal_frame or pose.frame_id == self.goal_frame:
-            return pose.frame_id, pose.x, pose.y, pose.yaw
-        import tf2_ros
-        try:
-            tf = self.tf_buffer.lookup_transform(self.goal_frame, pose.frame_id, rospy.Time(0), rospy.Duration(1.0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
-            rospy.logwarn_throttle(10.0, 'search_executive: no tf %s -> %s (%s): goals stay in %s'
-                                   % (pose.frame_id, self.goal_frame, exc, pose.frame_id))
-            return pose.frame_id, pose.x, pose.y, pose.yaw
-        yaw_t = _yaw_of(tf.transform.rotation)
-        c, s = math.cos(yaw_t), math.sin(yaw_t)
-        tr = tf.transform.translation
-        return (self.goal_frame, c * pose.x - s * pose.y + tr.x, s * pose.x + c * pose.y + tr.y,
-                math.atan2(math.sin(pose.yaw + yaw_t), math.cos(pose.yaw + yaw_t)))
-
-    def navigate(self, pose, timeout_s, should_stop):
-        import actionlib
-        from move_base_msgs.msg import MoveBaseGoal
-        name = rospy.resolve_name(self.action)
-        state = _wait(lambda: self.client.wait_for_server(rospy.Duration(0.1)), min(timeout_s, self.wait_server_s),
-                      should_stop, poll=0.0)
-        if state == 'stopped':
-            raise t.Preempted('while waiting for %s' % name)
-        if state == 'timeout':
-            return t.NavResult(False, 'no %s action server (waited %.1f s)' % (name, min(timeout_s,
-                                                                                      self.wait_server_s)))
-        frame, x, y, yaw = self.to_goal_frame(pose)
-        goal = MoveBaseGoal()
-        goal.target_pose.header.frame_id = frame
-        goal.target_pose.header.stamp = rospy.Time.now()
-        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = x, y
-        goal.target_pose.pose.orientation.z = math.sin(yaw / 2.0)
-        goal.target_pose.pose.orientation.w = math.cos(yaw / 2.0)
-        self.client.send_goal(goal)
-        done = (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED, actionlib.GoalStatus.REJECTED,
-                actionlib.GoalStatus.PREEMPTED, actionlib.GoalStatus.RECALLED, actionlib.GoalStatus.LOST)
-        state = _wait(lambda: self.client.get_state() in done, timeout_s, should_stop)
-        if state != 'done':
-            self.client.cancel_goal()
-            if state == 'stopped':
-                raise t.Preempted('while driving to (%.2f, %.2f) in %s' % (x, y, frame))
-            return t.NavResult(False, 'move_base did not arrive within %.0f s' % timeout_s)
-        st = self.client.get_state()
-        text = self.client.get_goal_status_text()
-        if st == actionlib.GoalStatus.SUCCEEDED:
-            return t.NavResult(True, text)
-        return t.NavResult(False, 'move_base %s%s' % (actionlib.GoalStatus.to_string(st),
-                                                      ': %s' % text if text else ''))
-
-
-class RosDetector(Detector):
-
-    def __init__(self, action, wait_server_s=10.0):
-        import actionlib
-        from osmag_llm.msg import DetectObjectAction
-        self.action = action
-        self.client = actionlib.SimpleActionClient(action, DetectObjectAction)
-        self.wait_server_s = float(wait_server_s)
-
-    def detect(self, object_name, look_hint, timeout_s, should_stop):
-        import actionlib
-        from osmag_llm.msg import DetectObjectGoal, DetectObjectResult
-        name = rospy.resolve_name(self.action)
-        state = _wait(lambda: self.client.wait_for_server(rospy.Duration(0.1)), min(timeout_s, self.wait_server_s),
-                      should_stop, poll=0.0)
-        if state == 'stopped':
-            raise t.Preempted('while waiting for %s' % name)
-        if state == 'timeout':
-            return t.DetectResult(False, False, 'NO_SERVER', 'no %s action server' % name)
-        goal = DetectObjectGoal(object=object_name, timeout_s=float(timeout_s))
-        if look_hint is not None:
-            frame, (x, y, z) = look_hint
-            goal.look_hint.header.frame_id = frame
-            goal.look_hint.point.x, goal.look_hint.point.y, goal.look_hint.point.z = x, y, z
-        self.client.send_goal(goal)
-        done = (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED, actionlib.GoalStatus.REJECTED,
-                actionlib.GoalStatus.PREEMPTED, actionlib.GoalStatus.RECALLED, actionlib.GoalStatus.LOST)
-        state = _wait(lambda: self.client.get_state() in done, timeout_s + 5.0, should_stop)
-        if state != 'done':
-            self.client.cancel_goal()
-            if state == 'stopped':
-                raise t.Preempted('while detecting')
-            return t.DetectResult(False, False, 'TIMEOUT', 'detect_object did not answer within %.0f s' % timeout_s)
-        st = self.client.get_state()
-        r = self.client.get_result()
-        if r is None:
-            return t.DetectResult(False, False, actionlib.GoalStatus.to_string(st), self.client.get_goal_status_text())
-        names = {v: k for k, v in DetectObjectResult.__dict__.items() if k.isupper() and isinstance(v, int)}
-        oname = names.get(r.outcome, str(r.outcome))
-        pos = None
-        if r.found and r.position.header.frame_id:
-            pos = (r.position.point.x, r.position.point.y, r.position.point.z)
-        ok = st == actionlib.GoalStatus.SUCCEEDED
-        return t.DetectResult(bool(r.found), ok, oname, r.message, pos, r.position.header.frame_id,
-                              float(r.confidence), int(r.views_checked), r)
-
-
-class TfOdometer(object):
-    """Distance driven: ``base_frame`` in ``map_frame`` sampled at ``rate`` Hz (jumps over ``max_jump`` m, e.g. a
-    re-localization, are not counted)."""
-
-    def __init__(self, tf_buffer, map_frame='map', base_frame='base_link', rate=5.0, max_jump=2.0):
-        self.tf_buffer, self.map_frame, self.base_frame = tf_buffer, map_frame, base_frame
-        self.max_jump = max_jump
-        self.total = 0.0
-        self.last = None
-        self.position = None
-        self.timer = rospy.Timer(rospy.Duration(1.0 / rate), self._tick)
-
-    def _tick(self, _evt):
-        import tf2_ros
-        try:
-            tf = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-            return
-        p = (tf.transform.translation.x, tf.transform.translation.y)
-        if self.last is not None:
-            d = math.hypot(p[0] - self.last[0], p[1] - self.last[1])
-            if d <= self.max_jump:
-                self.total += d
-        self.last = p
-        self.position = p
-
-    def __call__(self):
-        return self.total
 
 
 # ---------------------------------------------------------------------------------------------- the node
@@ -357,6 +78,7 @@ class ExecutiveNode(object):
 
         map_file = str(rospy.get_param('~map_file', '') or '')
         osmag_frame = str(rospy.get_param('~osmag_frame', 'osmag'))
+        osm_map = None
         if map_file:
             from osmag_llm.map import MapError, load_map
             try:
@@ -373,12 +95,24 @@ class ExecutiveNode(object):
                                             fallback, bool(rospy.get_param('~approach_from_robot', True)))
         self.retriever = RosRetriever(str(rospy.get_param('~retrieve_service', 'retrieve_nodes')),
                                       int(rospy.get_param('~max_rooms', 0)),
-                                      int(rospy.get_param('~max_nodes_per_room', 0)))
+                                      int(rospy.get_param('~max_nodes_per_room', 0)), osm_map, self.cfg.sweep,
+                                      str(rospy.get_param('~sweep_model_dir', '') or ''))
         self.navigator = RosNavigator(str(rospy.get_param('~move_base_action', 'move_base')), self.tf_buffer,
                                       str(rospy.get_param('~goal_frame', self.map_frame)),
                                       float(rospy.get_param('~wait_server_s', 10.0)))
+        self.navigator.pose_frame, self.navigator.base_frame = osmag_frame, self.base_frame
         self.detector = RosDetector(str(rospy.get_param('~detect_action', 'detect_object')),
                                     float(rospy.get_param('~wait_server_s', 10.0)))
+        self.path_lengths = RosPathLengths(str(rospy.get_param('~path_lengths_service', 'osmag/path_lengths')))
+        self.system_check = RosSystemCheck(self.tf_buffer, osmag_frame, self.base_frame, self.retriever.service,
+                                           self.navigator.client, self.detector.client,
+                                           lambda: bool(self.level) or not self.cfg.skip_other_levels)
+        self.operator_goal = False
+        from geometry_msgs.msg import PoseStamped
+        rospy.Subscriber(str(rospy.get_param('~operator_goal_topic', '/move_base_simple/goal')), PoseStamped,
+                         self._on_operator_goal, queue_size=1)
+        self.observations = None
+        self._make_observations(map_file)
         self.odometer = TfOdometer(self.tf_buffer, self.map_frame, self.base_frame)
         self.level_param = str(rospy.get_param('~level', '') or '')
         self.level = self.level_param
@@ -400,6 +134,36 @@ class ExecutiveNode(object):
     def _on_level(self, msg):
         self.level = msg.data.strip()
 
+    def _on_operator_goal(self, _msg):
+        if self.server.is_active():
+            rospy.logwarn('search_executive: an operator goal on %s: the search ends',
+                          rospy.resolve_name(str(rospy.get_param('~operator_goal_topic', '/move_base_simple/goal'))))
+            self.operator_goal = True
+
+    def _make_observations(self, map_file):
+        """The observations writer (``~observations_file``: '' = off)."""
+        path = str(rospy.get_param('~observations_file', '') or '')
+        if not path:
+            return
+        if not map_file:
+            raise _Fatal('~observations_file needs ~map_file')
+        from .observe import ObservationRecorder
+        try:
+            self.observations = ObservationRecorder(map_file, path, float(rospy.get_param(
+                '~record_min_confidence', 0.5)), str(rospy.get_param('~observer', 'search_executive')),
+                on_written=self._publish_map_version)
+        except (ValueError, OSError) as exc:
+            raise _Fatal('~observations_file: %s' % exc)
+        from std_msgs.msg import String
+        self.version_pub = rospy.Publisher(str(rospy.get_param('~map_version_topic', 'osmag/map_version')), String,
+                                           queue_size=1, latch=True)
+        self._publish_map_version(self.observations.version())
+        rospy.loginfo('search_executive: observations in %s', path)
+
+    def _publish_map_version(self, version):
+        from std_msgs.msg import String
+        self.version_pub.publish(String(data=version))
+
     # ------------------------------------------------------------------ progress
     def _progress(self, state, index, res):
         from std_msgs.msg import String
@@ -412,6 +176,7 @@ class ExecutiveNode(object):
             fb.rank = max(0, min(255, n.rank or index + 1))
             fb.room_id, fb.room_name, fb.node_id, fb.node_kind = n.room_id, n.room_name, n.node_id, n.kind
             fb.node_label = n.label
+            fb.round, fb.level = v.round, n.level
             fb.message = '%s %s #%d %s (%s, %s)' % (state.lower(), res.object_name or '', fb.rank, n.node_id,
                                                     n.kind, n.room_name)
         elif state == t.DONE:
@@ -469,17 +234,22 @@ class ExecutiveNode(object):
         from osmag_llm.msg import FindObjectResult
         self._goal_start = time.monotonic()
         cfg = copy.copy(self.cfg)
-        if goal.timeout_s > 0:
-            cfg.total_timeout_s = float(goal.timeout_s)
         ex = SearchExecutive(self.retriever, self.approacher, self.navigator, self.detector, cfg,
-                             odometer=self.odometer, current_level=lambda: self.level, on_progress=self._progress)
-        rospy.loginfo('search_executive: goal %r (mode %r, object %r)', goal.query, goal.mode or self.mode,
-                      goal.object)
+                             odometer=self.odometer, current_level=lambda: self.level, on_progress=self._progress,
+                             path_lengths=self.path_lengths, observations=self.observations,
+                             system_check=self.system_check)
+        rospy.loginfo('search_executive: goal %r (mode %r, object %r, budget %d rooms / %.1f m)', goal.query,
+                      goal.mode or self.mode, goal.object, goal.budget_rooms, goal.budget_distance_m)
+        self.operator_goal = False
 
         def should_stop():
-            return self.server.is_preempt_requested() or rospy.is_shutdown()
+            return self.server.is_preempt_requested() or rospy.is_shutdown() or self.operator_goal
 
-        res = ex.run(goal.query, goal.mode or self.mode, goal.object, should_stop)
+        res = ex.run(goal.query, goal.mode or self.mode, goal.object, should_stop, goal.budget_rooms,
+                     goal.budget_distance_m, goal.timeout_s)
+        if self.operator_goal and res.outcome == t.PREEMPTED:
+            res.message = 'operator goal'
+            self._progress(t.DONE, -1, res)
         out = FindObjectResult()
         out.found, out.outcome, out.message = res.found, res.outcome, res.message
         out.object = res.object_name
@@ -487,6 +257,10 @@ class ExecutiveNode(object):
         out.nodes_total = len(res.visits)
         out.path_length_m = res.path_length_m
         out.elapsed_s = res.elapsed_s
+        out.rounds = [r.line() for r in res.rounds]
+        out.rounds_total = len(res.rounds)
+        out.rooms_visited = res.rooms_visited
+        out.found_on_the_way = res.found_on_the_way
         if res.node is not None and res.node.raw is not None:
             out.node = res.node.raw
         det = res.detection
@@ -497,8 +271,8 @@ class ExecutiveNode(object):
             out.confidence = det.confidence
         for i, v in enumerate(res.visits):
             n = v.node
-            out.visits.append('#%d %s %s (%s) %s: %s%s' % (n.rank or i + 1, n.node_id, n.kind, n.room_name,
-                                                           n.label[:40], v.status,
+            out.visits.append('r%d #%d %s %s (%s) %s: %s%s' % (v.round, n.rank or i + 1, n.node_id, n.kind,
+                                                               n.room_name, n.label[:40], v.status,
                                                            ' - %s' % v.message if v.message else ''))
         log = rospy.loginfo if res.outcome in (t.SUCCESS, t.PREEMPTED) else rospy.logwarn
         log('search_executive: %r -> %s in %.1f s, %.1f m, %d/%d nodes visited: %s', goal.query, res.outcome_name,

@@ -478,7 +478,7 @@ class SearchExecutive(object):
         if self.observations is not None and self.cfg.record_observations and det.position is not None:
             try:
                 self.observations.seen(node, res.object_name, tuple(det.position), self.current_level() or '',
-                                       float(det.confidence))
+                                       float(det.confidence), det.frame_id or '')
             except Exception as exc:  # noqa: BLE001
                 log.warning('executive: observation of %s not recorded: %s', res.object_name, exc)
 

@@ -1,0 +1,142 @@
+"""The executive's retriever on an in-process :class:`osmag_llm.retrieval.Retriever` (ROS-free): used by the
+evaluators and by ``search_executive`` for the sweep.
+
+* :class:`LocalRetriever` answers rounds: the exclusions, searched rooms and robot level go to the retriever when
+  it takes them; otherwise more rooms are asked for and the searched nodes are dropped here.
+* :func:`sweep_nodes` turns ``{room stable id: p}`` (the retrieval part's ``room_type_probabilities``) into the
+  sweep's room nodes: rooms not searched, most probable first, structure areas and outside left out.
+"""
+import inspect
+import logging
+from typing import Dict, List, Optional, Sequence, Tuple
+
+from . import types as t
+from .interfaces import RetrieveRequest, Retriever, drop_excluded
+
+log = logging.getLogger('osmag_llm.executive')
+
+
+def _room_point(area) -> Tuple[float, float]:
+    """A point of the room: its centroid when inside it, else the middle of its longest inside chord."""
+    from osmag_llm.map.geometry import point_in_polygon
+    poly = area.polygon
+    cx = sum(p[0] for p in poly) / len(poly)
+    cy = sum(p[1] for p in poly) / len(poly)
+    if point_in_polygon((cx, cy), poly):
+        return cx, cy
+    best = poly[0]
+    for i in range(len(poly)):
+        for j in range(i + 2, len(poly)):
+            m = (0.5 * (poly[i][0] + poly[j][0]), 0.5 * (poly[i][1] + poly[j][1]))
+            if point_in_polygon(m, poly):
+                return m
+    return best
+
+
+def room_response_node(area, rank: int = 0) -> t.ResponseNode:
+    x, y = _room_point(area)
+    return t.ResponseNode(area.sid, area.name or area.sid, area.level, area.sid, 'room', area.name or area.sid,
+                          x, y, 0.0, rank)
+
+
+def sweep_nodes(osm_map, probabilities: Dict[str, float], searched_room_ids: Sequence[str], robot_level: str = '',
+                this_level_only: bool = False) -> List[Tuple[t.ResponseNode, float]]:
+    """The sweep's rooms, most probable first (this level's before the others' unless ``this_level_only``)."""
+    searched = set(searched_room_ids or ())
+    out = []
+    for a in osm_map.areas.values():
+        if not a.sid or a.sid in searched or a.is_structure or a.area_type == 'outside' or len(a.polygon) < 3:
+            continue
+        if a.sid not in probabilities:
+            continue
+        here = not robot_level or robot_level in a.levels
+        if this_level_only and not here:
+            continue
+        out.append((0 if here else 1, -float(probabilities[a.sid]), a))
+    out.sort(key=lambda e: (e[0], e[1], e[2].sid))
+    return [(room_response_node(a, i + 1), -negp) for i, (_, negp, a) in enumerate(out)]
+
+
+def _accepts(fn, *names) -> Optional[str]:
+    try:
+        params = inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        return None
+    for n in names:
+        if n in params:
+            return n
+    return None
+
+
+class LocalRetriever(Retriever):
+    """``retrieval.Retriever`` in-process.  ``sweep``: use ``room_type_probabilities`` for the last round."""
+
+    def __init__(self, rt, osm_map=None, sweep: bool = True, this_level_only: bool = False, max_rooms: int = 0,
+                 max_nodes_per_room: int = 0):
+        self.rt = rt
+        self.map = osm_map if osm_map is not None else getattr(rt, 'map', None)
+        self.sweep = sweep
+        self.this_level_only = this_level_only
+        self.max_rooms, self.max_nodes_per_room = int(max_rooms), int(max_nodes_per_room)
+        self._sweep_error = None
+
+    @staticmethod
+    def _nodes(res) -> List[t.ResponseNode]:
+        return [t.ResponseNode(n.room_id, n.room_name, n.level, n.node_id, n.kind, n.label, n.x, n.y, n.z, n.rank)
+                for n in res.nodes]
+
+    def _call(self, query, mode, max_rooms, max_nodes, **extra):
+        res = self.rt.retrieve(query, mode, max_rooms, max_nodes, **extra)
+        if res.outcome == 3:        # BAD_QUERY
+            raise t.BadQuery(res.message or 'bad query')
+        if res.outcome not in (0, 1):
+            raise t.RetrievalError('%s: %s' % (res.outcome_name, res.message))
+        return res
+
+    def retrieve(self, query, mode, timeout_s, should_stop):
+        res = self._call(query, mode, self.max_rooms, self.max_nodes_per_room)
+        return t.Answer(self._nodes(res), True, res.message, res.backend, res.fallback_used)
+
+    def retrieve_round(self, req: RetrieveRequest, should_stop) -> t.Answer:
+        fn = self.rt.retrieve
+        extra = {}
+        k_ex = _accepts(fn, 'exclude_node_ids', 'exclude')
+        k_se = _accepts(fn, 'searched_room_ids', 'searched')
+        k_lv = _accepts(fn, 'robot_level')
+        if k_lv:
+            extra[k_lv] = req.robot_level
+        max_rooms = req.max_rooms or self.max_rooms
+        if k_ex and k_se:
+            extra[k_ex], extra[k_se] = list(req.exclude_node_ids), list(req.searched_room_ids)
+        elif req.exclude_node_ids:
+            # the retriever cannot exclude: ask for the searched rooms more, and drop the searched nodes here
+            base = max_rooms or int(getattr(getattr(self.rt, 'cfg', None), 'max_rooms', 3) or 3)
+            max_rooms = min(50, base + len(set(req.searched_room_ids)) + 1)
+        res = self._call(req.query, req.mode, max_rooms, req.max_nodes_per_room or self.max_nodes_per_room, **extra)
+        ans = t.Answer(self._nodes(res), True, res.message, res.backend, res.fallback_used)
+        ans = drop_excluded(ans, req.exclude_node_ids)
+        if not (k_ex and k_se) and req.exclude_node_ids:
+            base = req.max_rooms or self.max_rooms or 3
+            keep, rooms = [], []
+            searched = set(req.searched_room_ids)
+            for n in sorted(ans.nodes, key=lambda n: n.room_id in searched):
+                if n.room_id not in rooms:
+                    rooms.append(n.room_id)
+                if rooms.index(n.room_id) < base:
+                    keep.append(n)
+            ans.nodes = keep
+        return ans
+
+    def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
+        if not self.sweep or self.map is None or self._sweep_error:
+            return []
+        try:
+            from osmag_llm.retrieval.room_typing import room_type_probabilities
+            cfg = getattr(self.rt, 'cfg', None)
+            probs = room_type_probabilities(self.map, query, getattr(cfg, 'model_dir', '') or '',
+                                            cfg.resolved_cache_dir() if cfg is not None else '')
+        except Exception as exc:  # noqa: BLE001 - no room typing: no sweep, said once
+            self._sweep_error = '%s: %s' % (type(exc).__name__, exc)
+            log.warning('executive: no sweep (room-type probabilities unavailable: %s)', self._sweep_error)
+            return []
+        return sweep_nodes(self.map, probs, searched_room_ids, robot_level, self.this_level_only)

@@ -1,0 +1,95 @@
+"""The executive's observation sink on :mod:`osmag_llm.map.observations` (ROS-free): one writer per map.
+
+During a search it collects; :meth:`ObservationRecorder.commit` (once, at the end of the search, also after a
+preemption) writes the observations file atomically:
+* a detection at an object node that names the object, without the object seen -> a miss of that node;
+* the object seen at or above ``min_confidence`` -> the node missed in this search that names it moves there (a
+  moved object keeps its stable id); else the response node it was seen from, when that is an object node naming
+  it; else a new object node.
+A refused or failed write returns the reason (the search result carries it) and keeps the file as it was.
+"""
+import logging
+from typing import Callable, List, Optional, Tuple
+
+from osmag_llm.map.observations import Observations, map_version, names_object
+
+from .interfaces import ObservationSink
+
+log = logging.getLogger('osmag_llm.executive')
+Position = Tuple[float, float, float]
+
+
+class ObservationRecorder(ObservationSink):
+
+    def __init__(self, map_file: str, obs_file: str, min_confidence: float = 0.5, observer: str = 'search_executive',
+                 on_written: Optional[Callable[[str], None]] = None,
+                 to_map: Optional[Callable[[str, Position], Optional[Position]]] = None):
+        if not 0.0 <= float(min_confidence) <= 1.0:
+            raise ValueError('record_min_confidence must be in [0, 1], got %r' % min_confidence)
+        self.map_file, self.obs_file = map_file, obs_file
+        self.min_confidence, self.observer = float(min_confidence), observer
+        self.on_written = on_written
+        self.to_map = to_map
+        self.obs = Observations(map_file, obs_file)
+        self._misses = []           # type: List[str]
+        self._seen = None           # type: Optional[tuple]
+        self.last_note = ''
+
+    def version(self) -> str:
+        return map_version(self.map_file, self.obs_file)
+
+    # ---- ObservationSink
+    def missed(self, node, object_name):
+        if node.kind == 'object' and names_object(node.label, object_name) and node.node_id not in self._misses:
+            self._misses.append(node.node_id)
+
+    def seen(self, node, object_name, position, level, confidence, frame_id=''):
+        if confidence < self.min_confidence:
+            self.last_note = 'seen with confidence %.2f < record_min_confidence %.2f: not recorded' % (
+                confidence, self.min_confidence)
+            return
+        self._seen = (node, object_name, tuple(position), level, confidence, frame_id)
+
+    def commit(self) -> str:
+        misses, seen = self._misses, self._seen
+        self._misses, self._seen = [], None
+        if not misses and seen is None:
+            return ''
+        try:
+            move = ''
+            if seen is not None:
+                node, obj = seen[0], seen[1]
+                cands = [sid for sid in misses if sid in self.obs.merged.semantic_nodes and
+                         names_object(self.obs.merged.semantic_nodes[sid].label, obj)]
+                if cands:
+                    move = cands[0]
+                elif node.kind == 'object' and names_object(node.label, obj):
+                    move = node.node_id
+            for sid in misses:
+                if sid != move:
+                    self.obs.missed(sid)
+            if seen is not None:
+                node, obj, pos, level, conf, frame = seen
+                if self.to_map is not None:
+                    pos = self.to_map(frame or node.frame_id, pos)
+                if pos is None:
+                    raise ValueError('no transform of the detection into the map frame')
+                lv = level or (node.levels()[0] if node.levels() else '')
+                self.obs.seen(obj, pos[0], pos[1], lv, conf, self.observer, move_sid=move, z=pos[2])
+            err = self.obs.write()
+        except Exception as exc:  # noqa: BLE001 - a failed write never costs the search result
+            err = '%s: %s' % (type(exc).__name__, exc)
+        if err:
+            try:
+                self.obs.reload()
+            except Exception as exc:  # noqa: BLE001
+                err += '; reload failed: %s' % exc
+            return err
+        log.info('executive: observations written to %s (%d miss(es)%s)', self.obs_file, len(misses),
+                 ', 1 sighting' if seen is not None else '')
+        if self.on_written is not None:
+            try:
+                self.on_written(self.version())
+            except Exception as exc:  # noqa: BLE001
+                log.warning('executive: map version not published: %s', exc)
+        return ''

@@ -1,0 +1,315 @@
+"""Observations beside a map (the lifelong map, docs/executive.md "Observations"): what searches saw and missed.
+
+The map file is never rewritten by the robot.  The observations file is an OSM XML overlay of semantic nodes:
+
+* a ``<node>`` whose ``id`` is a node of the map **replaces** that node (a miss at it, or the object found
+  elsewhere: the node moved).  It carries every tag of the node it replaces, ``semantic_osmAG:id`` pinned to the
+  node's stable id (so a moved node keeps it), and the observation keys below;
+* a ``<node>`` with an id the map does not have is a **new** object node (seen where the map had none).
+
+Keys: ``semantic_osmAG:last_seen`` / ``semantic_osmAG:last_missed`` (UTC, ISO 8601), ``semantic_osmAG:missed_count``
+(misses since it was last seen), ``semantic_osmAG:seen_by`` (who saw it); ``semantic_osmAG:source`` and
+``semantic_osmAG:confidence`` keep their meanings (a new node: ``source`` = the observer, ``confidence`` = the
+detection's).  Both map models merge it the same way when they load (:func:`load_map_with_observations`; C++
+``osmag::loadMapWithObservations``); the content hash of the merged map covers both files.
+
+Writes are atomic (temp file + rename); :meth:`Observations.write` refuses when the file changed since it was read;
+every write first keeps the previous version as revision N in ``<file>.history/`` (``osmag history --revert N``).
+"""
+import datetime
+import hashlib
+import os
+import re
+from typing import Dict, List, Optional, Tuple
+
+from lxml import etree
+
+from . import semantic_keys as K
+from .errors import MapError
+from .geo import LocalTangentPlane
+from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
+
+LAST_SEEN = 'semantic_osmAG:last_seen'
+LAST_MISSED = 'semantic_osmAG:last_missed'
+MISSED_COUNT = 'semantic_osmAG:missed_count'
+SEEN_BY = 'semantic_osmAG:seen_by'
+OBSERVATION_KEYS = (LAST_SEEN, LAST_MISSED, MISSED_COUNT, SEEN_BY)
+EMPTY = b"<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' generator='osmag_llm observations'/>\n"
+
+
+def _now() -> str:
+    return datetime.datetime.utcnow().replace(microsecond=0).isoformat() + 'Z'
+
+
+def _tags(el) -> Dict[str, str]:
+    return dict((t.get('k'), t.get('v', '')) for t in el.findall('tag') if t.get('k') is not None)
+
+
+def _set_tag(el, key: str, value: Optional[str]) -> None:
+    for t in el.findall('tag'):
+        if t.get('k') == key:
+            if value is None:
+                el.remove(t)
+            else:
+                t.set('v', value)
+            return
+    if value is not None:
+        t = etree.SubElement(el, 'tag')
+        t.set('k', key)
+        t.set('v', value)
+
+
+def read_observations(path: str) -> Tuple[object, bytes]:
+    """(tree, bytes) of an observations file; an absent file is empty.  MapError names the file for bad content."""
+    if not os.path.exists(path):
+        return parse_osm_bytes(EMPTY, path), b''
+    tree, data = read_osm_file(path)
+    if tree.getroot().tag != 'osm':
+        raise MapError('not an observations file (root <%s>, expected <osm>)' % tree.getroot().tag, path)
+    for el in tree.getroot():
+        if el.tag != 'node' or not el.get('id'):
+            raise MapError('an observations file holds only <node id=...> elements', path, el.sourceline,
+                           '<%s>' % el.tag)
+    return tree, data
+
+
+def merge_tree(map_tree, obs_tree) -> int:
+    """Merge the overlay into the map's lxml tree in place: replace nodes by id, append new ones (after the last
+    node, so ways stay after nodes).  Returns how many observation nodes were merged."""
+    root = map_tree.getroot()
+    by_id = dict((el.get('id'), el) for el in root.findall('node'))
+    n = 0
+    for el in obs_tree.getroot().findall('node'):
+        new = etree.fromstring(etree.tostring(el))
+        new.tail = '\n  '
+        old = by_id.get(el.get('id'))
+        if old is not None:
+            old.getparent().replace(old, new)
+        else:
+            nodes = root.findall('node')
+            nodes[-1].addnext(new)
+        by_id[el.get('id')] = new
+        n += 1
+    return n
+
+
+def load_map_with_observations(map_path: str, obs_path: str = ''):
+    """The map with the observations merged (``obs_path`` '' or absent: the map alone); its ``content_hash`` is
+    sha256 over both files."""
+    from .loader import build_map, load_map
+    if not obs_path or not os.path.exists(obs_path):
+        return load_map(map_path)
+    tree, data = read_osm_file(map_path)
+    otree, odata = read_observations(obs_path)
+    merge_tree(tree, otree)
+    return build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
+
+
+def map_version(map_path: str, obs_path: str = '') -> str:
+    """The content hash of the merged map (what ``osmag/map_version`` publishes), without building the model."""
+    h = hashlib.sha256()
+    with open(map_path, 'rb') as f:
+        h.update(f.read())
+    if obs_path and os.path.exists(obs_path):
+        h.update(b'\n<!-- observations -->\n')
+        with open(obs_path, 'rb') as f:
+            h.update(f.read())
+    return h.hexdigest()
+
+
+def _words(s: str) -> List[str]:
+    out = []
+    for w in re.findall(r'[a-z0-9]+', s.lower()):
+        out.append(w[:-1] if len(w) > 3 and w.endswith('s') and not w.endswith('ss') else w)
+    return out
+
+
+def names_object(label: str, object_name: str) -> bool:
+    """True when a node label names the object: every word of the shorter is in the longer (plurals folded)."""
+    a, b = _words(label), _words(object_name)
+    if not a or not b:
+        return False
+    short, long_ = (a, b) if len(a) <= len(b) else (b, a)
+    return all(w in long_ for w in short)
+
+
+class Observations(object):
+    """The observations of one map, read once; ``seen`` / ``missed`` edit it in memory, :meth:`write` stores it."""
+
+    def __init__(self, map_path: str, obs_path: str):
+        if os.path.abspath(obs_path) == os.path.abspath(map_path):
+            raise ValueError('the observations file must not be the map itself: %s' % obs_path)
+        self.map_path, self.path = map_path, obs_path
+        from .loader import load_map
+        self.base = load_map(map_path)          # the map as mapped (ids, tags of the nodes being replaced)
+        self.reload()
+
+    def reload(self) -> None:
+        self.tree, data = read_observations(self.path)
+        self.read_hash = hashlib.sha256(data).hexdigest() if data else ''
+        self.merged = load_map_with_observations(self.map_path, self.path)
+        self.dirty = False
+
+    def _el(self, osm_id: str):
+        for el in self.tree.getroot().findall('node'):
+            if el.get('id') == osm_id:
+                return el
+        return None
+
+    def _overlay_of(self, sid: str):
+        """The overlay element of the merged map's node ``sid`` (copied from the map on first use)."""
+        n = self.merged.semantic_nodes.get(sid)
+        if n is None:
+            return None, None
+        el = self._el(n.id)
+        if el is None:
+            src = None
+            for e in self.base.tree.getroot().findall('node'):
+                if e.get('id') == n.id:
+                    src = e
+                    break
+            if src is None:
+                return None, None
+            el = etree.fromstring(etree.tostring(src))
+            for a in list(el.attrib):
+                if a not in ('id', 'lat', 'lon', 'visible'):
+                    del el.attrib[a]
+            el.tail = '\n  '
+            self.tree.getroot().append(el)
+        _set_tag(el, K.STABLE_ID, sid)
+        return n, el
+
+    def missed(self, sid: str, when: str = '') -> bool:
+        """A search looked at node ``sid`` and did not see its object.  False when the node is unknown."""
+        n, el = self._overlay_of(sid)
+        if el is None:
+            return False
+        count = int(_tags(el).get(MISSED_COUNT, '0') or 0) + 1
+        _set_tag(el, MISSED_COUNT, str(count))
+        _set_tag(el, LAST_MISSED, when or _now())
+        self.dirty = True
+        return True
+
+    def seen(self, object_name: str, x: float, y: float, level: str, confidence: float, seen_by: str,
+             move_sid: str = '', when: str = '', z: Optional[float] = None) -> str:
+        """The object was seen at (x, y) on ``level``: node ``move_sid`` moves there (keeping its stable id), or
+        a new object node is added.  Returns the node's stable id ('' for a new node: the loader derives it)."""
+        when = when or _now()
+        lat, lon = LocalTangentPlane(self.merged.origin_lat, self.merged.origin_lon).inverse(x, y)
+        area = self.merged.area_at((x, y), level or None)
+        if move_sid:
+            n, el = self._overlay_of(move_sid)
+        else:
+            n, el = None, None
+        if el is None:
+            el = etree.SubElement(self.tree.getroot(), 'node')
+            ids = [int(e.get('id')) for e in self.base.tree.getroot().findall('node') if _is_int(e.get('id'))]
+            ids += [int(e.get('id')) for e in self.tree.getroot().findall('node') if _is_int(e.get('id'))]
+            el.set('id', str(min([0] + ids) - 1))
+            el.set('visible', 'true')
+            el.tail = '\n  '
+            _set_tag(el, K.OBJECT_NAME, object_name)
+            _set_tag(el, K.SOURCE, seen_by)
+            _set_tag(el, K.CONFIDENCE, '%.3f' % confidence)
+            move_sid = ''
+        el.set('lat', '%.11f' % lat)
+        el.set('lon', '%.11f' % lon)
+        _set_tag(el, K.LEVEL, level or (n.level if n is not None else '0'))
+        _set_tag(el, K.PARENT, area.id if area is not None else None)
+        if z is not None:
+            _set_tag(el, K.Z, '%.3f' % z)
+        _set_tag(el, LAST_SEEN, when)
+        _set_tag(el, SEEN_BY, seen_by)
+        _set_tag(el, MISSED_COUNT, '0')
+        self.dirty = True
+        return move_sid
+
+    def write(self) -> str:
+        """Store the observations atomically; '' on success, else why not (nothing is written then)."""
+        if not self.dirty:
+            return ''
+        try:
+            cur = ''
+            if os.path.exists(self.path):
+                with open(self.path, 'rb') as f:
+                    cur = hashlib.sha256(f.read()).hexdigest()
+            if cur != self.read_hash:
+                return 'observations file %s changed since it was read: not overwritten' % self.path
+            data = tree_to_bytes(self.tree)
+            parse_osm_bytes(data, self.path)        # never write what cannot be read back
+            d = os.path.dirname(os.path.abspath(self.path))
+            if not os.path.isdir(d):
+                os.makedirs(d)
+            if os.path.exists(self.path):
+                _keep_revision(self.path)
+            write_atomic(self.path, data)
+        except (OSError, MapError) as exc:
+            return 'cannot write observations file %s: %s' % (self.path, getattr(exc, 'strerror', None) or exc)
+        self.reload()
+        return ''
+
+
+def _is_int(s) -> bool:
+    try:
+        int(s)
+        return True
+    except (TypeError, ValueError):
+        return False
+
+
+def history_dir(obs_path: str) -> str:
+    return obs_path + '.history'
+
+
+def revisions(obs_path: str) -> List[Tuple[int, str]]:
+    """[(N, path)] of the kept previous versions, oldest first."""
+    d = history_dir(obs_path)
+    if not os.path.isdir(d):
+        return []
+    out = []
+    for name in os.listdir(d):
+        m = re.match(r'^(\d+)\.osm$', name)
+        if m:
+            out.append((int(m.group(1)), os.path.join(d, name)))
+    return sorted(out)
+
+
+def _keep_revision(obs_path: str) -> str:
+    d = history_dir(obs_path)
+    if not os.path.isdir(d):
+        os.makedirs(d)
+    revs = revisions(obs_path)
+    n = revs[-1][0] + 1 if revs else 1
+    with open(obs_path, 'rb') as f:
+        data = f.read()
+    out = os.path.join(d, '%04d.osm' % n)
+    write_atomic(out, data)
+    return out
+
+
+def revert(obs_path: str, n: int) -> str:
+    """Make revision ``n`` the current observations again (the current version is kept as a new revision)."""
+    revs = dict(revisions(obs_path))
+    if n not in revs:
+        raise ValueError('no revision %d of %s (have: %s)' % (n, obs_path, ', '.join(str(k) for k in sorted(revs))
+                                                             or 'none'))
+    with open(revs[n], 'rb') as f:
+        data = f.read()
+    read_observations(revs[n])
+    if os.path.exists(obs_path):
+        _keep_revision(obs_path)
+    write_atomic(obs_path, data)
+    return revs[n]
+
+
+def list_observations(osm_map) -> List[Dict[str, str]]:
+    """Semantic nodes of a merged map that carry observation keys (for ``osmag history``)."""
+    out = []
+    for sid, n in osm_map.semantic_nodes.items():
+        if any(k in n.tags for k in OBSERVATION_KEYS):
+            area = osm_map.areas.get(n.room) if n.room else None
+            out.append({'id': sid, 'label': n.label, 'room': area.name if area is not None else '',
+                        'level': n.level, 'x': '%.2f' % n.x, 'y': '%.2f' % n.y,
+                        'last_seen': n.tags.get(LAST_SEEN, ''), 'last_missed': n.tags.get(LAST_MISSED, ''),
+                        'missed_count': n.tags.get(MISSED_COUNT, ''), 'seen_by': n.tags.get(SEEN_BY, '')})
+    return sorted(out, key=lambda d: (d['last_seen'] or d['last_missed'], d['id']), reverse=True)

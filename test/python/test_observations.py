@@ -1,0 +1,198 @@
+"""The observations file (lifelong map): misses and sightings written atomically beside the map, merged on load
+(a moved node keeps its stable id and changes room), the retrieval answer following it, refusing a file changed
+underneath, write failures, history and revert, the executive's recorder, ``osmag history``.  ROS-free."""
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from osmag_llm.executive import ResponseNode
+from osmag_llm.executive.observe import ObservationRecorder
+from osmag_llm.map import MapError, load_map
+from osmag_llm.map import observations as O
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+DEMO = os.path.join(REPO, 'maps', 'demo_building.osm')
+KETTLE = 'ocf410c'
+
+
+def centroid(m, name):
+    a = [a for a in m.areas.values() if a.name == name][0]
+    return (sum(p[0] for p in a.polygon) / len(a.polygon), sum(p[1] for p in a.polygon) / len(a.polygon)), a
+
+
+@pytest.fixture
+def files(tmp_path):
+    mp = str(tmp_path / 'demo.osm')
+    shutil.copy(DEMO, mp)
+    return mp, str(tmp_path / 'obs' / 'demo.observations.osm')
+
+
+def test_a_moved_node_keeps_its_id_and_changes_room(files):
+    mp, op = files
+    before = open(mp, 'rb').read()
+    ob = O.Observations(mp, op)
+    m = ob.merged
+    assert m.areas[m.semantic_nodes[KETTLE].room].name == 'kitchen'
+    (x, y), lounge = centroid(m, 'lounge')
+    assert ob.missed(KETTLE)
+    assert ob.seen('kettle', x, y, '1', 0.9, 'test', move_sid=KETTLE) == KETTLE
+    assert ob.write() == ''
+    assert open(mp, 'rb').read() == before                         # the map itself is never rewritten
+    merged = O.load_map_with_observations(mp, op)
+    n = merged.semantic_nodes[KETTLE]
+    assert merged.areas[n.room].name == 'lounge' and abs(n.x - x) < 0.01 and abs(n.y - y) < 0.01
+    assert n.tags[O.MISSED_COUNT] == '0' and n.tags[O.SEEN_BY] == 'test' and n.tags[O.LAST_SEEN].endswith('Z')
+    assert n.tags['semantic_osmAG:object_name'] == 'kettle'
+    assert merged.content_hash != load_map(mp).content_hash == load_map(DEMO).content_hash
+    assert merged.content_hash == O.map_version(mp, op)
+    assert len(merged.semantic_nodes) == len(load_map(mp).semantic_nodes)
+    # a miss only: counted, the node stays where it is
+    ob.missed(KETTLE)
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    n2 = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert n2.tags[O.MISSED_COUNT] == '2' and n2.tags[O.LAST_MISSED] and abs(n2.x - x) < 0.01
+    # a new object where the map had none
+    sid = ob.seen('measuring cup', x + 0.5, y, '1', 0.8, 'test')
+    assert sid == '' and ob.write() == ''
+    merged = O.load_map_with_observations(mp, op)
+    cups = [s for s, n in merged.semantic_nodes.items() if n.label == 'measuring cup']
+    assert len(cups) == 1 and merged.areas[merged.semantic_nodes[cups[0]].room].name == 'lounge'
+    assert merged.semantic_nodes[cups[0]].tags['semantic_osmAG:source'] == 'test'
+    listed = O.list_observations(merged)
+    assert set(d['id'] for d in listed) == {KETTLE, cups[0]}
+
+
+def test_the_retrieval_answer_follows_an_update(files):
+    from osmag_llm.retrieval import RetrievalConfig, Retriever
+    mp, op = files
+    first = Retriever(O.load_map_with_observations(mp, op), RetrievalConfig(response_cache=False))
+    r0 = first.retrieve('find the kettle')
+    assert r0.ok and r0.nodes[0].room_name == 'kitchen'
+    ob = O.Observations(mp, op)
+    (x, y), _ = centroid(ob.merged, 'lounge')
+    ob.missed(KETTLE)
+    ob.seen('kettle', x, y, '1', 0.9, 'test', move_sid=KETTLE)
+    assert ob.write() == ''
+    r1 = Retriever(O.load_map_with_observations(mp, op), RetrievalConfig(response_cache=False)).retrieve(
+        'find the kettle')
+    assert r1.ok and r1.nodes[0].room_name == 'lounge'
+    assert KETTLE in [n.node_id for n in r1.nodes if n.room_name == 'lounge']
+
+
+def test_a_file_changed_underneath_is_not_overwritten(files):
+    mp, op = files
+    ob = O.Observations(mp, op)
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    other = O.Observations(mp, op)
+    other.missed(KETTLE)
+    assert other.write() == ''              # another writer
+    before = open(op, 'rb').read()
+    ob.missed(KETTLE)
+    err = ob.write()
+    assert 'changed since it was read' in err and open(op, 'rb').read() == before
+
+
+def test_write_failures_touch_nothing(files, tmp_path):
+    mp, op = files
+    blocker = tmp_path / 'not_a_dir'
+    blocker.write_text('x')
+    bad = str(blocker / 'obs.osm')                      # its directory is a file: every write fails
+    ob = O.Observations(mp, bad)
+    ob.missed(KETTLE)
+    err = ob.write()
+    assert 'cannot write observations file' in err and blocker.read_text() == 'x'
+    assert sorted(os.listdir(str(tmp_path))) == ['demo.osm', 'not_a_dir']
+    with pytest.raises(ValueError, match='must not be the map itself'):
+        O.Observations(mp, mp)
+
+
+def test_bad_observation_files_are_named(files):
+    mp, op = files
+    os.makedirs(os.path.dirname(op))
+    with open(op, 'w') as f:
+        f.write("<osm><way id='1'/></osm>")
+    with pytest.raises(MapError, match='only <node'):
+        O.load_map_with_observations(mp, op)
+    with open(op, 'w') as f:
+        f.write("<osm><node id='1'")
+    with pytest.raises(MapError) as e:
+        O.load_map_with_observations(mp, op)
+    assert op in str(e.value)
+
+
+def test_history_and_revert(files):
+    mp, op = files
+    ob = O.Observations(mp, op)
+    for _ in range(3):
+        ob.missed(KETTLE)
+        assert ob.write() == ''
+    revs = O.revisions(op)
+    assert [n for n, _ in revs] == [1, 2]                   # the versions before the 2nd and 3rd write
+    O.revert(op, 1)
+    assert O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '1'
+    assert [n for n, _ in O.revisions(op)] == [1, 2, 3]     # the reverted-from version is kept
+    with pytest.raises(ValueError, match='no revision 9'):
+        O.revert(op, 9)
+
+
+def test_the_recorder_moves_the_missed_node_and_reports_failures(files):
+    mp, op = files
+    versions = []
+    rec = ObservationRecorder(mp, op, 0.5, 'exec', on_written=versions.append)
+    m = rec.obs.merged
+    k = m.semantic_nodes[KETTLE]
+    (x, y), lounge = centroid(m, 'lounge')
+    stale = ResponseNode(m.areas[k.room].sid, 'kitchen', '1', KETTLE, 'object', 'kettle', k.x, k.y)
+    vp = ResponseNode(lounge.sid, 'lounge', '1', lounge.sid, 'room', 'lounge', x, y)
+    rec.missed(stale, 'kettle')
+    rec.missed(ResponseNode('r', 'kitchen', '1', 'vc5c23a', 'viewpoint', 'electric kettle', 0, 0), 'kettle')
+    rec.seen(vp, 'kettle', (x, y, 0.8), '1', 0.9)
+    assert rec.commit() == '' and versions == [O.map_version(mp, op)]
+    n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert abs(n.x - x) < 0.01 and n.tags[O.SEEN_BY] == 'exec'
+    # below the confidence threshold: not recorded
+    rec.seen(vp, 'kettle', (x + 1, y, 0.8), '1', 0.3)
+    assert rec.commit() == '' and 'record_min_confidence' in rec.last_note
+    # a refused write comes back as a message, and the next write works again
+    rec.missed(ResponseNode('r', 'lounge', '1', KETTLE, 'object', 'kettle', x, y), 'kettle')
+    other = O.Observations(mp, op)
+    other.missed(KETTLE)
+    assert other.write() == ''
+    err = rec.commit()
+    assert 'changed since it was read' in err
+    rec.missed(ResponseNode('r', 'lounge', '1', KETTLE, 'object', 'kettle', x, y), 'kettle')
+    assert rec.commit() == ''
+    with pytest.raises(ValueError, match='record_min_confidence'):
+        ObservationRecorder(mp, op, 1.5)
+
+
+def test_names_object():
+    assert O.names_object('kettle', 'kettle') and O.names_object('electric kettle', 'kettles')
+    assert O.names_object('measuring cup', 'cup') and not O.names_object('cup holder', 'measuring cup')
+    assert not O.names_object('', 'cup')
+
+
+def test_osmag_history_cli(files):
+    mp, op = files
+    ob = O.Observations(mp, op)
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    cli = [sys.executable, os.path.join(REPO, 'scripts', 'osmag'), 'history']
+    r = subprocess.run(cli + [mp, '--observations', op], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert KETTLE in r.stdout and 'missed 2' in r.stdout and 'revision 1' in r.stdout
+    r = subprocess.run(cli + [mp, '--observations', op, '--revert', '1'], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '1'
+    r = subprocess.run(cli + [mp, '--observations', op, '--revert', '7'], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
+    assert r.returncode != 0 and 'no revision 7' in r.stderr and 'Traceback' not in r.stderr
