@@ -5,6 +5,7 @@ action_name: detect_object        # the action server's name (osmag_llm/DetectOb
 map_frame: map                    # the frame of result.position
 base_frame: base_link             # robot frame for head targets and look hints
 timeout_s: 60.0                   # per goal when the goal's timeout_s is 0
+on_the_way_rate_hz: 2.0           # WATCH goals (detection on the way): frames checked per second, head forward
 
 camera:
   rgb_topic: /head_camera/rgb/image_raw

@@ -16,6 +16,7 @@ DEFAULTS = {
     'map_frame': 'map',
     'base_frame': 'base_link',
     'timeout_s': 60.0,
+    'on_the_way_rate_hz': 2.0,
     'camera': {
         'rgb_topic': '/head_camera/rgb/image_raw',
         'depth_topic': '/head_camera/depth_registered/image_raw',
@@ -183,6 +184,7 @@ def validate(cfg):
     if ver['max_crops_per_view'] < 1:
         raise ValueError('verifier/max_crops_per_view must be >= 1')
     for path, value in (('timeout_s', cfg['timeout_s']), ('camera/timeout_s', cfg['camera']['timeout_s']),
+                        ('on_the_way_rate_hz', cfg['on_the_way_rate_hz']),
                         ('head/move_timeout_s', head['move_timeout_s'])):
         if not value > 0:
             raise ValueError('%s must be > 0, got %r' % (path, value))

@@ -127,6 +127,8 @@ class DetectionServer(object):
         self.debug_pub = rospy.Publisher('~debug_image', Image, queue_size=1, latch=True)
         self.search = DetectionSearch(self.head, self.camera, self.detector, self.verifier, self.transformer, cfg,
                                       on_feedback=self._feedback, on_view=self._debug_image)
+        from osmag_llm.detection.watch import WatchLoop
+        self.watch = WatchLoop(self.search, cfg['on_the_way_rate_hz'])
         self.server = actionlib.SimpleActionServer(cfg['action_name'], DetectObjectAction,
                                                    execute_cb=self._execute, auto_start=False)
         self.server.start()
@@ -172,7 +174,11 @@ class DetectionServer(object):
         def should_stop():
             return self.server.is_preempt_requested() or rospy.is_shutdown()
 
-        result = self.search.run(goal.object, list(goal.pan_angles), hint, goal.timeout_s, should_stop=should_stop)
+        if goal.mode == 'watch':
+            result = self.watch.run(goal.object, goal.timeout_s, should_stop=should_stop)
+        else:
+            result = self.search.run(goal.object, list(goal.pan_angles), hint, goal.timeout_s,
+                                     should_stop=should_stop)
         msg = result_msg(result)
         state = result.action_state
         log = rospy.loginfo if state != oc.ABORTED else rospy.logwarn
