@@ -21,6 +21,8 @@ set(_render_dir ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/render)
 # ---------------------------------------------------------------- ROS-free library + CLI
 add_library(osmag_rasterizer STATIC
   ${_render_dir}/rasterizer.cpp
+  ${_render_dir}/raster_primitives.cpp
+  ${_render_dir}/grid_spec.cpp
   ${_render_dir}/render_map.cpp
   ${_render_dir}/grid_io.cpp)
 set_target_properties(osmag_rasterizer PROPERTIES POSITION_INDEPENDENT_CODE ON)
