@@ -177,10 +177,7 @@ TEST(RasterizerMaps, SharedMapsEveryPassageConnects)
 {
   const std::vector<std::string> maps = sharedMaps();
   if (maps.empty())
-  {
-    std::printf("[ SKIPPED ] no maps in %s\n", OSMAG_SHARED_MAPS_DIR);
-    return;
-  }
+    GTEST_SKIP() << "no maps in " << OSMAG_SHARED_MAPS_DIR;
   for (const std::string& path : maps)
   {
     SCOPED_TRACE(path);

@@ -1,7 +1,7 @@
 // Adapters from the project's map model and rasterizer to the planner types:
 //   routeGraphFromMap (needs osmag_map): RouteGraph with the same area indices as Map::areas();
-//   toNavGrid / renderLevel (need osmag_render): the rasterizer's grid as a NavGrid (same cell convention: corner
-//   origin, row 0 at min y, values -1 / 0 / 100).
+//   toNavGrid / renderLevel (need the osmag_rasterizer target, see haveRasterizer()): the rasterizer's grid as a
+//   NavGrid (same cell convention: corner origin, row 0 at min y, values -1 / 0 / 100).
 #ifndef OSMAG_LLM_PLANNER_MAP_ADAPTER_H
 #define OSMAG_LLM_PLANNER_MAP_ADAPTER_H
 
