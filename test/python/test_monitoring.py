@@ -238,3 +238,36 @@ def test_retrieval_answer_labels_are_at_least_12_px():
     texts = [m for m in arr.markers if m.type == m.TEXT_VIEW_FACING]
     assert texts and all(m.scale.z * scale >= 12.0 for m in texts)
     assert tuple(round(c, 3) for c in (texts[0].color.r,)) == (1.0,)
+
+
+# what the Fetch stack publishes (fetch_nav.launch + retrieval / detection / search_executive / monitor launches and
+# the Fetch's own drivers); CI cannot start it, so the Fetch config is checked against this table
+FETCH_TOPICS = {
+    "/osmag/map": "nav_msgs/OccupancyGrid",                        # osmag_map_server
+    "/osmag/markers": "visualization_msgs/MarkerArray",            # osmag_map_server
+    "/retrieval_server/answer_markers": "visualization_msgs/MarkerArray",
+    "/search_executive/markers": "visualization_msgs/MarkerArray",
+    "/search_monitor/text_markers": "visualization_msgs/MarkerArray",
+    "/move_base/OsmagGlobalPlanner/plan": "nav_msgs/Path",         # src/plugins/osmag_global_planner.cpp
+    "/osmag_navigator/plan": "nav_msgs/Path",
+    "/base_scan": "sensor_msgs/LaserScan",                         # the Fetch's laser
+    "/head_camera/rgb/image_raw": "sensor_msgs/Image",             # the Fetch's head camera
+    "/detection_server/debug_image": "sensor_msgs/Image",
+}
+
+
+def test_fetch_config_topics_and_robot_model():
+    sim = load_rviz_config(SIM_RVIZ)
+    cfg = load_rviz_config(os.path.join(REPO, "rviz", "fetch.rviz"))
+    shown = cfg.topic_displays(enabled_only=False)
+    assert shown
+    for d in shown:
+        assert FETCH_TOPICS.get(d.topic) == d.msg_type, (d.name, d.topic)
+    robot = [d for d in cfg.displays if d.cls == "rviz/RobotModel"]
+    assert len(robot) == 1 and robot[0].enabled and robot[0].raw["Robot Description"] == "robot_description"
+    assert not any("osmag_sim" in d.topic or "robot_markers" in d.topic for d in cfg.displays)
+    assert cfg.pixels_per_metre() == sim.pixels_per_metre()
+    for d in cfg.displays:   # the same label namespaces hidden as in the sim config
+        s = sim.display_for(d.topic) if d.topic else None
+        if s is not None:
+            assert d.namespaces == s.namespaces, d.name
