@@ -475,27 +475,38 @@ void MapBuilder::resolveParents()
 
 void MapBuilder::breakCycles()
 {
-  // _break_cycles: an area on a parent cycle loses its parent (the first one met in file order); an area whose
-  // chain only runs into a cycle keeps its own.
-  for (size_t i = 0; i < m_.areas_.size(); ++i)
+  // _break_cycles: an area on a parent cycle loses its parent (the member first in file order); an area whose
+  // chain only runs into a cycle keeps its own.  Linear: each area is walked once (0 new, 1 on chain, 2 done).
+  const size_t n = m_.areas_.size();
+  std::vector<char> state(n, 0);
+  std::vector<int> dropped, chain;
+  for (size_t i = 0; i < n; ++i)
   {
-    Area& a = m_.areas_[i];
-    std::unordered_set<int> seen{ static_cast<int>(i) };
-    int cur = a.parent;
-    while (cur >= 0)
+    if (state[i])
+      continue;
+    chain.clear();
+    int cur = static_cast<int>(i);
+    while (cur >= 0 && !state[static_cast<size_t>(cur)])
     {
-      if (cur != static_cast<int>(i) && seen.count(cur))
-        break;  // a cycle further up that does not contain this area
-      if (cur == static_cast<int>(i))
-      {
-        warn(warn::kRefUnresolved, "parent chain forms a cycle; parent dropped", a.label(), a.line);
-        a.parent = -1;
-        a.parent_how = RefHow::Unresolved;
-        break;
-      }
-      seen.insert(cur);
+      state[static_cast<size_t>(cur)] = 1;
+      chain.push_back(cur);
       cur = m_.areas_[static_cast<size_t>(cur)].parent;
     }
+    if (cur >= 0 && state[static_cast<size_t>(cur)] == 1)
+    {
+      auto it = std::find(chain.begin(), chain.end(), cur);
+      dropped.push_back(*std::min_element(it, chain.end()));  // indices are file order
+    }
+    for (int x : chain)
+      state[static_cast<size_t>(x)] = 2;
+  }
+  std::sort(dropped.begin(), dropped.end());
+  for (int d : dropped)
+  {
+    Area& a = m_.areas_[static_cast<size_t>(d)];
+    warn(warn::kRefUnresolved, "parent chain forms a cycle; parent dropped", a.label(), a.line);
+    a.parent = -1;
+    a.parent_how = RefHow::Unresolved;
   }
 }
 
@@ -681,32 +692,34 @@ void MapBuilder::inheritAreaLevels()
   const size_t n = m_.areas_.size();
   std::vector<bool> done(n, false);
   std::vector<std::vector<std::string>> eff(n);
-  // _inherit_area_levels.eff, recursive with the same depth limit and memo
-  struct Rec
-  {
-    MapBuilder* b;
-    std::vector<bool>& done;
-    std::vector<std::vector<std::string>>& eff;
-    const std::vector<std::string>& operator()(size_t aid, int depth) const
-    {
-      if (done[aid])
-        return eff[aid];
-      const Area& a = b->m_.areas_[aid];
-      std::vector<std::string> lv;
-      if (!a.levels.empty())
-        lv = a.levels;
-      else if (a.parent >= 0 && depth < 64)
-        lv = (*this)(static_cast<size_t>(a.parent), depth + 1);
-      else
-        lv = { kDefaultLevel };
-      done[aid] = true;
-      eff[aid] = lv;
-      return eff[aid];
-    }
-  };
-  Rec rec{ this, done, eff };
+  // _inherit_area_levels: the nearest ancestor's levels, else "0"; iterative, no depth limit (chains are acyclic)
+  std::vector<size_t> chain;
   for (size_t i = 0; i < n; ++i)
-    rec(i, 0);
+  {
+    chain.clear();
+    int cur = static_cast<int>(i);
+    while (cur >= 0 && !done[static_cast<size_t>(cur)] && m_.areas_[static_cast<size_t>(cur)].levels.empty())
+    {
+      chain.push_back(static_cast<size_t>(cur));
+      cur = m_.areas_[static_cast<size_t>(cur)].parent;
+    }
+    std::vector<std::string> lv{ kDefaultLevel };
+    if (cur >= 0)
+    {
+      const size_t c = static_cast<size_t>(cur);
+      if (!done[c])
+      {
+        eff[c] = m_.areas_[c].levels;
+        done[c] = true;
+      }
+      lv = eff[c];
+    }
+    for (size_t x : chain)
+    {
+      eff[x] = lv;
+      done[x] = true;
+    }
+  }
   for (size_t i = 0; i < n; ++i)
     m_.areas_[i].levels = eff[i];
 }

@@ -195,23 +195,25 @@ def _add_passage(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None
 
 
 def _inherit_area_levels(m: OsmagMap) -> None:
+    """An area without ``level`` takes the nearest ancestor's, else ``"0"``.  Iterative (no depth limit: parent
+    chains are acyclic after :func:`resolve_parents`), each area resolved once."""
     done = {}  # type: Dict[str, List[str]]
-
-    def eff(aid: str, depth: int = 0) -> List[str]:
-        if aid in done:
-            return done[aid]
-        a = m.areas[aid]
-        if a.levels:
-            lv = a.levels
-        elif a.parent is not None and depth < 64:
-            lv = eff(a.parent, depth + 1)
-        else:
-            lv = [DEFAULT_LEVEL]
-        done[aid] = list(lv)
-        return done[aid]
-
     for aid in m.areas:
-        m.areas[aid].levels = eff(aid)
+        chain = []
+        cur = aid  # type: Optional[str]
+        while cur is not None and cur not in done and not m.areas[cur].levels:
+            chain.append(cur)
+            cur = m.areas[cur].parent
+        if cur is None:
+            lv = [DEFAULT_LEVEL]
+        elif cur in done:
+            lv = done[cur]
+        else:
+            lv = done[cur] = list(m.areas[cur].levels)
+        for x in chain:
+            done[x] = list(lv)
+    for aid in m.areas:
+        m.areas[aid].levels = done[aid]
 
 
 def _passage_levels(m: OsmagMap) -> None:

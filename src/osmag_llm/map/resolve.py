@@ -65,20 +65,29 @@ def resolve_parents(m: OsmagMap) -> None:
 
 
 def _break_cycles(m: OsmagMap) -> None:
-    """An area on a parent cycle loses its parent (the first one met in file order); an area whose chain only runs
-    into a cycle keeps its own parent (the cycle is cut when its first member is visited)."""
-    for a in m.areas.values():
-        seen = {a.id}
-        cur = a.parent
-        while cur is not None:
-            if cur == a.id:
-                _warn(m, W.REF_UNRESOLVED, "parent chain forms a cycle; parent dropped", a.label(), a.line)
-                a.parent, a.parent_how = None, UNRESOLVED
-                break
-            if cur in seen:   # a cycle further up that does not contain `a`
-                break
-            seen.add(cur)
+    """An area on a parent cycle loses its parent (the member that comes first in file order); an area whose chain
+    only runs into a cycle keeps its own parent.  Linear time: every area is walked once (colouring)."""
+    order = {aid: i for i, aid in enumerate(m.areas)}
+    state = {}  # type: Dict[str, int]   # absent: not seen, 1: on the current chain, 2: done
+    dropped = []
+    for aid in m.areas:
+        if aid in state:
+            continue
+        chain = []
+        cur = aid  # type: Optional[str]
+        while cur is not None and cur not in state:
+            state[cur] = 1
+            chain.append(cur)
             cur = m.areas[cur].parent
+        if cur is not None and state[cur] == 1:   # the chain closed on itself: a new cycle
+            cycle = chain[chain.index(cur):]
+            dropped.append(min(cycle, key=lambda x: order[x]))
+        for x in chain:
+            state[x] = 2
+    for aid in sorted(dropped, key=lambda x: order[x]):
+        a = m.areas[aid]
+        _warn(m, W.REF_UNRESOLVED, "parent chain forms a cycle; parent dropped", a.label(), a.line)
+        a.parent, a.parent_how = None, UNRESOLVED
 
 
 def infer_parent(m: OsmagMap, child: Area) -> Optional[str]:

@@ -137,6 +137,9 @@ def structure_line(a: Area) -> str:
     return "%s (%s)" % (_safe(a.name) or a.sid, ", ".join(bits))
 
 
+MAX_INDENT = 32  # indentation levels of the text map; deeper areas are shown at this indent
+
+
 def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterable[str]] = None,
                    index: Optional[MapIndex] = None, with_descriptions: bool = True) -> str:
     """The text map.  ``rooms``: area ids (or stable ids) to show, with the structures above them (stage 2);
@@ -162,11 +165,19 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
     def on_level(a: Area, lv: str) -> bool:
         return any(same_level(x, lv) for x in a.levels)
 
-    def walk(a: Area, lv: str, depth: int, seen: Set[str]) -> None:
-        if a.id in seen:
-            return
-        seen.add(a.id)
-        pad = "  " * depth
+    def walk(top: Area, lv: str, top_depth: int, seen: Set[str]) -> None:
+        stack = [(top, top_depth)]  # iterative depth-first walk: maps nest areas deeper than Python's recursion
+        while stack:
+            a, depth = stack.pop()
+            if a.id not in seen:
+                seen.add(a.id)
+                visit(a, lv, depth)
+                kids = [c for c in sorted(children.get(a.id, []), key=order)
+                        if on_level(c, lv) and (keep is None or c.id in keep)]
+                stack.extend((c, depth + 1) for c in reversed(kids))
+
+    def visit(a: Area, lv: str, depth: int) -> None:
+        pad = "  " * min(depth, MAX_INDENT)  # bounded: text stays linear in the map on absurdly deep nesting
         if a.is_structure:
             lines.append(pad + structure_line(a))
         else:
@@ -179,9 +190,6 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                         lines.append(pad + "  %s %s" % (s.sid, _safe(s.label)))
                     else:
                         lines.append(pad + "  %s view: %s" % (s.sid, _q(node_text(s))))
-        for c in sorted(children.get(a.id, []), key=order):
-            if on_level(c, lv) and (keep is None or c.id in keep):
-                walk(c, lv, depth + 1, seen)
 
     for lv in m.levels():
         tops = [a for a in m.areas.values() if (a.parent is None or a.parent not in m.areas) and on_level(a, lv)

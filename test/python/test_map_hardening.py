@@ -1,0 +1,52 @@
+"""Hardening of the map models (issue #13): deep trees, non-regular files, trailing bytes, geometry warnings."""
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import REPO
+from hostile_maps import nested_map
+from osmag_llm.map import MapError, load_map
+from osmag_llm.map.canonical import dump_model
+from test_map_agreement import DUMP, assert_models_agree, needs_cpp, _cpp_model
+
+OSMAG = os.path.join(REPO, "scripts", "osmag")
+DEEP = int(os.environ.get("OSMAG_DEEP_MAP", "5000"))  # 100000 passes too (about 15 s per model): OSMAG_DEEP_MAP
+
+
+@pytest.fixture(scope="module")
+def deep_map(tmp_path_factory):
+    p = tmp_path_factory.mktemp("deep") / "deep.osm"
+    p.write_text(nested_map(DEEP))
+    return str(p)
+
+
+def test_deep_tree_loads_in_linear_time(deep_map):
+    # before: RecursionError in `osmag strip` at 1,000 levels; the cycle check walked every chain (quadratic:
+    # minutes at 20,000) and levels were inherited only 64 levels down
+    t = time.monotonic()
+    m = load_map(deep_map)
+    assert time.monotonic() - t < 20
+    assert len(m.areas) == DEEP
+    deepest = m.areas[str(1000000 + DEEP - 1)]
+    assert deepest.parent == str(1000000 + DEEP - 2) and deepest.levels == ["1"]
+    assert len(m.ancestors(deepest.id)) == DEEP - 1
+
+
+def test_deep_tree_strip_and_retrieve_do_not_raise(deep_map):
+    r = subprocess.run([sys.executable, OSMAG, "strip", deep_map], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr.decode()[-2000:]
+    text = r.stdout.decode()
+    assert text.count("\n") >= DEEP and "a%d" % (DEEP - 1) in text
+    assert max(len(x) for x in text.splitlines()) < 400   # indentation is bounded: output linear in the map
+
+
+@needs_cpp
+def test_deep_tree_cpp_agrees(deep_map):
+    t = time.monotonic()
+    cc = _cpp_model(deep_map)
+    assert time.monotonic() - t < 30
+    assert_models_agree(dump_model(load_map(deep_map)), cc)
