@@ -308,6 +308,34 @@ def test_one_definition(concept, py_sources):
     assert not elsewhere, "%s is defined again outside %s: %s" % (concept, home, elsewhere)
 
 
+# C++: function -> its home; other .cpp files defining a function of that name are listed with their issue.
+CPP_HOMES = {
+    "sameLevel": "src/lib/map/levels.cpp",
+    "levelsOverlap": "src/lib/map/levels.cpp",
+    "pointInPolygon": "src/lib/map/geometry.cpp",
+    "polygonArea": "src/lib/map/geometry.cpp",
+    "polygonCentroid": "src/lib/map/geometry.cpp",
+    "pointSegmentDistance": "src/lib/map/geometry.cpp",
+}
+# the planner keeps its own copies on its own Vec2 (osmag_planner does not link osmag_map): the navigation issue
+CPP_DEFS_ALLOWED = {"src/lib/planner/route_graph.cpp": 14}
+CPP_DEF = re.compile(r"^[A-Za-z][\w:<>,&* ]*\b(%s)\([^;]*$" % "|".join(CPP_HOMES), re.M)
+
+
+def test_one_definition_cpp():
+    found = {}
+    for rel, p in _code_files():
+        if rel.endswith(".cpp") and rel.startswith(("src/", "bench/")):
+            with open(p, encoding="utf-8", errors="replace") as f:
+                for m in CPP_DEF.finditer(f.read()):
+                    found.setdefault(m.group(1), set()).add(rel)
+    for name, home in CPP_HOMES.items():
+        assert home in found.get(name, ()), "%s: its home %s lost it" % (name, home)
+    again = {n: sorted(f - {CPP_HOMES[n]} - set(CPP_DEFS_ALLOWED)) for n, f in found.items()}
+    again = {n: f for n, f in again.items() if f}
+    assert not again, "defined again outside its home (use the map library's): %s" % again
+
+
 # ---- docs: the file tables name files that exist ------------------------------------------------------------------
 def _table_rows(text, header_re):
     """Rows (lists of cells) of the first Markdown table whose header line matches ``header_re``."""
