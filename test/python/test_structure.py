@@ -392,3 +392,20 @@ def test_where_is_table_names_existing_files():
         assert paths, "row %r names no file" % cells[0]
         missing += [p for p in paths if not os.path.exists(os.path.join(REPO, p))]
     assert not missing, "docs/architecture.md 'where is' table names files that do not exist: %s" % missing
+
+
+def test_doc_file_maps_name_existing_files():
+    """The file maps (``| file | what it holds |``) at the top of the parts' docs."""
+    docs = os.path.join(REPO, "docs")
+    seen = 0
+    missing = []
+    for name in sorted(os.listdir(docs)):
+        if not name.endswith(".md"):
+            continue
+        with open(os.path.join(docs, name), encoding="utf-8") as f:
+            rows = _table_rows(f.read(), r"\| file \| what it holds \|")
+        seen += bool(rows)
+        for cells in rows:
+            missing += ["%s: %s" % (name, p) for p in _paths(cells[0]) if not os.path.exists(os.path.join(REPO, p))]
+    assert seen >= 4, "the file maps of the parts' docs are gone"
+    assert not missing, "file maps name files that do not exist: %s" % missing
