@@ -271,3 +271,26 @@ def test_fetch_config_topics_and_robot_model():
         s = sim.display_for(d.topic) if d.topic else None
         if s is not None:
             assert d.namespaces == s.namespaces, d.name
+
+
+def test_labels_do_not_overlap_and_answer_labels_are_kept(info):
+    from osmag_llm.monitoring.panel import TextItem, label_box, place_labels
+    same = [TextItem("node_labels", i, 5.0, 5.0, 2.0, 0.32, "label", "o%d kettle" % i) for i in range(12)]
+    answer = TextItem("answer_labels", 0, 5.0, 5.0, 2.5, 0.32, "label", "#1 o99 kettle")
+    out = place_labels([answer] + same, keep=lambda t: t.ns == "answer_labels")
+    assert out[0] is answer and answer.y == 5.0
+    assert 1 < len(out) <= 7           # one spot per offset, the rest left out
+    boxes = [label_box(t) for t in out]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert min(a[3], b[3]) <= max(a[1], b[1]) + 1e-9   # no vertical overlap at the same x
+    # kept labels are never dropped, even when every spot is taken
+    many = [TextItem("answer_labels", i, 0.0, 0.0, 2.5, 0.32, "label", "#%d o1" % i) for i in range(10)]
+    assert len(place_labels(many, keep=lambda t: True)) == 10
+    # the panel's labels on the demo map: all mode labels a level without overlaps
+    p = SearchPanel(info, PanelConfig(labels="all"))
+    p.on_goal("q")
+    labels = [label_box(t) for t in p.items() if t.ns == "node_labels"]
+    assert labels
+    assert all(sum(1 for b in labels if min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1]))
+               == 1 for a in labels)

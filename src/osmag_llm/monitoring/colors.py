@@ -44,6 +44,7 @@ SCHEME = {
     'label': (0.05, 0.05, 0.05),            # answer / node labels: black
     'label_current': (0.55, 0.30, 0.00),    # the node being searched now: dark amber
     'label_found': (0.00, 0.45, 0.00),      # where it was found: dark green
+    'world_label': (0.45, 0.00, 0.45),      # the simulator's world truth labels: dark magenta
 }
 
 # Colours that must be told apart on screen (each pair at least MIN_DISTANCE apart in RGB).

@@ -122,6 +122,46 @@ def visit_statuses(lines) -> Dict[str, str]:
     return out
 
 
+CHAR_WIDTH = 0.5       # rviz text: a character's width / the text height (measured on screenshots: ~0.45)
+OFFSETS = (0, 1, -1, 2, -2, 3, -3)
+
+
+def label_box(t: TextItem, dy: float = 0.0) -> Tuple[float, float, float, float]:
+    """Estimated (xmin, ymin, xmax, ymax) of a text item shown top-down (rviz centres text on its position)."""
+    half_w = 0.5 * CHAR_WIDTH * t.size * max(1, len(t.text))
+    half_h = 0.6 * t.size
+    return (t.x - half_w, t.y + dy - half_h, t.x + half_w, t.y + dy + half_h)
+
+
+def _overlap(a, b) -> float:
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0.0
+
+
+def place_labels(labels: List[TextItem], keep=lambda t: False) -> List[TextItem]:
+    """Labels that do not overlap: each is moved up or down by up to 3 line heights to a free spot, in order;
+    a label with no free spot is left out, unless ``keep(label)`` (then it takes the least-covered spot)."""
+    placed = []  # type: List[Tuple[float, float, float, float]]
+    out = []
+    for t in labels:
+        step = 1.2 * t.size
+        best, best_cover = None, None
+        for k in OFFSETS:
+            box = label_box(t, k * step)
+            cover = sum(_overlap(box, p) for p in placed)
+            if best_cover is None or cover < best_cover - 1e-12:
+                best, best_cover = (k * step, box), cover
+            if cover == 0.0:
+                break
+        if best_cover and not keep(t):
+            continue
+        t.y += best[0]
+        placed.append(best[1])
+        out.append(t)
+    return out
+
+
 class SearchPanel(object):
     """The monitor's state: feed it goals, answers, feedback and results; read :meth:`items`."""
 
@@ -191,8 +231,9 @@ class SearchPanel(object):
             lines = wrap('reasoning (%s): %s' % (backend, r), w, self.cfg.reasoning_lines)
             for i, text in enumerate(lines):
                 out.append(self._line('reasoning', SLOT_ANSWER + self.cfg.max_rooms + i, i, 'reasoning', text))
-        out.extend(self._answer_labels())
-        out.extend(self._node_labels(set(str(n.get('node_id', '')) for n in self._answer_nodes())))
+        labels = self._answer_labels()
+        labels += self._node_labels(set(str(n.get('node_id', '')) for n in self._answer_nodes()))
+        out.extend(place_labels(labels, keep=lambda t: t.ns == 'answer_labels'))
         return out
 
     def _step_lines(self) -> List[Tuple[str, str]]:
