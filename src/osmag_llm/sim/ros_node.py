@@ -353,6 +353,8 @@ class SimNode(object):
         clear.action = Marker.DELETEALL
         arr.markers.append(clear)
         now = rospy.Time.now()
+        from osmag_llm.monitoring.colors import rgb
+        world_label_rgb = rgb('world_label')   # dark: readable on the light grid (docs/monitoring.md)
         for i, o in enumerate(self.sim.objects()):
             for kind in ('box', 'text'):
                 m = Marker()
@@ -372,7 +374,7 @@ class SimNode(object):
                     m.type = Marker.TEXT_VIEW_FACING
                     m.pose.position.z = o.z + o.size[2] / 2.0 + 0.15
                     m.scale.z = 0.32  # m: >= 12 px at the rviz default view (docs/monitoring.md)
-                    m.color.r = m.color.g = m.color.b = 1.0
+                    m.color.r, m.color.g, m.color.b = world_label_rgb
                     m.text = o.label + {'added': ' (not in the map)', 'moved': ' (moved)'}.get(o.source, '')
                 arr.markers.append(m)
         self.marker_pub.publish(arr)
