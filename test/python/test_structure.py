@@ -128,9 +128,7 @@ ROS_MODULES = {"rospy", "roslib", "rosgraph", "rosbag", "rostest", "rosunit", "r
 # rospkg: only the resource locator asks ROS where the package is (lazily; never required).
 ROS_ALLOWED = {"osmag_llm.resources": {"rospkg"}}
 # Cores that may still import ROS, with the issue that settles them.
-CORE_ROS_ALLOWED = {
-    "osmag_llm.sim.demo": 15,   # run_sim_demo's driver is a ROS client; moves under the wrapper convention
-}
+CORE_ROS_ALLOWED = {}  # type: dict
 
 
 def _module_name(path):
