@@ -50,3 +50,48 @@ def test_deep_tree_cpp_agrees(deep_map):
     cc = _cpp_model(deep_map)
     assert time.monotonic() - t < 30
     assert_models_agree(dump_model(load_map(deep_map)), cc)
+
+
+# ---------------------------------------------------------------------------------------------------- file kinds
+def _fifo(tmp_path):
+    p = str(tmp_path / "map.osm")
+    os.mkfifo(p)
+    return p
+
+
+def test_fifo_is_refused_without_blocking(tmp_path):
+    # before: open() of a FIFO with no writer blocked forever (osmag info, osmag_dump, the map server's reload)
+    p = _fifo(tmp_path)
+    with pytest.raises(MapError) as ei:
+        load_map(p)
+    assert "not a regular file (a FIFO)" in str(ei.value) and p in str(ei.value)
+    with pytest.raises(MapError) as ei:
+        load_map(str(tmp_path))
+    assert "not a regular file (a directory)" in str(ei.value)
+    r = subprocess.run([sys.executable, OSMAG, "info", p], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30)
+    assert r.returncode == 1 and "not a regular file (a FIFO)" in r.stderr.decode()
+    assert "Traceback" not in r.stderr.decode()
+
+
+@needs_cpp
+def test_fifo_is_refused_by_cpp(tmp_path):
+    p = _fifo(tmp_path)
+    r = subprocess.run([DUMP, p], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30)
+    err = r.stderr.decode()
+    assert r.returncode == 1 and err == "osmag_dump: error: %s: not a regular file (a FIFO): osmAG maps are read " \
+        "from regular files only\n" % p
+
+
+def test_nul_after_root_is_refused_by_both(tmp_path):
+    # before: Python loaded a file with a NUL after </osm> (libxml2 stops at the NUL), C++ refused it
+    src = os.path.join(REPO, "test", "data", "maps", "two_rooms.osm")
+    with open(src, "rb") as f:
+        data = f.read()
+    p = tmp_path / "nul.osm"
+    p.write_bytes(data + b"\0\n")
+    with pytest.raises(MapError) as ei:
+        load_map(str(p))
+    assert "invalid character value 0x0" in str(ei.value) and ei.value.line == data.count(b"\n") + 1
+    if DUMP is not None:
+        r = subprocess.run([DUMP, str(p)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30)
+        assert r.returncode == 1 and "%s:%d: not well-formed XML" % (p, ei.value.line) in r.stderr.decode()

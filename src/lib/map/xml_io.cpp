@@ -31,16 +31,36 @@ const std::string* XmlElement::get(const char* key) const
 // ============================================================================================== file reading
 std::string readFileLimited(const std::string& path, std::size_t max_bytes)
 {
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0)
+  // Only regular files: opened non-blocking (a FIFO never blocks the open), then checked with fstat.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0)
     throw MapError(std::string("cannot read file: ") + std::strerror(errno), path);
+  struct stat st;
+  if (::fstat(fd, &st) != 0)
+  {
+    const int e = errno;
+    ::close(fd);
+    throw MapError(std::string("cannot read file: ") + std::strerror(e), path);
+  }
+  if (!S_ISREG(st.st_mode))
+  {
+    const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    ::close(fd);
+    throw MapError(std::string("not a regular file (") + kind + "): osmAG maps are read from regular files only",
+                   path);
+  }
   if (static_cast<unsigned long long>(st.st_size) > static_cast<unsigned long long>(max_bytes))
+  {
+    ::close(fd);
     throw MapError("file is " + std::to_string(static_cast<long long>(st.st_size)) + " bytes, over the limit of " +
                        std::to_string(static_cast<unsigned long long>(max_bytes)) + " bytes (max_bytes)",
                    path);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw MapError(std::string("cannot read file: ") + std::strerror(errno), path);
+  }
   std::string data;
   data.reserve(static_cast<size_t>(st.st_size));
   char buf[65536];

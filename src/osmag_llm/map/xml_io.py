@@ -4,6 +4,7 @@ The parser never resolves entities, never loads a DTD and never touches the netw
 that declares entities is refused (billion laughs).  Files over ``max_bytes`` are refused before reading.
 """
 import os
+import stat
 import tempfile
 
 from lxml import etree
@@ -27,10 +28,20 @@ def _refuse_doctype(data: bytes, path: str) -> None:
                        head.count(b"\n", 0, i) + 1, "<!DOCTYPE>")
 
 
+def _refuse_nul(data: bytes, path: str) -> None:
+    """A NUL byte is never allowed in XML; libxml2 stops reading at one after the root (the C++ reader refuses it:
+    both models refuse).  UTF-16/32 input (NULs in the first two bytes, or a UTF-16 BOM) is left to the parser."""
+    i = data.find(b"\0")
+    if i < 0 or b"\0" in data[:2] or data[:2] in (b"\xfe\xff", b"\xff\xfe"):
+        return
+    raise MapError("not well-formed XML: invalid character value 0x0", path, data.count(b"\n", 0, i) + 1)
+
+
 def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
     if not data.strip():
         raise MapError("empty file", path)
     _refuse_doctype(data, path)
+    _refuse_nul(data, path)
     try:
         root = etree.fromstring(data, parser=_parser())
     except etree.XMLSyntaxError as e:
@@ -53,19 +64,36 @@ def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
 
 
 def read_osm_file(path: str, max_bytes: int = DEFAULT_MAX_BYTES):
-    """Returns (tree, raw bytes)."""
+    """Returns (tree, raw bytes).  Only regular files are read: a FIFO, device, socket or directory is refused
+    without blocking (opened non-blocking, checked with fstat).  ``-`` is a file name like any other, not stdin."""
     try:
-        size = os.path.getsize(path)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
         raise MapError("cannot read file: %s" % e.strerror, path)
-    if size > max_bytes:
-        raise MapError("file is %d bytes, over the limit of %d bytes (max_bytes)" % (size, max_bytes), path)
-    try:
-        with open(path, "rb") as f:
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode):
+        os.close(fd)
+        raise MapError("not a regular file (%s): osmAG maps are read from regular files only"
+                       % _file_kind(st.st_mode), path)
+    with os.fdopen(fd, "rb") as f:
+        if st.st_size > max_bytes:
+            raise MapError("file is %d bytes, over the limit of %d bytes (max_bytes)" % (st.st_size, max_bytes),
+                           path)
+        try:
             data = f.read(max_bytes + 1)
-    except OSError as e:
-        raise MapError("cannot read file: %s" % e.strerror, path)
+        except OSError as e:
+            raise MapError("cannot read file: %s" % e.strerror, path)
+    if len(data) > max_bytes:
+        raise MapError("file is over the limit of %d bytes (max_bytes)" % max_bytes, path)
     return parse_osm_bytes(data, path), data
+
+
+def _file_kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
 
 
 def write_atomic(path: str, data: bytes) -> None:
