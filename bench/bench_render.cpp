@@ -80,7 +80,8 @@ int main(int argc, char** argv)
     return 2;
   }
   std::printf("| map | areas | level | grid (cells) | res m | parse ms | render ms | 4x4 m window ms | "
-              "areas-only ms (ours, fill + outline / cv::fillPoly, fill) | cells where fillPoly breaks the centre rule |\n");
+              "areas-only ms (ours, fill + outline / cv::fillPoly, fill) | "
+              "cells where fillPoly breaks the centre rule |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : maps)
   {
@@ -152,9 +153,9 @@ int main(int argc, char** argv)
             }
           differ += inside != (cvm.at<uint8_t>(j, i) != 0);
         }
-      std::printf("| %s | %zu | %s | %dx%d (%zu) | %.2f | %.1f | %.2f | %.3f | %.2f / %.2f | %zu |\n", stem(path).c_str(),
-                  m.areas().size(), level.c_str(), spec.width, spec.height, spec.size(), r, parse, render, window,
-                  fill_ours, fill_cv, differ);
+      std::printf("| %s | %zu | %s | %dx%d (%zu) | %.2f | %.1f | %.2f | %.3f | %.2f / %.2f | %zu |\n",
+                  stem(path).c_str(), m.areas().size(), level.c_str(), spec.width, spec.height, spec.size(), r, parse,
+                  render, window, fill_ours, fill_cv, differ);
     }
   }
   rusage ru;

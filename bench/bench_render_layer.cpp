@@ -61,8 +61,9 @@ int main(int argc, char** argv)
       maps.push_back(a);
   }
   tf2_ros::Buffer tf(ros::Duration(10.0));
-  std::printf("| map | level | costmap (cells) | res m | first render ms | 4x4 m window: updateBounds + updateCosts ms | "
-              "full grid updateCosts ms | layer buffers MB |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("| map | level | costmap (cells) | res m | first render ms | "
+              "4x4 m window: updateBounds + updateCosts ms | full grid updateCosts ms | layer buffers MB |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   int n = 0;
   for (const std::string& path : maps)
   {

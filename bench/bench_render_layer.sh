@@ -6,7 +6,10 @@ set -e
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
 bin=${1:-${OSMAG_LLM_BIN_DIR:-$repo/.ws/catkin/devel/lib/osmag_llm}}
-[ -x "$bin/osmag_bench_render_layer" ] || { echo "not built: $bin/osmag_bench_render_layer (needs costmap_2d)"; exit 1; }
+if [ ! -x "$bin/osmag_bench_render_layer" ]; then
+  echo "not built: $bin/osmag_bench_render_layer (needs costmap_2d)"
+  exit 1
+fi
 tmp=$(mktemp -d)
 /usr/bin/python3 "$here/make_bench_map.py" "$tmp/bench150.osm" > /dev/null
 port=$(( 20000 + RANDOM % 20000 ))

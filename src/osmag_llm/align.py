@@ -30,7 +30,8 @@ class Transform2D:
         return Transform2D(-k * (c * self.x - s * self.y), -k * (s * self.x + c * self.y), -self.yaw, k)
 
 
-def estimate(map_pts: Sequence[Point], osmag_pts: Sequence[Point], with_scale: bool = False) -> Tuple[Transform2D, List[float]]:
+def estimate(map_pts: Sequence[Point], osmag_pts: Sequence[Point],
+             with_scale: bool = False) -> Tuple[Transform2D, List[float]]:
     """Least-squares T with osmag ~ T(map).  Returns (T, residuals in metres per pair)."""
     if len(map_pts) != len(osmag_pts):
         raise ValueError("need the same number of map and osmag points (%d vs %d)" % (len(map_pts), len(osmag_pts)))

@@ -57,9 +57,12 @@ def order_sweep(pans, start):
     return out
 
 
+_Limits = Tuple[float, float]
+
+
 def build_schedule(pan_angles, current_pan=0.0, limits=(-math.pi, math.pi), order='nearest',
                    tilt=None, look_hint=None, merge_tolerance=0.1, duplicate_tolerance=1e-3):
-    # type: (Sequence[float], float, Tuple[float, float], str, Optional[float], Optional[View], float, float) -> List[View]
+    # type: (Sequence[float], float, _Limits, str, Optional[float], Optional[View], float, float) -> List[View]
     """The views to visit.
 
     ``pan_angles`` (rad) are clamped to ``limits``; duplicates (closer than

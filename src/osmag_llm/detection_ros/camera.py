@@ -44,9 +44,9 @@ class SyncedCamera(Camera):
                     raise oc.Preempted('stopped while waiting for the camera')
                 left = deadline - time.monotonic()
                 if left <= 0 or rospy.is_shutdown():
-                    seen = ('the last one is stamped %.3f, %.3f s before the head settled'
-                            % (self._latest[0].header.stamp.to_sec(), not_before - self._latest[0].header.stamp.to_sec())
-                            if self._latest is not None else 'none arrived at all')
+                    last = self._latest[0].header.stamp.to_sec() if self._latest is not None else None
+                    seen = ('the last one is stamped %.3f, %.3f s before the head settled' % (last, not_before - last)
+                            if last is not None else 'none arrived at all')
                     raise oc.CameraTimeout('no synchronized frame on %s + %s + %s stamped after the head settled '
                                            'within %.1f s (%s)' % (self.topics + (timeout_s, seen)))
                 self._cond.wait(min(0.05, left))

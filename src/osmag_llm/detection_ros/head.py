@@ -157,7 +157,8 @@ class TrajectoryHead(_RosHead):
         while self._pub.get_num_connections() == 0 and time.monotonic() < end and not should_stop():
             time.sleep(0.02)
         if self._pub.get_num_connections() == 0:
-            raise oc.HeadError('nothing subscribes to the head command topic %s' % rospy.resolve_name(c['command_topic']))
+            raise oc.HeadError('nothing subscribes to the head command topic %s'
+                               % rospy.resolve_name(c['command_topic']))
         self._command(pan, tilt)
         return _wait_settled(self.states, {c['pan_joint']: pan, c['tilt_joint']: tilt}, c,
                              max(0.0, timeout_s), should_stop, 'the head (pan %.2f, tilt %.2f)' % (pan, tilt))
@@ -224,7 +225,8 @@ class PointHeadHead(_RosHead):
                 raise oc.Preempted('stopped while pointing the head')
             if time.monotonic() >= deadline:
                 self._client.cancel_goal()
-                raise oc.HeadError('the head did not reach and settle at the PointHead target within %.1f s' % timeout_s)
+                raise oc.HeadError('the head did not reach and settle at the PointHead target within %.1f s'
+                                   % timeout_s)
             time.sleep(0.02)
         if state != actionlib.GoalStatus.SUCCEEDED:
             raise oc.HeadError('PointHead goal ended %s: %s' % (actionlib.GoalStatus.to_string(state),
