@@ -17,6 +17,13 @@ marker_frame: osmag
 level: ''                         # the robot's level; '' = follow osmag/current_level
 level_topic: osmag/current_level
 wait_server_s: 10.0               # wait this long for move_base / detect_object servers per goal
+path_lengths_service: osmag/path_lengths   # cost order (straight lines when it does not run)
+operator_goal_topic: /move_base_simple/goal  # a goal clicked here ends a running search (PREEMPTED, operator goal)
+sweep_model_dir: ''               # offline model for the sweep's room-type probabilities ('' = the default)
+observations_file: ''             # lifelong map: '' = off (robots); relative = under $ROS_HOME (the simulator)
+record_min_confidence: 0.5        # sightings below this confidence are not recorded
+observer: search_executive        # seen_by of the observations written here
+map_version_topic: osmag/map_version   # latched content hash of map + observations, after every write
 
 retrieve_timeout_s: 30.0
 approach_timeout_s: 5.0

@@ -18,6 +18,8 @@
   <arg name="retrieval_cache_dir" default=""/>     <!-- '' = ~/.cache/osmag_llm; none = memory only -->
   <arg name="output" default="screen"/>
   <arg name="monitor_labels" default="current_room"/>  <!-- search_monitor ~labels: current_room | all | none -->
+  <!-- lifelong map (docs/executive.md, "Observations"): relative = under $ROS_HOME, never beside the maps -->
+  <arg name="observations_file" default="osmag_llm/demo_building.observations.osm"/>
   <arg name="rviz_config" default="$(find osmag_llm)/rviz/osmag.rviz"/>
 
   <node pkg="osmag_llm" type="osmag_sim" name="osmag_sim" output="$(arg output)" required="true">
@@ -55,6 +57,7 @@
     <param name="map_file" value="$(arg map_file)"/>
     <param name="backend" value="$(arg retrieval_backend)"/>
     <param name="cache_dir" value="$(arg retrieval_cache_dir)"/>
+    <param name="observations_file" value="$(arg observations_file)"/>
   </node>
 
   <node pkg="osmag_llm" type="detection_server" name="detection_server" output="$(arg output)" required="true">
@@ -65,6 +68,7 @@
   <node pkg="osmag_llm" type="search_executive" name="search_executive" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find osmag_llm)/config/executive.yaml"/>
     <param name="map_file" value="$(arg map_file)"/>
+    <param name="observations_file" value="$(arg observations_file)"/>
     <!-- without the map server nothing publishes osmag/current_level: the executive is told the level -->
     <param unless="$(arg map_server)" name="level" value="$(arg level)"/>
   </node>

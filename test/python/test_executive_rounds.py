@@ -280,9 +280,9 @@ class WatchingDetector(RoomDetector):
 class StepNav(LineNav):
     """Drives in 1 m steps, polling should_stop (a hit on the way stops it where it is)."""
 
-    def __init__(self, b, det):
+    def __init__(self, b, det, raises=False):
         LineNav.__init__(self, b)
-        self.det = det
+        self.det, self.raises = det, raises
 
     def navigate(self, pose, timeout_s, should_stop):
         self.goals.append((pose.x, pose.y))
@@ -296,14 +296,17 @@ class StepNav(LineNav):
             if self.det.watching and abs(self.b.robot[0] - ox) < 1.0 and self.det.hit is None:
                 self.det.hit = DetectResult(True, True, 'SUCCESS', 'watch hit', (ox, 0.5, 0.8), 'osmag', 0.8)
             if should_stop():
+                if self.raises:                       # as RosNavigator does: a cancelled goal raises
+                    raise t.Preempted('while driving')
                 return NavResult(False, 'stopped')
         return NavResult(True)
 
 
-def test_a_hit_on_the_way_stops_the_robot_and_is_confirmed():
+@pytest.mark.parametrize('raises', [False, True])
+def test_a_hit_on_the_way_stops_the_robot_and_is_confirmed(raises):
     b = Building(object_room='r3')
     det = WatchingDetector(b)
-    nav = StepNav(b, det)
+    nav = StepNav(b, det, raises)
     ex = SearchExecutive(RankRetriever(b, ['r5']), Approach(), nav, det, ExecutiveConfig(max_rounds=1, sweep=False),
                          odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now)
     res = ex.run('find the cup holder')

@@ -123,7 +123,10 @@ class SimSearch(unittest.TestCase):
         self.assertIn(r.node.room_name, ('kitchen', 'pantry'))
         p = r.position.point
         err = math.sqrt((p.x - truth.x) ** 2 + (p.y - truth.y) ** 2 + (p.z - truth.z) ** 2)
-        self.assertLessEqual(err, 0.3, 'found at (%.2f, %.2f, %.2f), truth (%.2f, %.2f, %.2f)'
+        # seen on the way (WATCH) and confirmed where the robot stopped: from farther away (up to ~6 m) than a
+        # response node's approach pose, so the 10 cm cup's depth-based position is coarser
+        tol = 0.45 if r.found_on_the_way else 0.3
+        self.assertLessEqual(err, tol, 'found at (%.2f, %.2f, %.2f), truth (%.2f, %.2f, %.2f)'
                              % (p.x, p.y, p.z, truth.x, truth.y, truth.z))
         self.assertEqual(r.position.header.frame_id, 'map')
         self.assertLessEqual(took, self.time_limit)
@@ -131,10 +134,15 @@ class SimSearch(unittest.TestCase):
         self.assertGreater(r.path_length_m, 1.0)                 # it drove from the corridor into the kitchen
         for s in ('RETRIEVING', 'NAVIGATING', 'DETECTING', 'DONE'):
             self.assertIn(s, states)
-        # the robot stands in the room of the response node it found the cup from
         x, y = self.robot_xy()
-        room = self.world.osm_map.area_at((x, y), '1')
-        self.assertEqual(room.name if room else None, r.node.room_name)
+        if r.found_on_the_way:
+            # stopped on the way: the robot stands within sight of the cup, short of the response node
+            self.assertLess(math.hypot(x - truth.x, y - truth.y), 7.0)
+            self.assertIn('on the way to', r.message)
+        else:
+            # the robot stands in the room of the response node it found the cup from
+            room = self.world.osm_map.area_at((x, y), '1')
+            self.assertEqual(room.name if room else None, r.node.room_name)
 
     def test_c_cancel_stops_the_search(self):
         seen = []

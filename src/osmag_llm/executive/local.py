@@ -14,6 +14,7 @@ from . import types as t
 from .interfaces import RetrieveRequest, Retriever, drop_excluded
 
 log = logging.getLogger('osmag_llm.executive')
+CONNECTORS = ('stairs', 'elevator')     # areas the sweep never searches (level connectors)
 
 
 def _room_point(area) -> Tuple[float, float]:
@@ -45,7 +46,8 @@ def sweep_nodes(osm_map, probabilities: Dict[str, float], searched_room_ids: Seq
     searched = set(searched_room_ids or ())
     out = []
     for a in osm_map.areas.values():
-        if not a.sid or a.sid in searched or a.is_structure or a.area_type == 'outside' or len(a.polygon) < 3:
+        if not a.sid or a.sid in searched or a.is_structure or a.area_type == 'outside' or len(a.polygon) < 3 \
+                or a.usage in CONNECTORS:
             continue
         if a.sid not in probabilities:
             continue

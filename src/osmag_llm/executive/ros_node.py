@@ -78,6 +78,7 @@ class ExecutiveNode(object):
 
         map_file = str(rospy.get_param('~map_file', '') or '')
         osmag_frame = str(rospy.get_param('~osmag_frame', 'osmag'))
+        self.osmag_frame = osmag_frame
         osm_map = None
         if map_file:
             from osmag_llm.map import MapError, load_map
@@ -142,7 +143,9 @@ class ExecutiveNode(object):
 
     def _make_observations(self, map_file):
         """The observations writer (``~observations_file``: '' = off)."""
-        path = str(rospy.get_param('~observations_file', '') or '')
+        from osmag_llm.map import MapError
+        from osmag_llm.map.observations import resolve_path
+        path = resolve_path(str(rospy.get_param('~observations_file', '') or ''))
         if not path:
             return
         if not map_file:
@@ -151,14 +154,28 @@ class ExecutiveNode(object):
         try:
             self.observations = ObservationRecorder(map_file, path, float(rospy.get_param(
                 '~record_min_confidence', 0.5)), str(rospy.get_param('~observer', 'search_executive')),
-                on_written=self._publish_map_version)
-        except (ValueError, OSError) as exc:
+                on_written=self._publish_map_version, to_map=self._to_osmag)
+        except (ValueError, OSError, MapError) as exc:
             raise _Fatal('~observations_file: %s' % exc)
         from std_msgs.msg import String
         self.version_pub = rospy.Publisher(str(rospy.get_param('~map_version_topic', 'osmag/map_version')), String,
                                            queue_size=1, latch=True)
         self._publish_map_version(self.observations.version())
         rospy.loginfo('search_executive: observations in %s', path)
+
+    def _to_osmag(self, frame, xyz):
+        """A detection's position in the map's own frame (``~osmag_frame``), None without tf."""
+        import tf2_ros
+        if not frame or frame == self.osmag_frame:
+            return xyz
+        try:
+            tf = self.tf_buffer.lookup_transform(self.osmag_frame, frame, rospy.Time(0), rospy.Duration(1.0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        q, tr = tf.transform.rotation, tf.transform.translation
+        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        c, s = math.cos(yaw), math.sin(yaw)
+        return (c * xyz[0] - s * xyz[1] + tr.x, s * xyz[0] + c * xyz[1] + tr.y, xyz[2] + tr.z)
 
     def _publish_map_version(self, version):
         from std_msgs.msg import String

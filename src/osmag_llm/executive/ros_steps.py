@@ -73,9 +73,29 @@ class RosRetriever(Retriever):
         return sweep_nodes(self.map, probs, searched_room_ids, robot_level)
 
     def retrieve_round(self, request, should_stop):
+        """One round.  A server that ignores the exclusions (it answers searched nodes) is asked once more for
+        more rooms; the searched nodes are dropped here and the searched rooms go last."""
+        from .interfaces import drop_excluded
+        end = time.monotonic() + request.timeout_s
+        base = request.max_rooms or self.max_rooms or 3
+        ans = self._ask(request, request.max_rooms or self.max_rooms, end, should_stop)
+        ex = set(request.exclude_node_ids)
+        if ex and any(n.node_id in ex for n in ans.nodes):
+            more = min(50, base + len(set(request.searched_room_ids)) + 1)
+            ans = drop_excluded(self._ask(request, more, end, should_stop), request.exclude_node_ids)
+            searched = set(request.searched_room_ids)
+            rooms, keep = [], []
+            for n in sorted(ans.nodes, key=lambda n: n.room_id in searched):
+                if n.room_id not in rooms:
+                    rooms.append(n.room_id)
+                if rooms.index(n.room_id) < base:
+                    keep.append(n)
+            ans.nodes = keep
+        return ans
+
+    def _ask(self, request, max_rooms, end, should_stop):
         from osmag_llm.srv import RetrieveNodesRequest, RetrieveNodesResponse
-        query, mode, timeout_s = request.query, request.mode, request.timeout_s
-        end = time.monotonic() + timeout_s
+        timeout_s = max(0.05, end - time.monotonic())
         name = rospy.resolve_name(self.service)
         while True:
             try:
@@ -87,14 +107,15 @@ class RosRetriever(Retriever):
                 if time.monotonic() >= end or rospy.is_shutdown():
                     raise t.RetrievalError('service %s is not available (waited %.1f s)' % (name, timeout_s))
         box = {}
+        req = RetrieveNodesRequest(
+            query=request.query, mode=request.mode, max_rooms=min(255, max_rooms),
+            max_nodes_per_room=min(255, request.max_nodes_per_room or self.max_nodes_per_room),
+            robot_level=request.robot_level, exclude_node_ids=list(request.exclude_node_ids),
+            searched_room_ids=list(request.searched_room_ids), timeout_s=float(timeout_s))
 
         def call():
             try:
-                box['resp'] = self.proxy(RetrieveNodesRequest(
-                    query=query, mode=mode, max_rooms=min(255, request.max_rooms or self.max_rooms),
-                    max_nodes_per_room=min(255, request.max_nodes_per_room or self.max_nodes_per_room),
-                    robot_level=request.robot_level, exclude_node_ids=list(request.exclude_node_ids),
-                    searched_room_ids=list(request.searched_room_ids), timeout_s=float(timeout_s)))
+                box['resp'] = self.proxy(req)
             except Exception as exc:  # noqa: BLE001 - service errors become a retrieval failure
                 box['error'] = exc
         th = threading.Thread(target=call, name='retrieve_nodes_call')
@@ -114,10 +135,7 @@ class RosRetriever(Retriever):
         if resp.outcome not in (R.SUCCESS, R.NO_MATCH):
             raise t.RetrievalError('outcome %d: %s' % (resp.outcome, resp.message))
         nodes = [node_from_msg(m) for m in resp.nodes]
-        msg = resp.message or resp.reasoning
-        from .interfaces import drop_excluded
-        return drop_excluded(t.Answer(nodes, True, msg, resp.backend, bool(resp.fallback_used)),
-                             request.exclude_node_ids)
+        return t.Answer(nodes, True, resp.message or resp.reasoning, resp.backend, bool(resp.fallback_used))
 
 
 class ServiceApproacher(Approacher):
@@ -208,6 +226,19 @@ class RosNavigator(Navigator):
         tr = tf.transform.translation
         return t.Pose2D(tr.x, tr.y, _yaw_of(tf.transform.rotation), self.pose_frame, 'tf')
 
+    def _settle(self, done, max_s=1.0):
+        """After a cancel: until move_base confirms and the robot stands still (< 1 cm in 0.2 s), at most
+        ``max_s`` -- a detection right after a stop on the way must not see a rolling robot."""
+        end = time.monotonic() + max_s
+        _wait(lambda: self.client.get_state() in done, max_s, lambda: False)
+        last = self.robot_pose()
+        while last is not None and time.monotonic() < end and not rospy.is_shutdown():
+            time.sleep(0.2)
+            now = self.robot_pose()
+            if now is None or math.hypot(now.x - last.x, now.y - last.y) < 0.01:
+                return
+            last = now
+
     def can_change_level(self):
         return self.level_changer is not None and self.level_changer.available()
 
@@ -258,6 +289,7 @@ class RosNavigator(Navigator):
         if state != 'done':
             self.client.cancel_goal()
             if state == 'stopped':
+                self._settle(done)
                 raise t.Preempted('while driving to (%.2f, %.2f) in %s' % (x, y, frame))
             return t.NavResult(False, 'move_base did not arrive within %.0f s' % timeout_s)
         st = self.client.get_state()

@@ -437,7 +437,12 @@ class SearchExecutive(object):
         try:
             def nav_stop():
                 return stop() or stop.over_distance() or (watching and self.detector.watch_hit() is not None)
-            nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s), nav_stop)
+            try:
+                nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s), nav_stop)
+            except t.Preempted:
+                if stop():
+                    raise
+                nav = t.NavResult(False, 'stopped on the way')     # a watch hit or the distance budget
             hit = self.detector.watch_hit() if watching else None
         finally:
             if watching:
@@ -459,8 +464,13 @@ class SearchExecutive(object):
             self._found(res.visits.index(visit), visit, res, det, True)
             return True
         log.info('executive: the hit on the way was not confirmed (%s): driving on', det.message)
-        nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s),
-                                      lambda: stop() or stop.over_distance())
+        try:
+            nav = self.navigator.navigate(pose, stop.remaining(cfg.navigation_timeout_s),
+                                          lambda: stop() or stop.over_distance())
+        except t.Preempted:
+            if stop():
+                raise
+            nav = t.NavResult(False, 'stopped on the way')
         if stop():
             raise t.Preempted('while navigating to %s' % visit.node.node_id)
         return nav

@@ -37,6 +37,18 @@ OBSERVATION_KEYS = (LAST_SEEN, LAST_MISSED, MISSED_COUNT, SEEN_BY)
 EMPTY = b"<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' generator='osmag_llm observations'/>\n"
 
 
+def resolve_path(path: str) -> str:
+    """An observations path as the nodes take it: ``~`` expanded; a relative path is under ``$ROS_HOME`` (default
+    ``~/.ros``), so the simulator and ``make demo`` never write beside the maps of the package."""
+    if not path:
+        return ''
+    path = os.path.expanduser(path)
+    if os.path.isabs(path):
+        return path
+    home = os.environ.get('ROS_HOME') or os.path.join(os.path.expanduser('~'), '.ros')
+    return os.path.join(home, path)
+
+
 def _now() -> str:
     return datetime.datetime.utcnow().replace(microsecond=0).isoformat() + 'Z'
 

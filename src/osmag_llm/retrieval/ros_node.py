@@ -129,6 +129,7 @@ class RetrievalServer:
                 if cfg.backend == "offline":
                     raise _Fatal("offline retriever unavailable: %s" % e)
                 rospy.logwarn("retrieval_server: no offline fallback: %s", e)
+        self._follow_observations(map_file, cfg)     # ~observations_file (docs/executive.md), E's hook
         self.pub = rospy.Publisher("~answer_markers", MarkerArray, queue_size=1, latch=True)
         from std_msgs.msg import String
         self._String = String
@@ -137,6 +138,41 @@ class RetrievalServer:
         rospy.loginfo("retrieval_server: %s, backend %s, mode %s; %d rooms, %d semantic nodes; serving %s",
                       map_file, cfg.backend, cfg.mode, len(self.retriever.ix.rooms),
                       len(self.retriever.ix.node_by_sid), self.srv.resolved_name)
+
+    def _follow_observations(self, map_file, cfg):
+        """With ``~observations_file``: answer on the map merged with the searches' observations, rebuilt when
+        ``~map_version_topic`` (osmag/map_version, latched by the observations writer) names a new version."""
+        import rospy
+        from std_msgs.msg import String
+        from osmag_llm.map.observations import load_map_with_observations, resolve_path
+        from osmag_llm.retrieval.retriever import Retriever
+        obs = resolve_path(str(rospy.get_param("~observations_file", "") or ""))
+        if not obs:
+            return
+        loaded = rospy.Publisher("~map_version", String, queue_size=1, latch=True)
+
+        def load(msg=None):
+            m = load_map_with_observations(map_file, obs)
+            if msg is not None and m.content_hash == self.retriever.map.content_hash:
+                return
+            r = Retriever(m, cfg)
+            if cfg.backend == "offline":
+                r.warm_up()
+            self.retriever = r
+            loaded.publish(String(data=m.content_hash))
+            rospy.loginfo("retrieval_server: map version %s (observations %s)", m.content_hash[:12], obs)
+
+        def on_version(msg):
+            try:
+                load(msg)
+            except Exception as e:  # noqa: BLE001 (keep answering on the previous version)
+                rospy.logerr("retrieval_server: observations not reloaded: %s", e)
+        try:
+            load()
+        except Exception as e:  # noqa: BLE001
+            raise _Fatal("cannot load ~observations_file %s: %s" % (obs, e))
+        rospy.Subscriber(str(rospy.get_param("~map_version_topic", "osmag/map_version")), String, on_version,
+                         queue_size=1)
 
     def handle(self, req):
         import rospy
