@@ -61,6 +61,11 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-jsonschema</exec_depend>
+  <!-- monitoring (docs/monitoring.md): evaluation plots (the plots / png options of osmag eval and
+       eval_sim_search) and rviz (sim_demo.launch rviz:=true, monitor.launch, tools/rviz_check.sh; optional on
+       Debian: not in tools/debian_packages.txt) -->
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
