@@ -8,7 +8,7 @@ import sys
 NODE_NAME = "retrieval_server"
 SETTINGS = ("backend", "mode", "token_budget", "max_rooms", "max_nodes_per_room", "prompt_dir", "model_dir",
             "cache_dir", "response_cache", "fallback", "max_output_tokens", "chat", "offline")
-TEXT_SIZE = 0.45  # m: label height (>= 12 px at the rviz default view; docs/monitoring.md)
+TEXT_SIZE = 0.36  # m: label height (>= 12 px at the rviz default view; docs/monitoring.md)
 
 
 def to_response(res, frame_id: str, stamp=None):
