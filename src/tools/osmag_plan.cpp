@@ -2,6 +2,7 @@
 // map on the rendered grid, full A* or hierarchical, and print its length, the cells expanded and the time taken.
 //
 //   osmag plan MAP --level L --from AREA --to AREA [--hierarchical] [--png OUT] [options]
+//   osmag plan MAP --batch [options]      one JSON request per stdin line, one JSON answer per stdout line
 //
 // AREA: an area's name, way id or stable id (r...), a semantic node's stable id (o... / v...: the goal is then its
 // approach pose), or "x,y" in metres (osmag frame). See --help and docs/navigation.md.
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -24,6 +26,7 @@
 #include "osmag_llm/planner/approach_pose.h"
 #include "osmag_llm/planner/map_adapter.h"
 #include "osmag_llm/planner/multi_level_planner.h"
+#include "plan_batch_json.h"
 
 using namespace osmag::nav;
 using Clock = std::chrono::steady_clock;
@@ -32,11 +35,12 @@ namespace
 {
 const char* kUsage =
     "usage: osmag plan MAP --level L --from AREA --to AREA [--hierarchical] [--png OUT] [options]\n"
+    "       osmag plan MAP --batch [options]\n"
     "\n"
     "Plans a path on the occupancy grid rendered from an osmAG map and prints its length (m), the cells expanded and\n"
-    "the milliseconds taken. AREA is an area name, way id or stable id (r...), a semantic node's stable id (o.../v...:\n"
-    "the robot goes to its approach pose), or x,y in metres. --to on another level plans through stairs / elevators\n"
-    "(legs per level) unless --no-level-change.\n"
+    "the milliseconds taken. AREA is an area name, way id or stable id (r...), a semantic node's stable id\n"
+    "(o.../v...: the robot goes to its approach pose), or x,y in metres. --to on another level plans through\n"
+    "stairs / elevators (legs per level) unless --no-level-change.\n"
     "\n"
     "options:\n"
     "  --level L             level of --from (default: the map's first level)\n"
@@ -51,6 +55,11 @@ const char* kUsage =
     "  --weight W            heuristic weight of the restricted search (default 1.03)\n"
     "  --no-level-change     the robot cannot change level: a goal on another level fails\n"
     "  --approach NODE       only print the approach pose of semantic node NODE (stable id)\n"
+    "  --batch               read one JSON request per stdin line: {\"level\": L, \"from\": [x, y],\n"
+    "                        \"to\": [[x, y], ...], \"path\": false}; answer one line {\"lengths\": [m, ...],\n"
+    "                        \"status\": [...], \"ms\": t} (-1 = no path; \"path\": the first goal's points when\n"
+    "                        asked); a bad line answers {\"error\": ...}; grids are set up once per level, on\n"
+    "                        this level only (no level change); set-up messages go to stderr\n"
     "  -q, --quiet           only the result line\n";
 
 double msSince(Clock::time_point t0)
@@ -61,14 +70,14 @@ double msSince(Clock::time_point t0)
 struct Options
 {
   std::string map, level, from, to, png, approach;
-  bool hierarchical = false, shortcut = false, can_change_level = true, quiet = false;
+  bool hierarchical = false, shortcut = false, can_change_level = true, quiet = false, batch = false;
   double resolution = 0.05, radius = 0.30, margin = 0.25, cost_scale = 3.0, weight = 1.03;
   std::string unknown = "lethal";
 };
 
 [[noreturn]] void usageError(const std::string& msg)
 {
-  std::fprintf(stderr, "osmag plan: %s\n%s", msg.c_str(), kUsage);
+  std::fprintf(stderr, "osmag plan: %s (see osmag plan --help)\n", msg.c_str());
   std::exit(2);
 }
 
@@ -79,6 +88,17 @@ double toDouble(const std::string& opt, const std::string& v)
   if (end == v.c_str() || *end != '\0' || !std::isfinite(d))
     usageError(opt + " needs a number, not '" + v + "'");
   return d;
+}
+
+/// lo < v (lo <= v when lo_inclusive) and v <= hi, else a one-line usage error naming the flag.
+void checkRange(const char* flag, double v, double lo, double hi, bool lo_inclusive)
+{
+  if ((lo_inclusive ? v < lo : v <= lo) || v > hi)
+  {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "%s must be in %s%g, %g], not %g", flag, lo_inclusive ? "[" : "(", lo, hi, v);
+    usageError(buf);
+  }
 }
 
 Options parse(int argc, char** argv)
@@ -110,6 +130,8 @@ Options parse(int argc, char** argv)
       o.approach = value();
     else if (a == "--hierarchical")
       o.hierarchical = true;
+    else if (a == "--batch")
+      o.batch = true;
     else if (a == "--shortcut")
       o.shortcut = true;
     else if (a == "--no-level-change")
@@ -136,10 +158,18 @@ Options parse(int argc, char** argv)
   if (positional.size() != 1)
     usageError(positional.empty() ? "no MAP given" : "one MAP only");
   o.map = positional[0];
-  if (o.approach.empty() && (o.from.empty() || o.to.empty()))
-    usageError("--from and --to are required (or --approach NODE)");
-  if (o.resolution <= 0.0 || o.radius < 0.0 || o.margin < 0.0)
-    usageError("--resolution must be > 0, --robot-radius and --margin >= 0");
+  if (o.batch && (!o.from.empty() || !o.to.empty() || !o.png.empty() || !o.approach.empty()))
+    usageError("--batch takes its requests from stdin: no --from, --to, --png or --approach");
+  if (!o.batch && o.approach.empty() && (o.from.empty() || o.to.empty()))
+    usageError("--from and --to are required (or --approach NODE, or --batch)");
+  // numeric flags: finite (toDouble) and in a sane range, else one line (a radius of 1e9 would exhaust memory)
+  checkRange("--resolution", o.resolution, 0.005, 1.0, false);
+  checkRange("--robot-radius", o.radius, 0.0, 3.0, true);
+  checkRange("--margin", o.margin, 0.0, 5.0, true);
+  checkRange("--cost-scale", o.cost_scale, 0.0, 1000.0, true);
+  checkRange("--weight", o.weight, 1.0, 10.0, true);
+  if (o.radius + o.margin > 5.0)
+    usageError("--robot-radius + --margin must be <= 5 m");
   return o;
 }
 
@@ -177,9 +207,10 @@ public:
     L->cost_ms = msSince(t0);
     L->planner.setLevel(&graph_, lv, &L->cost, o_.hierarchical ? DoorMetric::kGrid : DoorMetric::kStraight);
     if (!o_.quiet)
-      std::printf("level %s: grid %dx%d @ %.2f m, render %.1f ms, costs %.1f ms, planner set-up %.1f ms\n", lv.c_str(),
-                  L->grid.geometry.width, L->grid.geometry.height, o_.resolution, L->render_ms, L->cost_ms,
-                  L->planner.setupMs());
+      std::fprintf(o_.batch ? stderr : stdout,
+                   "level %s: grid %dx%d @ %.2f m, render %.1f ms, costs %.1f ms, planner set-up %.1f ms\n",
+                   lv.c_str(), L->grid.geometry.width, L->grid.geometry.height, o_.resolution, L->render_ms,
+                   L->cost_ms, L->planner.setupMs());
     LevelState* raw = L.get();
     levels_.push_back(std::make_pair(lv, std::move(L)));
     return raw;
@@ -351,6 +382,102 @@ int approachOnly(const Options& o, const RouteGraph& g, Session& session, const 
               r.message.empty() ? "" : "; ", r.message.c_str());
   return 0;
 }
+/// One answer line for one request line (throws std::runtime_error for a bad request).
+std::string answerRequest(const std::string& line, Session& session, const std::vector<std::string>& levels,
+                          MultiLevelPlanner& ml, const PlanOptions& opt, const HierarchicalOptions& hopt,
+                          const MultiLevelOptions& mopt)
+{
+  using plan_batch::Json;
+  const Json req = plan_batch::Parser(line).parseDocument();
+  if (req.type != Json::kObject)
+    throw std::runtime_error("a request is a JSON object {\"level\", \"from\", \"to\"}");
+  for (const auto& kv : req.fields)
+    if (kv.first != "level" && kv.first != "from" && kv.first != "to" && kv.first != "path")
+      throw std::runtime_error("unknown field '" + kv.first + "' (allowed: level, from, to, path)");
+  const Json* lv = req.get("level");
+  if (!lv || lv->type != Json::kString)
+    throw std::runtime_error("field 'level': a string such as \"1\" is required");
+  std::string level;
+  for (const std::string& l : levels)
+    if (sameLevel(l, lv->str))
+      level = l;
+  if (level.empty())
+    throw std::runtime_error("field 'level': no level '" + lv->str + "' in the map");
+  Vec2 from;
+  if (!plan_batch::readPoint(req.get("from"), &from.x, &from.y))
+    throw std::runtime_error("field 'from': [x, y] in metres is required");
+  const Json* to = req.get("to");
+  if (!to || to->type != Json::kArray || to->items.empty() || to->items.size() > 10000)
+    throw std::runtime_error("field 'to': a list of 1 to 10000 points [x, y] is required");
+  std::vector<Vec2> goals(to->items.size());
+  for (size_t i = 0; i < goals.size(); ++i)
+    if (!plan_batch::readPoint(&to->items[i], &goals[i].x, &goals[i].y))
+      throw std::runtime_error("field 'to': item " + std::to_string(i) + " is not [x, y]");
+  const Json* want = req.get("path");
+  const bool want_path = want && want->type == Json::kBool && want->b;
+  session.level(level);  // set-up (once per level) before the clock starts
+  const auto t0 = Clock::now();
+  std::string lengths, status, path;
+  char buf[64];
+  for (size_t i = 0; i < goals.size(); ++i)
+  {
+    const MultiLevelResult r = ml.plan(from, level, goals[i], level, opt, hopt, mopt);
+    std::snprintf(buf, sizeof(buf), "%.3f", r.ok() ? r.length : -1.0);
+    lengths += (i ? ", " : "") + std::string(buf);
+    status += (i ? ", " : "") + plan_batch::quote(r.ok() ? "OK" : planStatusName(r.status));
+    if (i == 0 && want_path && r.ok())
+    {
+      std::vector<Vec2> pts;  // the path thinned to points >= 0.25 m apart (and its end)
+      for (const LevelLeg& leg : r.legs)
+        for (const Vec2& p : leg.result.plan.points)
+          if (pts.empty() || std::hypot(p.x - pts.back().x, p.y - pts.back().y) >= 0.25)
+            pts.push_back(p);
+      if (!r.legs.empty() && !r.legs.back().result.plan.points.empty())
+        pts.push_back(r.legs.back().result.plan.points.back());
+      for (const Vec2& p : pts)
+      {
+        std::snprintf(buf, sizeof(buf), "[%.3f, %.3f]", p.x, p.y);
+        path += (path.empty() ? "" : ", ") + std::string(buf);
+      }
+    }
+  }
+  std::snprintf(buf, sizeof(buf), "%.2f", msSince(t0));
+  std::string out = "{\"lengths\": [" + lengths + "], \"status\": [" + status + "], \"ms\": " + buf;
+  if (want_path)
+    out += ", \"path\": [" + path + "]";
+  return out + "}";
+}
+
+int batchMode(const Options& o, const RouteGraph& graph, Session& session, const std::vector<std::string>& levels)
+{
+  PlanOptions opt;
+  opt.shortcut = o.shortcut;
+  HierarchicalOptions hopt;
+  hopt.enabled = o.hierarchical;
+  hopt.heuristic_weight = o.weight;
+  MultiLevelOptions mopt;
+  mopt.can_change_level = false;
+  MultiLevelPlanner ml(&graph, [&](const std::string& l) { return &session.level(l)->planner; });
+  std::string line;
+  while (std::getline(std::cin, line))
+  {
+    if (line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
+    std::string out;
+    try
+    {
+      out = answerRequest(line, session, levels, ml, opt, hopt, mopt);
+    }
+    catch (const std::exception& e)
+    {
+      out = "{\"error\": " + plan_batch::quote(e.what()) + "}";
+    }
+    std::fputs(out.c_str(), stdout);
+    std::fputc('\n', stdout);
+    std::fflush(stdout);
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -380,8 +507,8 @@ int main(int argc, char** argv)
   const double parse_ms = msSince(t0);
   const RouteGraph graph = routeGraphFromMap(map);
   if (!o.quiet)
-    std::printf("map: %s (%zu areas, %zu doors, %zu semantic nodes), parse %.1f ms\n", o.map.c_str(),
-                graph.areas.size(), graph.doors.size(), graph.targets.size(), parse_ms);
+    std::fprintf(o.batch ? stderr : stdout, "map: %s (%zu areas, %zu doors, %zu semantic nodes), parse %.1f ms\n",
+                 o.map.c_str(), graph.areas.size(), graph.doors.size(), graph.targets.size(), parse_ms);
   const std::vector<std::string> levels = map.levels();
   if (levels.empty())
   {
@@ -406,6 +533,8 @@ int main(int argc, char** argv)
   {
     if (!o.approach.empty())
       return approachOnly(o, graph, session, ap);
+    if (o.batch)
+      return batchMode(o, graph, session, levels);
     Place from, to;
     std::string err;
     if (!resolve(o.from, level, graph, session, ap, &from, &err) ||

@@ -11,6 +11,7 @@ Navigation (as in object-navigation papers, Anderson et al. 2018): success rate 
 SPL = 1/N sum_i S_i * l_i / max(p_i, l_i) over :class:`Episode` records (:func:`success_rate`, :func:`spl`), and
 the mean number of nodes visited.
 """
+import math
 import re
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
@@ -169,3 +170,31 @@ def spl(episodes: Sequence[Episode]) -> Optional[float]:
 
 def nodes_visited_mean(episodes: Sequence[Episode]) -> Optional[float]:
     return _mean([float(e.nodes_visited) for e in episodes])
+
+
+# ---- detection-improved rate (DIR) ------------------------------------------------------------------------------
+DIR_TOP_K = 5
+DIR_RADIUS_M = 1.0
+
+
+def nodes_miss_instances(nodes: Sequence[Tuple[float, float, str]], instances: Sequence[Tuple[float, float, str]],
+                         k: int = DIR_TOP_K, radius_m: float = DIR_RADIUS_M) -> bool:
+    """True when every one of the first ``k`` response nodes ``(x, y, level)`` lies more than ``radius_m`` from
+    every instance ``(x, y, level)`` of the object (a node on another level is far from it; a level string
+    ``"1;2"`` is on both).  Such a query can only succeed by online detection (the camera at or on the way to the
+    nodes), not by driving to where the map says the object is."""
+    def levels(lv):
+        return set(s.strip() for s in str(lv).split(";"))
+    for (nx, ny, nl) in list(nodes)[:k]:
+        for (ox, oy, ol) in instances:
+            if levels(nl) & levels(ol) and math.hypot(nx - ox, ny - oy) <= radius_m:
+                return False
+    return True
+
+
+def detection_improved_rate(records: Sequence[Tuple[bool, bool]]) -> Optional[float]:
+    """DIR (the paper's): of the queries whose top-5 nodes all lie > 1 m from every instance (``records`` =
+    ``(miss, found)`` pairs, ``miss`` from :func:`nodes_miss_instances`), the share found by online detection;
+    None when no query qualifies."""
+    found = [1.0 if f else 0.0 for miss, f in records if miss]
+    return _mean(found)
