@@ -137,7 +137,8 @@ def test_panel_result_colours_the_found_node(info):
 
 def test_visit_lines_parse():
     assert visit_statuses(["#3 o12 object (Kitchen) kettle: a: b: navigation_failed - no path",
-                           "junk"]) == {"o12": "navigation_failed"}
+                           "r2 #1 v7 viewpoint (Lab) desk, pc: found - seen: conf 0.9", "junk"]) == {
+        "o12": "navigation_failed", "v7": "found"}
 
 
 def test_node_labels_by_mode(info):

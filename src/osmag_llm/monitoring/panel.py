@@ -109,11 +109,11 @@ def node_text(kind: str, label: str, chars: int, items: int) -> str:
     return shorten(label, chars)
 
 
-_VISIT = re.compile(r'^#(\d+) (\S+) .*: ([a-z_]+)(?: - .*)?$')
+_VISIT = re.compile(r'^(?:r\d+ )?#(\d+) (\S+) .*: ([a-z_]+)(?: - .*)?$')   # [r<round> ]#rank id ...: status
 
 
 def visit_statuses(lines) -> Dict[str, str]:
-    """node id -> status from FindObject result ``visits`` lines ("#2 o12 object (Kitchen) kettle: found")."""
+    """node id -> status from FindObject result ``visits`` lines ("r1 #2 o12 object (Kitchen) kettle: found")."""
     out = {}
     for ln in lines or []:
         m = _VISIT.match(str(ln))
