@@ -48,6 +48,7 @@ class EpisodeResult(object):
         self.on_the_way = False
         self.start = None      # type: Optional[Tuple[float, float, str]]
         self.seconds = 0.0
+        self.planner_ms = 0.0  # planner time spent in this run (requests answered from the cache cost nothing)
         self.message = ""
 
     def episode(self) -> metrics.Episode:
@@ -63,7 +64,8 @@ class EpisodeResult(object):
                   "spl_term": round(self.episode().spl_term(), 4), "nodes_visited": self.nodes_visited,
                   "rooms_visited": self.rooms_visited, "outcome": self.outcome, "top5_miss": self.top_miss,
                   "on_the_way": self.on_the_way, "start": list(self.start) if self.start else None,
-                  "seconds": round(self.seconds, 3), "message": self.message})
+                  "seconds": round(self.seconds, 3), "planner_ms": round(self.planner_ms, 1),
+                  "message": self.message})
         return d
 
 
@@ -202,7 +204,7 @@ class Evaluator(object):
         return out
 
     def _run_executive(self, spec, start, l_i, goals) -> EpisodeResult:
-        t0 = time.time()
+        t0, ms0 = time.time(), self.planner.plan_ms
         robot = SimRobot(start[0], start[1], start[2], self.world.start.yaw)
         det = PinnedDetector(robot, self.world, spec.goal_ids, self.range_m)
         nav = PlannedNavigator(robot, self.planner, det)
@@ -218,10 +220,11 @@ class Evaluator(object):
         top = [(n.x, n.y, n.level) for n in answer[:metrics.DIR_TOP_K]]
         r.top_miss = metrics.nodes_miss_instances(top, [(o.x, o.y, o.level) for o in goals]) if top else True
         r.start, r.seconds, r.message = start, time.time() - t0, res.message
+        r.planner_ms = self.planner.plan_ms - ms0
         return r
 
     def _run_sweep(self, spec, start, l_i, top_miss) -> EpisodeResult:
-        t0 = time.time()
+        t0, ms0 = time.time(), self.planner.plan_ms
         robot = SimRobot(start[0], start[1], start[2], self.world.start.yaw)
         det = PinnedDetector(robot, self.world, spec.goal_ids, self.range_m)
         nav = PlannedNavigator(robot, self.planner, det)
@@ -234,6 +237,7 @@ class Evaluator(object):
         r.outcome = "SUCCESS" if found else "NOT_FOUND"
         r.on_the_way, r.top_miss, r.start, r.message = on_way, top_miss, start, msg
         r.seconds = time.time() - t0
+        r.planner_ms = self.planner.plan_ms - ms0
         return r
 
 

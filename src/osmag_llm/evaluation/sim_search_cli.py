@@ -28,6 +28,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--max-nodes", type=int, default=0, help="executive max_nodes (0 = all)")
     ap.add_argument("--planner", choices=("full", "hierarchical"), default="full",
                     help="osmag_plan mode (default full A*)")
+    ap.add_argument("--resolution", type=float, default=0.05,
+                    help="planner grid resolution, m (default 0.05; 0.1 is ~3.5x faster on building-sized maps)")
     ap.add_argument("--planner-binary", default="", help="osmag_plan to use (default: $OSMAG_PLAN, else the build's)")
     ap.add_argument("--start", help="x,y,level: the start pose of every episode (default: the world's robot)")
     ap.add_argument("--start-room", help="NAME@LEVEL: start at a free point of that room")
@@ -100,7 +102,8 @@ def _make_evaluator(a, binary):
     from .sim_search import Evaluator, executive_retriever
     world = load_world(a.world)
     start = _parse_start(a, world)
-    planner = BatchPlanner(binary, world.map_path, hierarchical=(a.planner == "hierarchical"))
+    planner = BatchPlanner(binary, world.map_path, hierarchical=(a.planner == "hierarchical"),
+                           extra_args=["--resolution", "%g" % a.resolution])
     rt = Retriever(world.osm_map, RetrievalConfig(response_cache=False))
     rt.warm_up()
     return Evaluator(world, planner, executive_retriever(rt, world.osm_map), _exec_config(a.executive_config,
@@ -151,6 +154,8 @@ def _main(a) -> int:
         raise UsageError("--jobs must be in [1, 64]")
     if not (0 < a.range <= 50):
         raise UsageError("--range must be in (0, 50] m")
+    if not (0.01 <= a.resolution <= 0.5):
+        raise UsageError("--resolution must be in [0.01, 0.5] m")
     if a.limit < 0 or a.max_nodes < 0:
         raise UsageError("--limit and --max-nodes must be >= 0")
     for out in (a.json, a.markdown):
@@ -212,7 +217,8 @@ def _main(a) -> int:
     sys.stdout.write("\n" + md)
     wall = time.time() - t0
     meta = {"world": os.path.basename(a.world), "queries_file": os.path.basename(a.queries),
-            "planner": a.planner, "range_m": a.range, "jobs": a.jobs, "wall_s": round(wall, 1),
+            "planner": a.planner, "resolution_m": a.resolution, "range_m": a.range,
+            "planner_ms": round(sum(r.planner_ms for r in results), 1), "jobs": a.jobs, "wall_s": round(wall, 1),
             "episodes": ex["all"]["n"], "per_level_start": a.per_level_start}
     sys.stdout.write("episodes %d (skipped %d); SR %.3f; SPL %.3f; DIR %s; %.0f s wall, %d job(s)\n" % (
         ex["all"]["n"], sum(sk.values()), ex["all"]["sr"], ex["all"]["spl"],
