@@ -32,6 +32,7 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/model.cpp
   ${_osmag_map_dir}/pycompat.cpp
   ${_osmag_map_dir}/stable_id.cpp
+  ${_osmag_map_dir}/warnings.cpp
   ${_osmag_map_dir}/xml_io.cpp)
 
 # Static and position independent: links into executables and into plugin shared libraries alike.

@@ -95,3 +95,25 @@ def test_nul_after_root_is_refused_by_both(tmp_path):
     if DUMP is not None:
         r = subprocess.run([DUMP, str(p)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30)
         assert r.returncode == 1 and "%s:%d: not well-formed XML" % (p, ei.value.line) in r.stderr.decode()
+
+
+# ---------------------------------------------------------------------------------------------------- warnings
+def test_self_intersection_rule():
+    from osmag_llm.map.checks import self_intersects
+    assert self_intersects([(0, 0), (4, 3), (4, 0), (0, 2)])                  # bow tie
+    assert not self_intersects([(0, 0), (4, 0), (4, 3), (0, 3)])              # square
+    assert not self_intersects([(0, 0), (4, 0), (4, 1), (4, 2), (4, 4), (0, 4)])  # collinear door nodes
+    assert not self_intersects([(0, 0), (2, 0), (2, 2), (1, 1), (0, 2)])      # concave
+    star = [(0, 0), (10, 0), (1, 5), (5, -3), (9, 5)]                         # pentagram: crossings everywhere
+    assert self_intersects(star)
+
+
+def test_geometry_warnings_and_validate_exit(tmp_path):
+    # before: a bow tie, a zero-area sliver and an island room loaded with 0 warnings (osmag validate exit 0)
+    p = os.path.join(REPO, "test", "data", "maps", "geometry_warnings.osm")
+    m = load_map(p)
+    got = [(w.code, w.element) for w in m.warnings]
+    assert got == [("self_intersecting", "way -803 'bowtie'"), ("zero_area", "way -804 'sliver'"),
+                   ("room_disconnected", "way -805 'island'")]
+    r = subprocess.run([sys.executable, OSMAG, "validate", p], stdout=subprocess.PIPE, timeout=60)
+    assert r.returncode == 1 and b"[room_disconnected]" in r.stdout and b"3 warnings" in r.stdout

@@ -32,7 +32,10 @@ def test_every_shared_map_loads(shared_maps_dir):
     names = sorted(f for f in os.listdir(shared_maps_dir) if f.endswith(".osm"))
     assert names
     for n in names:
-        load_map(os.path.join(shared_maps_dir, n))
+        m = load_map(os.path.join(shared_maps_dir, n))
+        # measured on these files (issue #13): no degenerate, crossing or disconnected room
+        codes = m.warning_codes()
+        assert not any(codes.get(c) for c in ("zero_area", "self_intersecting", "room_disconnected")), (n, codes)
 
 
 def test_shanghaitech_inferred_graph(shared_maps_dir):

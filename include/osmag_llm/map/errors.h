@@ -60,6 +60,9 @@ constexpr const char* kSemanticNoRoom = "semantic_no_room";
 constexpr const char* kSemanticOutsideRoom = "semantic_outside_room";
 constexpr const char* kDuplicateStableId = "duplicate_stable_id";
 constexpr const char* kBadValue = "bad_value";
+constexpr const char* kZeroArea = "zero_area";
+constexpr const char* kSelfIntersecting = "self_intersecting";
+constexpr const char* kRoomDisconnected = "room_disconnected";
 }  // namespace warn
 
 }  // namespace osmag

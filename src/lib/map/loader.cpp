@@ -13,6 +13,7 @@
 #include "osmag_llm/map/levels.h"
 #include "osmag_llm/map/stable_id.h"
 #include "pycompat.h"
+#include "warnings.h"
 #include "xml_io.h"
 
 namespace osmag
@@ -304,6 +305,8 @@ Map MapBuilder::build(const XmlElement& root)
   duplicateNames();
   areaIds();
   semanticNodes();
+  for (MapWarning& w : geometryWarnings(m_.areas_, m_.passages_))
+    m_.warnings_.push_back(std::move(w));
   finish();
   return std::move(m_);
 }

@@ -2,6 +2,7 @@
 
 Ordering is numeric where the level parses as a number, and by text after all numeric levels otherwise.
 """
+import math
 from typing import Iterable, List, Tuple
 
 DEFAULT_LEVEL = "0"
@@ -18,10 +19,15 @@ def split_levels(raw: str) -> List[str]:
 
 
 def level_sort_key(level: str) -> Tuple[int, float, str]:
+    """Numbers first (by value), then text.  A NaN level ("nan") sorts after every number, NaNs by text (as the C++
+    levelLess; a NaN inside the key would make the sort order depend on the input order)."""
     try:
-        return (0, float(level), level)
+        v = float(level)
     except ValueError:
         return (1, 0.0, level)
+    if math.isnan(v):
+        return (0, math.inf, "\uffff" + level)
+    return (0, v, level)
 
 
 def sorted_levels(levels: Iterable[str]) -> List[str]:
@@ -38,4 +44,4 @@ def same_level(a: str, b: str) -> bool:
     if a == b:
         return True
     ka, kb = level_sort_key(a), level_sort_key(b)
-    return ka[0] == 0 and kb[0] == 0 and ka[1] == kb[1]
+    return ka[0] == 0 and kb[0] == 0 and ka[1] == kb[1] and ka[2][:1] != "\uffff" and kb[2][:1] != "\uffff"

@@ -12,6 +12,7 @@ from typing import Dict, List, Optional
 
 from . import errors as W
 from . import semantic_keys as K
+from .checks import check_map
 from .errors import MapError
 from .geo import LocalTangentPlane
 from .geometry import polygon_area, point_in_polygon
@@ -154,6 +155,7 @@ def build_map(tree, path: str, data: bytes = b"") -> OsmagMap:
     _duplicate_names(m)
     _area_ids(m)
     _semantic_nodes(m, path)
+    check_map(m)
     return m
 
 

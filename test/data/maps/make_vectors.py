@@ -177,6 +177,22 @@ def sid_clash():
     d.write("sid_clash.osm")
 
 
+def geometry_warnings():
+    """Floor F (20x10, structure) with room_a | room_b joined by a door; a bow-tie room (its ring crosses itself)
+    and a sliver (three collinear points: zero area), each with a door to room_b; an island room with no passage."""
+    d = Doc()
+    d.way([(0, 0), (20, 0), (20, 10), (0, 10)], area("F", "1", area_type="structure"), wid="-800")
+    d.way([(0, 0), (4, 0), (4, 1), (4, 2), (4, 4), (0, 4)], area("room_a", "1", "F"), wid="-801")
+    d.way([(4, 0), (8, 0), (8, 4), (4, 4), (4, 2), (4, 1)], area("room_b", "1", "F"), wid="-802")
+    d.way([(10, 0), (14, 3), (14, 0), (10, 2)], area("bowtie", "1", "F"), wid="-803")
+    d.way([(16, 0), (18, 0), (20, 0)], area("sliver", "1", "F"), wid="-804")
+    d.way([(12, 6), (16, 6), (16, 9), (12, 9)], area("island", "1", "F"), wid="-805")
+    d.way([(4, 1), (4, 2)], passage("door_ab", "room_a", "room_b", "1"), close=False, wid="-806")
+    d.way([(8, 1), (8, 2)], passage("door_b_bowtie", "room_b", "bowtie", "1"), close=False, wid="-807")
+    d.way([(8, 2.5), (8, 3)], passage("door_b_sliver", "room_b", "sliver", "1"), close=False, wid="-808")
+    d.write("geometry_warnings.osm")
+
+
 if __name__ == "__main__":
     two_rooms()
     stale_refs()
@@ -184,4 +200,5 @@ if __name__ == "__main__":
     semantic()
     untidy()
     sid_clash()
+    geometry_warnings()
     print("wrote test vector maps to", HERE)
