@@ -1,5 +1,6 @@
 # Monitoring (issue 16, docs/monitoring.md): the rospy node search_monitor, the rviz configs, and the rostest that
-# every display of rviz/osmag.rviz is fed by the simulated stack.
+# every display of rviz/osmag.rviz is fed by the simulated stack.  The name sorts after navigation.cmake and
+# render.cmake (CMakeLists.txt includes cmake/*.cmake in name order): their targets decide the rostest's args.
 catkin_install_python(PROGRAMS scripts/search_monitor
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
