@@ -9,7 +9,9 @@
 #
 # Env: PY (python with the venv's packages; default .ws/venv/bin/python), JOBS (eval_sim_search --jobs, default 2),
 # SEEDS (default: bench/benchmark_seeds.txt), OSMAG_PLAN (osmag_plan binary; default: the build's),
-# MAPS ("real synth", default both). Not part of `make test`.
+# MAPS ("real synth", default both), SEARCH_ARGS (extra eval_sim_search flags; default "--resolution 0.1": the
+# planner's grid, 3.5x faster than 0.05 m on the synthetic building, path lengths within ~0.1 %). Not part of
+# `make test`.
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(dirname "$HERE")"
@@ -18,6 +20,7 @@ PY="${PY:-$ROOT/.ws/venv/bin/python}"
 JOBS="${JOBS:-2}"
 SEEDS="${SEEDS:-$(grep -v '^#' "$HERE/benchmark_seeds.txt" | tr '\n' ' ')}"
 MAPS="${MAPS:-real synth}"
+SEARCH_ARGS="${SEARCH_ARGS:---resolution 0.1}"
 REAL="$ROOT/../shared/maps/shanghaitech_d2_1_2F_3F.osm"
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT/_bench"
@@ -41,7 +44,7 @@ for name in $(printf '%s\n' "${!MAP[@]}" | sort); do
     log "$name seed $seed: retrieval"
     "$PY" "$ROOT/scripts/osmag" eval "$b/map.osm" "$b/queries.json" --json "$r/retrieval.json" -q >/dev/null
     log "$name seed $seed: search"
-    nice "$PY" "$ROOT/scripts/eval_sim_search" --world "$b/world.yaml" --queries "$b/queries.json" \
+    nice "$PY" "$ROOT/scripts/eval_sim_search" --world "$b/world.yaml" --queries "$b/queries.json" $SEARCH_ARGS \
       --per-level-start --jobs "$JOBS" --json "$r/search.json" -q > "$r/search.txt"
     tail -n 1 "$r/search.txt" >&2
   done
