@@ -20,6 +20,11 @@ PY="$ROOT/.ws/venv/bin/python"
 export OPENBLAS_NUM_THREADS=1
 osmag() { "$PY" "$ROOT/scripts/osmag" "$@"; }
 step() { printf '\n=== %s\n' "$*"; }
+# a C++ binary of this package is built (found as `osmag render` / `osmag plan` find it: osmag_llm.resources)
+have_bin() {
+  "$PY" -c 'import sys; sys.path.insert(0, "src"); from osmag_llm.resources import find_binary
+sys.exit(0 if find_binary(sys.argv[1]) else 1)' "$1"
+}
 
 [ -f "$MAP" ] || { echo "demo: map $MAP not found" >&2; exit 1; }
 
@@ -38,7 +43,7 @@ else
 fi
 
 levels=$(osmag info "$MAP" --json | "$PY" -c 'import json,sys; print(" ".join(json.load(sys.stdin)["levels"]))')
-if "$PY" -c 'import sys; sys.path.insert(0, "src"); from osmag_llm.cli.native import find_binary; sys.exit(0 if find_binary("osmag_render") else 1)'; then
+if have_bin osmag_render; then
   for lv in $levels; do
     step "4. occupancy grid of level $lv: osmag render $MAP --level $lv --resolution 0.05 --out $OUT/level_$lv"
     osmag render "$MAP" --level "$lv" --resolution 0.05 --out "$OUT/level_$lv"
@@ -47,9 +52,9 @@ else
   step "4. rendering: osmag_render is not built in this checkout"
 fi
 
-if "$PY" -c 'import sys; sys.path.insert(0, "src"); from osmag_llm.cli.native import find_binary; sys.exit(0 if find_binary("osmag_plan") else 1)'; then
+if have_bin osmag_plan; then
   step "5. a room-to-room plan"
-  "$PY" - "$MAP" <<'PYEOF' | while read -r lv a b; do osmag plan "$MAP" --level "$lv" --from "$a" --to "$b" --hierarchical --png "$OUT/plan_$lv.png"; done
+  "$PY" - "$MAP" <<'PYEOF' | while read -r lv a b; do
 import sys
 sys.path.insert(0, "src")
 from osmag_llm.map import load_map
@@ -59,13 +64,15 @@ rooms = [a for a in m.areas_on_level(lv) if not a.is_structure and len(a.levels)
 rooms.sort(key=lambda a: a.polygon[0][0])
 print(lv, rooms[0].sid, rooms[-1].sid)
 PYEOF
+    osmag plan "$MAP" --level "$lv" --from "$a" --to "$b" --hierarchical --png "$OUT/plan_$lv.png"
+  done
 else
   step "5. planning: osmag_plan is not built in this checkout"
 fi
 
-have_bin() { "$PY" -c 'import sys; sys.path.insert(0, "src"); from osmag_llm.cli.native import find_binary; sys.exit(0 if find_binary(sys.argv[1]) else 1)' "$1"; }
 if have_bin osmag_navigator && have_bin osmag_map_server && [ -f .ws/catkin/devel/setup.bash ]; then
-  step "6. the simulated search: scripts/run_sim_demo (osmag_sim + map server + navigator + retrieval + detection + executive)"
+  step "6. the simulated search: scripts/run_sim_demo" \
+    "(osmag_sim + map server + navigator + retrieval + detection + executive)"
   echo "   \"find the measuring cup\" was never mapped; the kettle moved from the kitchen to the pantry since mapping"
   "$PY" scripts/run_sim_demo
 else
@@ -73,7 +80,8 @@ else
   have_bin osmag_map_server || missing="$missing osmag_map_server"
   have_bin osmag_navigator || missing="$missing osmag_navigator"
   [ -f .ws/catkin/devel/setup.bash ] || missing="$missing (the catkin devel space)"
-  step "6. the simulated search: not run,$missing not built in this checkout (scripts/run_sim_demo --navigator waypoints runs it with a stand-in move_base)"
+  step "6. the simulated search: not run,$missing not built in this checkout" \
+    "(scripts/run_sim_demo --navigator waypoints runs it with a stand-in move_base)"
 fi
 
 echo

@@ -38,7 +38,6 @@ LONG_LINES_ALLOWED = {
     "src/osmag_llm/llm/openai_chat.py": 13,
     "src/osmag_llm/map/__init__.py": 13,
     "src/osmag_llm/monitoring/panel.py": 16,
-    "tools/demo.sh": 15,
     "tools/setup.sh": 13,
 }
 
