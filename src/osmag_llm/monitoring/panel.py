@@ -245,8 +245,9 @@ class SearchPanel(object):
                 node = r.get('node') or {}
                 head += ' - %s at #%s %s in %s' % (shorten(r.get('object', '') or 'object', 30), node.get('rank', '?'),
                                                   node.get('node_id', '?'), shorten(node.get('room_name', '?'), 30))
-            head += ' (%d/%d nodes, %.1f m, %.0f s)' % (int(r.get('nodes_visited', 0)), int(r.get('nodes_total', 0)),
-                                                      float(r.get('path_length_m', 0.0)), float(r.get('elapsed_s', 0.0)))
+            head += ' (%d/%d nodes, %.1f m, %.0f s)' % (
+                int(r.get('nodes_visited', 0)), int(r.get('nodes_total', 0)), float(r.get('path_length_m', 0.0)),
+                float(r.get('elapsed_s', 0.0)))
             return [('found' if r.get('found') else 'failed', head), ('text', escape(r.get('message', '')))]
         if fb is None:
             return [] if self.goal is None else [('step', 'step: starting')]
