@@ -28,6 +28,7 @@ OVER_600_ALLOWED = {
 }
 LONG_LINES_ALLOWED = {
     "bench/bench_planner.cpp": 14,
+    "bench/run_benchmark_baseline.sh": 10,
     "bench/run_bench_planner.sh": 14,
     "include/osmag_llm/map/stable_id.h": 13,
     "src/lib/map/geo.cpp": 13,
@@ -37,8 +38,8 @@ LONG_LINES_ALLOWED = {
     "src/lib/planner/route_graph.cpp": 14,
     "src/osmag_llm/llm/openai_chat.py": 13,
     "src/osmag_llm/map/__init__.py": 13,
-    "src/osmag_llm/monitoring/panel.py": 16,
     "tools/setup.sh": 13,
+    "tools/test_llm.sh": 12,
 }
 
 
@@ -156,6 +157,13 @@ def _is_wrapper(mod):
             or "cli" in parts[1:2] or "testing" in parts[1:2])
 
 
+def _is_entry(mod):
+    """Command-line entry modules (``cli.py``, ``*_cli.py``): the application layer, which may use the simulator's
+    world files and the CLI helpers (but not ROS)."""
+    last = mod.split(".")[-1]
+    return last == "cli" or last.endswith("_cli")
+
+
 def _is_ros(name):
     top = name.split(".")[0]
     return (top in ROS_MODULES or top.endswith("_msgs") or top.endswith("_srvs")
@@ -192,7 +200,7 @@ def test_cores_import_no_ros(graph):
 def test_cores_import_neither_sim_nor_cli(graph):
     bad = {}
     for mod, imps in graph.items():
-        if _is_wrapper(mod):
+        if _is_wrapper(mod) or _is_entry(mod):
             continue
         up = sorted(i for i in imps if (_in(i, "osmag_llm.cli") or
                                         (_in(i, "osmag_llm.sim") and not _in(mod, "osmag_llm.sim"))))
