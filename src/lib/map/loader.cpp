@@ -45,6 +45,11 @@ const char* const kStableId = "semantic_osmAG:id";
 
 // resolve.py
 constexpr double kOnBoundaryTol = 0.15;  // m: passage end point counts as on an area's wall
+// One clear error for maps with projected coordinates (loader.py PROJECTED_XY, the same text).
+const char* const kProjectedXY =
+    "has projected x/y (UTM metres) instead of lat/lon: a file of the osmAG authors' tools in a projected "
+    "frame, which this model does not read; convert every node's x/y to WGS84 lat/lon attributes with the "
+    "map's UTM zone (e.g. pyproj EPSG:326<zone> -> EPSG:4326) and load the converted file";
 constexpr double kContainTol = 0.05;     // m: child vertex counts as inside its parent
 const double kSideProbes[3] = { 0.05, 0.2, 0.5 };  // m: probe distances either side of a passage's midpoint
 
@@ -143,7 +148,11 @@ double MapBuilder::coord(const XmlElement& el, const char* attr, double lo, doub
   const std::string* id = el.get("id");
   const std::string elabel = "node " + (id ? *id : std::string("?"));
   if (!raw)
+  {
+    if (!el.get("lat") && !el.get("lon") && el.get("x") && el.get("y"))
+      fail(kProjectedXY, el.line, elabel);
     fail(std::string("missing ") + attr, el.line, elabel);
+  }
   double v;
   if (!py::parseFloat(*raw, &v))
     fail(std::string(attr) + " '" + *raw + "' is not a number", el.line, elabel);

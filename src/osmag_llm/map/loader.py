@@ -24,6 +24,12 @@ from .stable_id import area_key, assign_ids, node_key
 from .xml_io import DEFAULT_MAX_BYTES, parse_osm_bytes, read_osm_file
 
 
+# One clear error for maps with projected coordinates (the C++ loader says the same: kProjectedXY).
+PROJECTED_XY = ("has projected x/y (UTM metres) instead of lat/lon: a file of the osmAG authors' tools in a projected "
+                "frame, which this model does not read; convert every node's x/y to WGS84 lat/lon attributes with the "
+                "map's UTM zone (e.g. pyproj EPSG:326<zone> -> EPSG:4326) and load the converted file")
+
+
 def load_map(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> OsmagMap:
     """Load an osmAG file.  Raises :class:`MapError` for unusable input; untidy input gives ``map.warnings``."""
     tree, data = read_osm_file(path, max_bytes)
@@ -47,6 +53,8 @@ def _coord(el, attr: str, lo: float, hi: float, path: str) -> float:
     raw = el.get(attr)
     eid = el.get("id", "?")
     if raw is None:
+        if el.get("lat") is None and el.get("lon") is None and el.get("x") is not None and el.get("y") is not None:
+            raise MapError(PROJECTED_XY, path, el.sourceline, "node %s" % eid)
         raise MapError("missing %s" % attr, path, el.sourceline, "node %s" % eid)
     try:
         v = float(raw)
