@@ -314,7 +314,7 @@ class SearchPanel(object):
             color = 'label'
             if nid == current:
                 text, color = '>> ' + text, 'label_current'
-            elif nid in statuses:
+            elif statuses.get(nid, 'pending') != 'pending':
                 st = statuses[nid]
                 text += ' (%s)' % st.replace('_', ' ')
                 color = 'label_found' if STATUS.get(st) == 'found' else 'label'
