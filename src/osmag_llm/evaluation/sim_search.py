@@ -12,6 +12,7 @@ import inspect
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
+from ..executive.interfaces import Retriever as _ExecutiveRetriever
 from . import metrics
 from .baseline_sweep import run_sweep
 from .sim_detector import PinnedDetector, SimRobot
@@ -139,7 +140,7 @@ def shortest(world, approacher, planner, goals, start) -> Tuple[Optional[float],
     return min(ds), ""
 
 
-class OfflineRetriever(object):
+class OfflineRetriever(_ExecutiveRetriever):
     """The executive's Retriever on an in-process retrieval.Retriever (when executive.local is not there)."""
 
     def __init__(self, rt):
