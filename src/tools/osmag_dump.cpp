@@ -1,4 +1,5 @@
 // osmag_dump: load an osmAG map with the C++ model and print the canonical JSON of `osmag dump FILE` (Python).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -41,10 +42,12 @@ int main(int argc, char** argv)
     else if (a == "--max-mb" && i + 1 < argc)
     {
       char* end = nullptr;
-      max_mb = std::strtod(argv[++i], &end);
-      if (!end || *end || !(max_mb >= 0.0))
+      const char* text = argv[++i];
+      max_mb = std::strtod(text, &end);
+      // finite, > 0 and <= 1e6 MB: the byte count must fit size_t (inf / 1e30 used to wrap to 0)
+      if (!end || *end || !std::isfinite(max_mb) || !(max_mb > 0.0) || max_mb > 1e6)
       {
-        usage(stderr);
+        std::fprintf(stderr, "osmag_dump: error: --max-mb must be a number in (0, 1e6] MB, got '%s'\n", text);
         return 2;
       }
     }

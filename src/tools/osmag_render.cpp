@@ -1,6 +1,7 @@
 // osmag_render: render one level (or every level) of an osmAG map into map_server files (PGM + YAML).
 // Run as `osmag render ...` (the Python CLI dispatches to this binary) or directly.  docs/rendering.md.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -41,7 +42,9 @@ const char* kUsage =
     "  --padding M           margin around the extent, m (default 0.5)\n"
     "  --max-cells N         refuse larger grids (default 200000000)\n"
     "  --no-write            render only (timing)\n"
-    "  -h, --help            this text\n";
+    "  -h, --help            this text\n"
+    "numbers must be finite: resolution in (0, 100], wall/margin [0, 10], depth [0, 100], padding [0, 1000],\n"
+    "max-cells a whole number in [1, 4e9]; anything else is a one-line error (exit 2)\n";
 
 double msSince(std::chrono::steady_clock::time_point t0)
 {
@@ -60,13 +63,35 @@ double msSince(std::chrono::steady_clock::time_point t0)
   std::exit(2);
 }
 
-double toDouble(const std::string& opt, const std::string& v)
+[[noreturn]] void flagError(const std::string& what)
+{
+  std::fprintf(stderr, "osmag render: error: %s\n", what.c_str());
+  std::exit(2);
+}
+
+// A finite number in [lo, hi] (lo excluded when open_lo): one line naming the flag, the range and the value.
+double toDouble(const std::string& opt, const std::string& v, double lo, double hi, bool open_lo = false)
 {
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0')
-    usageError(opt + " needs a number, got '" + v + "'");
+    flagError(opt + " needs a number, got '" + v + "'");
+  if (!std::isfinite(d) || d < lo || (open_lo && d == lo) || d > hi)
+  {
+    char range[96];
+    std::snprintf(range, sizeof(range), "%s%g, %g]", open_lo ? "(" : "[", lo, hi);
+    flagError(opt + " must be a finite number in " + range + ", got '" + v + "'");
+  }
   return d;
+}
+
+// A whole number in [lo, hi] (no wrap-around: -1 is refused, not read as 2^64 - 1).
+std::size_t toCount(const std::string& opt, const std::string& v, double lo, double hi)
+{
+  const double d = toDouble(opt, v, lo, hi);
+  if (d != std::floor(d))
+    flagError(opt + " must be a whole number, got '" + v + "'");
+  return static_cast<std::size_t>(d);
 }
 
 std::string safeLevel(const std::string& level)
@@ -104,17 +129,17 @@ int main(int argc, char** argv)
     else if (a == "--all-levels")
       all_levels = true;
     else if (a == "--resolution")
-      resolution = toDouble(a, value());
+      resolution = toDouble(a, value(), 0.0, 100.0, true);
     else if (a == "--out")
       out = value();
     else if (a == "--png")
       png = value();
     else if (a == "--wall-thickness")
-      ro.wall_thickness = toDouble(a, value());
+      ro.wall_thickness = toDouble(a, value(), 0.0, 10.0);
     else if (a == "--passage-margin")
-      ro.passage_margin = toDouble(a, value());
+      ro.passage_margin = toDouble(a, value(), 0.0, 10.0);
     else if (a == "--max-passage-depth")
-      ro.max_passage_depth = toDouble(a, value());
+      ro.max_passage_depth = toDouble(a, value(), 0.0, 100.0);
     else if (a == "--outside")
     {
       const std::string v = value();
@@ -142,9 +167,9 @@ int main(int argc, char** argv)
         usageError("--extent must be map or level");
     }
     else if (a == "--padding")
-      padding = toDouble(a, value());
+      padding = toDouble(a, value(), 0.0, 1000.0);
     else if (a == "--max-cells")
-      ro.max_cells = static_cast<std::size_t>(toDouble(a, value()));
+      ro.max_cells = toCount(a, value(), 1.0, 4e9);
     else if (a == "--no-write")
       write = false;
     else if (!a.empty() && a[0] == '-')

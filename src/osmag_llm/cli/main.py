@@ -12,12 +12,13 @@ from typing import List, Optional
 from ..map import MapError, load_map
 from ..map.levels import sorted_levels
 from .native import run_native
+from .numbers import finite_float, max_mb, mb_to_bytes
 
 NATIVE = {"render": "osmag_render", "plan": "osmag_plan"}
 
 
 def _load(path: str, max_mb: float):
-    return load_map(path, max_bytes=int(max_mb * 1024 * 1024))
+    return load_map(path, max_bytes=mb_to_bytes(max_mb))
 
 
 def cmd_info(args) -> int:
@@ -114,7 +115,8 @@ def build_parser() -> argparse.ArgumentParser:
     def with_map(name, help_, fn):
         sp = sub.add_parser(name, help=help_, description=help_)
         sp.add_argument("map", help="osmAG .osm file")
-        sp.add_argument("--max-mb", type=float, default=200.0, help="refuse files larger than this (default 200)")
+        sp.add_argument("--max-mb", type=max_mb, default=200.0,
+                        help="refuse files larger than this, MB in (0, 1e6] (default 200)")
         sp.set_defaults(fn=fn)
         return sp
 
@@ -129,7 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("align", help="estimate the map -> osmag transform from >= 2 point correspondences",
                         description="Least-squares map -> osmag transform (x, y, yaw[, scale]) from pairs of the "
                                     "same point in the robot's map frame and in the osmag frame; prints residuals.")
-    sp.add_argument("--pair", nargs=4, type=float, action="append", metavar=("MAP_X", "MAP_Y", "OSMAG_X", "OSMAG_Y"))
+    sp.add_argument("--pair", nargs=4, type=finite_float, action="append", metavar=("MAP_X", "MAP_Y", "OSMAG_X", "OSMAG_Y"))
     sp.add_argument("--pairs", help="file with one 'map_x map_y osmag_x osmag_y' per line ('#' comments)")
     sp.add_argument("--scale", action="store_true", help="also estimate a scale factor")
     sp.set_defaults(fn=cmd_align)
