@@ -8,10 +8,10 @@
 #   SEEDS="11" JOBS=2 bench/run_benchmark_baseline.sh OUT
 #
 # Env: PY (python with the venv's packages; default .ws/venv/bin/python), JOBS (eval_sim_search --jobs, default 2),
-# SEEDS (default: bench/benchmark_seeds.txt), OSMAG_PLAN (osmag_plan binary; default: the build's),
-# MAPS ("real synth", default both), SEARCH_ARGS (extra eval_sim_search flags; default "--resolution 0.1": the
-# planner's grid, 3.5x faster than 0.05 m on the synthetic building, path lengths within ~0.1 %). Not part of
-# `make test`.
+# SEEDS (default: bench/benchmark_seeds.txt), OSMAG_PLAN (osmag_plan binary; default: the build's), MAPS
+# ("real synth", default both), REAL_MAP (default ../shared/maps/shanghaitech_d2_1_2F_3F.osm), SEARCH_ARGS (extra
+# eval_sim_search flags; default "--resolution 0.1": the planner's grid, 3.5x faster than 0.05 m on the synthetic
+# building, path lengths within ~0.1 %). Not part of `make test`.
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(dirname "$HERE")"
@@ -21,7 +21,7 @@ JOBS="${JOBS:-2}"
 SEEDS="${SEEDS:-$(grep -v '^#' "$HERE/benchmark_seeds.txt" | tr '\n' ' ')}"
 MAPS="${MAPS:-real synth}"
 SEARCH_ARGS="${SEARCH_ARGS:---resolution 0.1}"
-REAL="$ROOT/../shared/maps/shanghaitech_d2_1_2F_3F.osm"
+REAL="${REAL_MAP:-$ROOT/../shared/maps/shanghaitech_d2_1_2F_3F.osm}"
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT/_bench"
 log() { echo "[baseline $(date -u +%H:%M:%S)] $*" >&2; }
