@@ -152,7 +152,8 @@ def test_node_labels_by_mode(info):
         p.on_feedback(fb)
         counts[mode] = [i for i in p.items() if i.ns == "node_labels"]
     assert len(counts["current_room"]) == len(in_room)
-    assert len(counts["all"]) == len([n for n in info.nodes.values() if "1" in n.level.split(";")])
+    on_level = len([n for n in info.nodes.values() if "1" in n.level.split(";")])
+    assert on_level - 5 <= len(counts["all"]) <= on_level     # a few without a free spot are left out
     assert len(counts["all"]) > len(counts["current_room"]) and counts["none"] == []
     assert all(len(i.text) <= 8 + 28 for i in counts["all"])
 
@@ -288,10 +289,13 @@ def test_labels_do_not_overlap_and_answer_labels_are_kept(info):
     # kept labels are never dropped, even when every spot is taken
     many = [TextItem("answer_labels", i, 0.0, 0.0, 2.5, 0.32, "label", "#%d o1" % i) for i in range(10)]
     assert len(place_labels(many, keep=lambda t: True)) == 10
-    # the panel's labels on the demo map: all mode labels a level without overlaps
+    # the panel's labels on the demo map: all mode labels a level without overlaps, none over the panel
     p = SearchPanel(info, PanelConfig(labels="all"))
     p.on_goal("q")
     labels = [label_box(t) for t in p.items() if t.ns == "node_labels"]
     assert labels
+    panel = p.panel_box()
+    assert all(not (min(a[2], panel[2]) > max(a[0], panel[0]) and min(a[3], panel[3]) > max(a[1], panel[1]))
+               for a in labels)
     assert all(sum(1 for b in labels if min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1]))
                == 1 for a in labels)

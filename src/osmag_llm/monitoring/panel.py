@@ -139,10 +139,11 @@ def _overlap(a, b) -> float:
     return w * h if w > 0 and h > 0 else 0.0
 
 
-def place_labels(labels: List[TextItem], keep=lambda t: False) -> List[TextItem]:
+def place_labels(labels: List[TextItem], keep=lambda t: False, blocked=()) -> List[TextItem]:
     """Labels that do not overlap: each is moved up or down by up to 3 line heights to a free spot, in order;
-    a label with no free spot is left out, unless ``keep(label)`` (then it takes the least-covered spot)."""
-    placed = []  # type: List[Tuple[float, float, float, float]]
+    a label with no free spot is left out, unless ``keep(label)`` (then it takes the least-covered spot).
+    ``blocked``: boxes no label may cover (the panel)."""
+    placed = list(blocked)  # type: List[Tuple[float, float, float, float]]
     out = []
     for t in labels:
         step = 1.2 * t.size
@@ -204,6 +205,14 @@ class SearchPanel(object):
         step = self.cfg.text_size * self.cfg.line_spacing
         return (0.5 * (xmin + xmax), ymax + self.cfg.margin + (self.cfg.slots - 1) * step)
 
+    def panel_box(self) -> Tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) the panel's lines may take."""
+        x, y0 = self.anchor()
+        step = self.cfg.text_size * self.cfg.line_spacing
+        half_w = 0.5 * CHAR_WIDTH * self.cfg.text_size * self.cfg.width_chars
+        return (x - half_w, y0 - (self.cfg.slots - 1) * step - 0.6 * self.cfg.text_size, x + half_w,
+                y0 + 0.6 * self.cfg.text_size)
+
     def _line(self, ns, slot, mid, color, text) -> TextItem:
         x, y0 = self.anchor()
         step = self.cfg.text_size * self.cfg.line_spacing
@@ -233,7 +242,7 @@ class SearchPanel(object):
                 out.append(self._line('reasoning', SLOT_ANSWER + self.cfg.max_rooms + i, i, 'reasoning', text))
         labels = self._answer_labels()
         labels += self._node_labels(set(str(n.get('node_id', '')) for n in self._answer_nodes()))
-        out.extend(place_labels(labels, keep=lambda t: t.ns == 'answer_labels'))
+        out.extend(place_labels(labels, keep=lambda t: t.ns == 'answer_labels', blocked=[self.panel_box()]))
         return out
 
     def _step_lines(self) -> List[Tuple[str, str]]:
