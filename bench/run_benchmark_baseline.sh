@@ -40,7 +40,8 @@ for name in $(printf '%s\n' "${!MAP[@]}" | sort); do
     b="$OUT/_bench/$name/seed$seed"
     r="$OUT/$name/seed$seed"
     mkdir -p "$r" "$(dirname "$b")"
-    [ -e "$b/manifest.json" ] || "$PY" "$ROOT/scripts/osmag" benchmark make "${MAP[$name]}" --seed "$seed" --out "$b" >&2
+    [ -e "$b/manifest.json" ] ||
+      "$PY" "$ROOT/scripts/osmag" benchmark make "${MAP[$name]}" --seed "$seed" --out "$b" >&2
     log "$name seed $seed: retrieval"
     "$PY" "$ROOT/scripts/osmag" eval "$b/map.osm" "$b/queries.json" --json "$r/retrieval.json" -q >/dev/null
     log "$name seed $seed: search"
