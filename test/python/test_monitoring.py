@@ -299,3 +299,27 @@ def test_labels_do_not_overlap_and_answer_labels_are_kept(info):
                for a in labels)
     assert all(sum(1 for b in labels if min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1]))
                == 1 for a in labels)
+
+
+@pytest.mark.ros
+def test_node_conversions():
+    import rospy
+    from osmag_llm.msg import FindObjectFeedback, FindObjectResult
+    from osmag_llm.monitoring.panel import TextItem
+    from osmag_llm.monitoring.ros_node import _msg_dict, outcome_names, robot_markers, text_marker
+    fb = FindObjectFeedback(state="DETECTING", rank=2, node_id="o1", room_id="r2", nodes_total=5, level="1")
+    d = _msg_dict(fb)
+    assert d["state"] == "DETECTING" and d["rank"] == 2 and d["room_id"] == "r2"
+    res = FindObjectResult(found=True, visits=["#1 o1 object (K) cup: found"])
+    res.node.node_id = "o1"
+    d = _msg_dict(res)
+    assert d["node"]["node_id"] == "o1" and d["visits"] == ["#1 o1 object (K) cup: found"]
+    names = outcome_names()
+    assert names[FindObjectResult.SUCCESS] == "SUCCESS" and names[FindObjectResult.PREEMPTED] == "PREEMPTED"
+    m = text_marker(TextItem("step", 1, 1.0, 2.0, 2.0, 0.36, "step", "step: x"), "osmag", rospy.Time(0))
+    assert (m.ns, m.id, m.text, m.header.frame_id) == ("step", 1, "step: x", "osmag")
+    assert (m.color.r, m.color.g, m.color.b) == colors.rgb("step") and m.scale.z == 0.36
+    arr = robot_markers("base_link", 0.25, rospy.Time(0))
+    assert [x.ns for x in arr.markers] == ["robot_body", "robot_outline", "robot_heading"]
+    assert all(x.frame_locked and x.header.frame_id == "base_link" for x in arr.markers)
+    assert abs(arr.markers[0].scale.x - 0.5) < 1e-9 and len(arr.markers[2].points) == 3
