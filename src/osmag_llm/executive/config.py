@@ -21,6 +21,7 @@ class ExecutiveConfig:
     budget_rooms: int = 12                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
     budget_distance_m: float = 0.0          # metres the search may drive (a goal's 0 = this; 0 here = no limit)
     max_rounds: int = 6                     # retrieval rounds before the sweep (1 = the first answer only)
+    later_round_rooms: int = 5              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
     sweep: bool = True                      # a last round over the remaining rooms by room-type probability
     order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
     rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)
@@ -44,8 +45,8 @@ class ExecutiveConfig:
         for k in ('retrieve_timeout_s', 'approach_timeout_s', 'navigation_timeout_s', 'detection_timeout_s'):
             if getattr(cfg, k) <= 0:
                 raise ValueError('executive parameter %s must be > 0' % k)
-        for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'room_search_cost_m', 'level_change_cost_m',
-                  'system_wait_s', 'total_timeout_s', 'max_nodes'):
+        for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'later_round_rooms', 'room_search_cost_m',
+                  'level_change_cost_m', 'system_wait_s', 'total_timeout_s', 'max_nodes'):
             v = getattr(cfg, k)
             if not math.isfinite(v) or v < 0:
                 raise ValueError('executive parameter %s must be finite and >= 0, got %r' % (k, v))

@@ -99,8 +99,30 @@ class LocalRetriever(Retriever):
         res = self._call(query, mode, self.max_rooms, self.max_nodes_per_room)
         return t.Answer(self._nodes(res), True, res.message, res.backend, res.fallback_used)
 
+    def _backend_round(self, req: RetrieveRequest):
+        """The offline backend's own answer with the exclusions, when the orchestrator cannot pass them."""
+        cfg = getattr(self.rt, 'cfg', None)
+        if cfg is None or getattr(cfg, 'backend', '') != 'offline' or not hasattr(self.rt, 'offline'):
+            return None
+        off = self.rt.offline()
+        if not all(_accepts(off.retrieve, k) for k in ('robot_level', 'exclude', 'searched')):
+            return None
+        res = off.retrieve(req.query, req.max_rooms or self.max_rooms or cfg.max_rooms,
+                           req.max_nodes_per_room or self.max_nodes_per_room or cfg.max_nodes_per_room,
+                           robot_level=req.robot_level, exclude=list(req.exclude_node_ids),
+                           searched=list(req.searched_room_ids))
+        if res.outcome == 3:
+            raise t.BadQuery(res.message or 'bad query')
+        if res.outcome not in (0, 1):
+            raise t.RetrievalError('%s: %s' % (res.outcome_name, res.message))
+        return t.Answer(self._nodes(res), True, res.message, res.backend, res.fallback_used)
+
     def retrieve_round(self, req: RetrieveRequest, should_stop) -> t.Answer:
         fn = self.rt.retrieve
+        if not _accepts(fn, 'exclude_node_ids', 'exclude'):
+            ans = self._backend_round(req)
+            if ans is not None:
+                return drop_excluded(ans, req.exclude_node_ids)
         extra = {}
         k_ex = _accepts(fn, 'exclude_node_ids', 'exclude')
         k_se = _accepts(fn, 'searched_room_ids', 'searched')

@@ -57,7 +57,6 @@ class CostOrder(object):
         self.room_cost = float(room_search_cost_m)
         self.timeout_s = timeout_s
         self.calls = 0
-        self._warned = False
 
     def _lengths(self, start: t.Pose2D, items: List[Candidate], level: str) -> None:
         goals = [c.pose for c in items]
@@ -71,10 +70,13 @@ class CostOrder(object):
             except t.Preempted:
                 raise
             except Exception as exc:  # noqa: BLE001 - any failure of the service: straight lines, logged once
-                if not self._warned:
+                if not getattr(self.primary, 'fallback_logged', False):     # once per PathLengths object
                     log.warning('executive: path lengths unavailable (%s): Euclidean distances for the cost order',
                                 exc)
-                    self._warned = True
+                    try:
+                        self.primary.fallback_logged = True
+                    except AttributeError:
+                        pass
                 out = None
         if out is None:
             out = self.fallback.lengths(start, goals, level, levels)

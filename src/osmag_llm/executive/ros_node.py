@@ -306,6 +306,8 @@ class ExecutiveNode(object):
 
 
 def main(argv=None):
+    from osmag_llm.llm.venv import add_workspace_venv
+    add_workspace_venv()        # the sweep's room typing needs the offline model's packages (.ws/venv)
     rospy.init_node(NODE_NAME)
     try:
         node = ExecutiveNode()

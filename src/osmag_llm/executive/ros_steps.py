@@ -307,23 +307,24 @@ class RosDetector(Detector):
         from osmag_llm.msg import DetectObjectAction
         self.action = action
         self.client = actionlib.SimpleActionClient(action, DetectObjectAction)
+        self.watcher = actionlib.SimpleActionClient(action, DetectObjectAction)   # WATCH goals (own goal handles)
         self.wait_server_s = float(wait_server_s)
         self._watching = False
 
     # ---- WATCH on the way: the same action, mode 'watch'; a LOOK goal first ends the watch
     def watch_start(self, object_name, timeout_s):
         from osmag_llm.msg import DetectObjectGoal
-        if not self.client.wait_for_server(rospy.Duration(0.05)):
+        if not self.watcher.wait_for_server(rospy.Duration(0.05)):
             return False
-        self.client.send_goal(DetectObjectGoal(mode='watch', object=object_name, timeout_s=float(timeout_s)))
+        self.watcher.send_goal(DetectObjectGoal(mode='watch', object=object_name, timeout_s=float(timeout_s)))
         self._watching = True
         return True
 
     def watch_hit(self):
         import actionlib
-        if not self._watching or self.client.get_state() != actionlib.GoalStatus.SUCCEEDED:
+        if not self._watching or self.watcher.get_state() != actionlib.GoalStatus.SUCCEEDED:
             return None
-        r = self.client.get_result()
+        r = self.watcher.get_result()
         if r is None or not r.found:
             return None
         pos = (r.position.point.x, r.position.point.y, r.position.point.z) if r.position.header.frame_id else None
@@ -336,9 +337,9 @@ class RosDetector(Detector):
             return
         self._watching = False
         active = (actionlib.GoalStatus.PENDING, actionlib.GoalStatus.ACTIVE)
-        if self.client.get_state() in active:
-            self.client.cancel_goal()
-            _wait(lambda: self.client.get_state() not in active, 1.0, lambda: False)
+        if self.watcher.get_state() in active:
+            self.watcher.cancel_goal()
+            _wait(lambda: self.watcher.get_state() not in active, 1.0, lambda: False)
 
     def detect(self, object_name, look_hint, timeout_s, should_stop):
         import actionlib

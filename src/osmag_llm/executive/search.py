@@ -223,7 +223,8 @@ class SearchExecutive(object):
             self._progress(t.RETRIEVING, -1, res)
             self._check(stop, 'retrieval round %d' % rnd)
             req = RetrieveRequest(query, mode, stop.remaining(cfg.retrieve_timeout_s), self.current_level() or '',
-                                  sorted(st.tried), list(st.rooms_searched), round=rnd)
+                                  sorted(st.tried | st.other_level_rooms), list(st.rooms_searched),
+                                  max_rooms=cfg.later_round_rooms if rnd > 1 else 0, round=rnd)
             try:
                 answer = self.retriever.retrieve_round(req, stop)
             except t.Preempted:
@@ -296,6 +297,7 @@ class SearchExecutive(object):
                 v.status = t.SKIPPED_LEVEL
                 v.message = 'on level %s, the robot is on level %s' % (v.node.level, level)
                 st.other_level.append(v)
+                st.other_level_rooms.add(v.node.room_id)    # never asked for again (rooms the robot cannot reach)
                 continue
             self._progress(t.APPROACHING, first + i, res)
             self._check(stop, 'the approach pose of %s' % v.node.node_id)
@@ -541,6 +543,7 @@ class _State(object):
         self.rooms_arrived = set()  # rooms where it arrived at a node
         self.searched = []          # poses where a detection ran to the end
         self.other_level = []       # visits skipped: another level
+        self.other_level_rooms = set()  # their rooms (excluded from later rounds)
         self.last_pose = None
 
     def budget_spent(self, cfg, room_id=None, stop=None):
