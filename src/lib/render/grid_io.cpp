@@ -2,6 +2,8 @@
 #include "osmag_llm/render/grid_io.h"
 
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +13,12 @@
 #include <vector>
 
 #include <zlib.h>
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace osmag
 {
@@ -56,20 +64,126 @@ std::vector<uint8_t> imageBytes(const Grid& grid)
   return out;
 }
 
-void writeWhole(const std::string& path, const std::string& bytes)
+// ---- atomic files: every output goes through a temp file in the same directory and a rename.
+// Temp files are named .<name>.osmag-tmp.<pid>.<n>; those of dead processes are removed after a successful write.
+const char* const kTmpTag = ".osmag-tmp.";
+
+// Fault hook of the kill tests (test_render_atomic.py): OSMAG_RENDER_KILL_AT=<step> SIGKILLs the process right
+// after that step of writeMapServer.
+void faultPoint(int step)
 {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f)
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed)
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  const char* at = std::getenv("OSMAG_RENDER_KILL_AT");
+  if (at && std::atoi(at) == step)
+    ::raise(SIGKILL);
+}
+
+std::string tempName(const std::string& path)
+{
+  static unsigned counter = 0;
+  return dirName(path) + "/." + baseName(path) + kTmpTag + std::to_string(static_cast<long>(::getpid())) + "." +
+         std::to_string(++counter);
+}
+
+[[noreturn]] void ioFail(const std::string& what, const std::string& path, int err)
+{
+  throw std::runtime_error("cannot write " + path + ": " + what + std::strerror(err));
+}
+
+void writeNew(const std::string& path, const std::string& bytes)
+{
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0)
+    ioFail("", path, errno);
+  std::size_t done = 0;
+  while (done < bytes.size())
+  {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+    {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(path.c_str());
+      ioFail("", path, e);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+  {
+    const int e = errno;
+    ::unlink(path.c_str());
+    ioFail("", path, e);
+  }
+}
+
+void renameTo(const std::string& from, const std::string& to)
+{
+  if (::rename(from.c_str(), to.c_str()) != 0)
+  {
+    const int e = errno;
+    ::unlink(from.c_str());
+    ioFail("rename failed: ", to, e);
+  }
+}
+
+void syncDir(const std::string& path)
+{
+  const int fd = ::open(dirName(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0)
+  {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Removes .<name>.osmag-tmp.<pid>.* of processes that no longer run (left by a kill).
+void cleanStaleTemps(const std::string& path)
+{
+  const std::string stem = "." + baseName(path) + kTmpTag;
+  DIR* d = ::opendir(dirName(path).c_str());
+  if (!d)
+    return;
+  std::vector<std::string> stale;
+  while (const dirent* e = ::readdir(d))
+  {
+    const std::string name = e->d_name;
+    if (name.compare(0, stem.size(), stem) != 0)
+      continue;
+    const long pid = std::strtol(name.c_str() + stem.size(), nullptr, 10);
+    if (pid > 0 && pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      stale.push_back(dirName(path) + "/" + name);
+  }
+  ::closedir(d);
+  for (const std::string& f : stale)
+    ::unlink(f.c_str());
+}
+
+void writeAtomic(const std::string& path, const std::string& bytes)
+{
+  const std::string tmp = tempName(path);
+  writeNew(tmp, bytes);
+  renameTo(tmp, path);
+  syncDir(path);
+  cleanStaleTemps(path);
+}
+
+std::string yamlText(const Grid& grid, const std::string& image)
+{
+  char yaml[256];
+  std::snprintf(yaml, sizeof(yaml),
+                "resolution: %.9g\norigin: [%.9g, %.9g, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                "free_thresh: 0.196\nmode: trinary\n",
+                grid.spec.resolution, grid.spec.origin_x, grid.spec.origin_y);
+  return "image: " + image + "\n" + yaml;
 }
 }  // namespace
 
 MapServerFiles writeMapServer(const Grid& grid, const std::string& prefix)
 {
+  // The pair is replaced so that after a kill at any point the YAML names a complete PGM of its own render (the old
+  // pair, or the new one). Order: (1) new PGM -> temp T; (2) YAML naming T -> PREFIX.yaml; (3) a second name of T
+  // (hard link, else a copy) -> PREFIX.pgm; (4) YAML naming PREFIX.pgm -> PREFIX.yaml; (5) T removed.
   MapServerFiles files;
   files.pgm = prefix + ".pgm";
   files.yaml = prefix + ".yaml";
@@ -77,13 +191,38 @@ MapServerFiles writeMapServer(const Grid& grid, const std::string& prefix)
   std::string pgm = "P5\n# osmag_render\n" + std::to_string(grid.spec.width) + " " +
                     std::to_string(grid.spec.height) + "\n255\n";
   pgm.append(reinterpret_cast<const char*>(img.data()), img.size());
-  writeWhole(files.pgm, pgm);
-  char yaml[512];
-  std::snprintf(yaml, sizeof(yaml),
-                "image: %s\nresolution: %.9g\norigin: [%.9g, %.9g, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
-                "free_thresh: 0.196\nmode: trinary\n",
-                baseName(files.pgm).c_str(), grid.spec.resolution, grid.spec.origin_x, grid.spec.origin_y);
-  writeWhole(files.yaml, yaml);
+  const std::string t = tempName(files.pgm);
+  writeNew(t, pgm);
+  faultPoint(1);
+  try
+  {
+    const std::string y1 = tempName(files.yaml);
+    writeNew(y1, yamlText(grid, baseName(t)));
+    renameTo(y1, files.yaml);
+    syncDir(files.yaml);
+    faultPoint(2);
+    const std::string p2 = tempName(files.pgm);
+    if (::link(t.c_str(), p2.c_str()) != 0)
+      writeNew(p2, pgm);
+    renameTo(p2, files.pgm);
+    syncDir(files.pgm);
+    faultPoint(3);
+    const std::string y2 = tempName(files.yaml);
+    writeNew(y2, yamlText(grid, baseName(files.pgm)));
+    renameTo(y2, files.yaml);
+    syncDir(files.yaml);
+    faultPoint(4);
+  }
+  catch (...)
+  {
+    ::unlink(t.c_str());
+    throw;
+  }
+  ::unlink(t.c_str());
+  syncDir(files.pgm);
+  faultPoint(5);
+  cleanStaleTemps(files.pgm);
+  cleanStaleTemps(files.yaml);
   return files;
 }
 
@@ -132,7 +271,7 @@ void writePng(const Grid& grid, const std::string& path)
   putChunk(png, "IHDR", ihdr);
   putChunk(png, "IDAT", std::string(reinterpret_cast<const char*>(z.data()), zlen));
   putChunk(png, "IEND", std::string());
-  writeWhole(path, png);
+  writeAtomic(path, png);
 }
 
 Grid readMapServer(const std::string& yaml_path)

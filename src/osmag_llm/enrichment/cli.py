@@ -8,6 +8,7 @@ import os
 import sys
 
 from .instances import DEFAULT_STRUCTURAL, InstanceFilter
+from ..cli.numbers import max_mb
 
 log = logging.getLogger("osmag_llm.enrichment")
 
@@ -53,7 +54,7 @@ def add_parser(sub) -> None:
     g.add_argument("--dry-run", action="store_true", help="do everything but write")
     g.add_argument("--json", action="store_true", help="print the report as JSON")
     g.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
-    sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.add_argument("--max-mb", type=max_mb, default=200.0, help="refuse map files larger than this (default 200)")
     sp.set_defaults(fn=cmd_enrich)
 
 

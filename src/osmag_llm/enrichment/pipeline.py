@@ -293,5 +293,5 @@ def write_result(m: OsmagMap, out_path: str, dry_run: bool = False) -> OsmagMap:
     data = tree_to_bytes(m.tree)
     reloaded = load_map_bytes(data, out_path)
     if not dry_run:
-        write_atomic(out_path, data)
+        write_atomic(out_path, data, mode_from=m.path)
     return reloaded

@@ -2,6 +2,7 @@
 import logging
 import os
 import sys
+from ..cli.numbers import max_mb
 
 
 def add_parser(sub) -> None:
@@ -26,7 +27,7 @@ def add_parser(sub) -> None:
     sp.add_argument("--base-url", help="OpenAI-compatible server, e.g. http://localhost:11434/v1")
     sp.add_argument("--model", help="LLM model name")
     sp.add_argument("--api-key-env", help="environment variable holding the API key (default OPENAI_API_KEY)")
-    sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.add_argument("--max-mb", type=max_mb, default=200.0, help="refuse map files larger than this (default 200)")
     sp.add_argument("-q", "--quiet", action="store_true", help="print only the summary table, not the misses")
     sp.set_defaults(fn=cmd_eval)
 

@@ -6,6 +6,7 @@ that declares entities is refused (billion laughs).  Files over ``max_bytes`` ar
 import os
 import stat
 import tempfile
+from typing import Optional
 
 from lxml import etree
 
@@ -96,22 +97,70 @@ def _file_kind(mode: int) -> str:
     return "not a regular file"
 
 
-def write_atomic(path: str, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same directory and an atomic rename."""
+TMP_TAG = ".osmag-tmp."
+
+
+def _umask_mode() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _clean_stale_temps(path: str) -> None:
+    """Removes ``.<name>.osmag-tmp.<pid>.*`` files of processes that no longer run (left by a kill)."""
     d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".%s." % os.path.basename(path), suffix=".tmp", dir=d)
+    stem = ".%s%s" % (os.path.basename(path), TMP_TAG)
+    try:
+        names = os.listdir(d)
+    except OSError:
+        return
+    for name in names:
+        if not name.startswith(stem):
+            continue
+        try:
+            pid = int(name[len(stem):].split(".", 1)[0])
+        except ValueError:
+            continue
+        if pid == os.getpid() or pid <= 0:
+            continue
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            try:
+                os.unlink(os.path.join(d, name))
+            except OSError:
+                pass
+        except OSError:
+            pass   # alive under another user
+
+
+def write_atomic(path: str, data: bytes, mode_from: Optional[str] = None) -> None:
+    """Write ``data`` to ``path`` via a temporary file in the same directory and an atomic rename.
+
+    Mode: that of the file replaced; for a new file, that of ``mode_from`` (e.g. the input map) when given, else
+    0666 minus the umask (as ``open`` would give; mkstemp's 0600 is not kept).  Temp files of killed earlier writes
+    to the same path are removed after the rename."""
+    d = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".%s%s%d." % (os.path.basename(path), TMP_TAG, os.getpid()), suffix=".tmp",
+                               dir=d)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         if os.path.exists(path):
-            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
+            mode = os.stat(path).st_mode & 0o7777
+        elif mode_from and os.path.exists(mode_from):
+            mode = os.stat(mode_from).st_mode & 0o777
+        else:
+            mode = _umask_mode()
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    _clean_stale_temps(path)
 
 
 def tree_to_bytes(tree) -> bytes:
