@@ -8,6 +8,7 @@ Exit 0 when every screenshot was taken and every object was found.
 """
 import argparse
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -141,7 +142,11 @@ def main(argv=None):
     write_launch(lf, nav)
     port = free_port()
     os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % port
-    os.environ.setdefault('ROS_HOME', os.path.join(ROOT, '.ws', 'ros_home'))
+    # a fresh ROS_HOME: the executive's observation memory (sim_demo.launch) starts empty, as on a first run
+    ros_home = os.path.join(ROOT, '.ws', 'ros_home', 'rviz_check')
+    shutil.rmtree(ros_home, ignore_errors=True)
+    os.makedirs(ros_home)
+    os.environ['ROS_HOME'] = ros_home
     print('rviz_check: roslaunch -p %d %s (move_base: %s; log %s)'
           % (port, lf, 'osmag_navigator' if nav else 'waypoint stand-in', a.log))
     with open(a.log, 'w') as log_f:
