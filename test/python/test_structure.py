@@ -311,6 +311,17 @@ def test_one_definition(concept, py_sources):
     assert not elsewhere, "%s is defined again outside %s: %s" % (concept, home, elsewhere)
 
 
+# package paths from __file__ inside the package: only the resource locator (scripts and tools may find the checkout)
+FILE_PATHS_ALLOWED = {"src/osmag_llm/evaluation/sim_search_cli.py": 10}
+
+
+def test_package_paths_only_from_the_locator(py_sources):
+    bad = sorted(p for p, text in py_sources.items()
+                 if p.startswith("src/osmag_llm/") and p != "src/osmag_llm/resources.py"
+                 and p not in FILE_PATHS_ALLOWED and re.search(r"\b__file__\b", text))
+    assert not bad, "package paths computed from __file__ (use osmag_llm.resources): %s" % bad
+
+
 # C++: function -> its home; other .cpp files defining a function of that name are listed with their issue.
 CPP_HOMES = {
     "sameLevel": "src/lib/map/levels.cpp",
