@@ -66,7 +66,8 @@ def table_for(run_dirs, title):
             first += " (stale node returned: %s)" % _stat([x["stale"] for x in r])
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             TITLES[k] if k != "all" else "**all**", n, first, _stat([x["at3"] for x in r]),
-            _stat([x["sr"] for x in e]), _stat([x["spl"] for x in e], False), _stat([x["dir"] for x in e]),
+            _stat([x["sr"] for x in e]), _stat([x["spl"] for x in e], False),
+            _stat([x["dir"] for x in e]) + (" (n %.0f)" % (sum(x["dir_n"] for x in e) / len(e)) if e else ""),
             _stat([x["nodes_visited"] for x in e], False), _stat([x["sr"] for x in s]),
             _stat([x["spl"] for x in s], False)))
     skipped = {}
