@@ -26,9 +26,67 @@ def add_parser(sub) -> None:
     sp.add_argument("--max-rooms", type=int, default=0, help="0 = config default (3)")
     sp.add_argument("--max-nodes", type=int, default=0, help="nodes per room; 0 = config default (3)")
     sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.add_argument("--robot-level", default="", help="the robot's level (its rooms first; a floor in the query wins)")
+    sp.add_argument("--exclude", action="append", default=[], metavar="ID",
+                    help="stable node id never to answer (repeatable)")
+    sp.add_argument("--searched", action="append", default=[], metavar="ROOM_ID",
+                    help="stable id of a room already searched: ranked lower (repeatable)")
+    sp.add_argument("--timeout", type=float, default=0.0,
+                    help="whole request in seconds (0 = request_timeout_s); the offline fallback's time is kept")
     sp.add_argument("--json", action="store_true", help="print the whole result as JSON")
     sp.add_argument("-v", "--verbose", action="store_true", help="log what the retriever does")
     sp.set_defaults(fn=cmd_retrieve)
+    add_rooms_parser(sub)
+
+
+def add_rooms_parser(sub) -> None:
+    sp = sub.add_parser("rooms", help="each room's types with probabilities (offline room typing)",
+                        description="List each room of a map with its most likely room types and their "
+                                    "probabilities, from its name, usage tag, description, objects and viewpoint "
+                                    "items (osmag_llm.retrieval.room_typing; needs the offline model).")
+    sp.add_argument("map", help="semantic-osmAG .osm file")
+    sp.add_argument("--top", type=int, default=3, help="types per room (default 3)")
+    sp.add_argument("--json", action="store_true", help="print JSON: [{room_id, name, levels, types: {type: p}}]")
+    sp.add_argument("--model-dir", help="offline model directory (model.onnx + tokenizer.json)")
+    sp.add_argument("--cache-dir", help="embedding cache directory ('none' = memory only)")
+    sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.set_defaults(fn=cmd_rooms)
+
+
+def cmd_rooms(args) -> int:
+    from ..llm.venv import add_workspace_venv
+    add_workspace_venv()
+    from ..map import load_map
+    from .config import RetrievalConfig
+    from .embedder import ModelDirError
+    from .retriever import Retriever
+    if not 1 <= args.top <= 30:
+        sys.stderr.write("osmag rooms: error: --top must be in 1..30, got %d\n" % args.top)
+        return 1
+    d = {"response_cache": False}
+    for key, val in (("model_dir", args.model_dir), ("cache_dir", args.cache_dir)):
+        if val:
+            d[key] = val
+    m = load_map(args.map, max_bytes=int(args.max_mb * 1024 * 1024))
+    try:
+        off = Retriever(m, RetrievalConfig.from_dict(d)).offline()
+    except ModelDirError as e:
+        sys.stderr.write("osmag rooms: error: offline model unavailable: %s\n" % e)
+        return 1
+    rows = []
+    for i, a in enumerate(off.rooms):
+        ev = off.typing.evidence[i]
+        rows.append({"room_id": a.sid, "name": a.name, "levels": list(a.levels),
+                     "types": dict((t, round(p, 3)) for t, p in off.typing.top(i, args.top)),
+                     "named": ev["named"], "described": ev["described"], "items": ev["items"]})
+    if args.json:
+        print(json.dumps(rows, indent=1))
+        return 0
+    for r in rows:
+        src = "named" if r["named"] else ("described" if r["described"] else "inferred")
+        print("%-9s %-28s L%-5s %-9s %s" % (r["room_id"], r["name"][:28], ";".join(r["levels"]), src,
+                                            ", ".join("%s %.2f" % (t, p) for t, p in r["types"].items())))
+    return 0
 
 
 def cmd_retrieve(args) -> int:
@@ -53,7 +111,9 @@ def cmd_retrieve(args) -> int:
         d["chat"] = chat
     cfg = RetrievalConfig.from_dict(d)
     m = load_map(args.map, max_bytes=int(args.max_mb * 1024 * 1024))
-    res = Retriever(m, cfg).retrieve(args.query, max_rooms=args.max_rooms, max_nodes=args.max_nodes)
+    res = Retriever(m, cfg).retrieve(args.query, max_rooms=args.max_rooms, max_nodes=args.max_nodes,
+                                     robot_level=args.robot_level, exclude=args.exclude, searched=args.searched,
+                                     timeout_s=args.timeout)
     if args.json:
         print(json.dumps(res.to_dict(), indent=1))
     else:
@@ -84,5 +144,8 @@ def print_result(res) -> None:
         print("   #%d %-9s %-8s %-40s (%.2f, %.2f)" % (n.rank, n.kind, n.node_id, label, n.x, n.y))
     if res.reasoning:
         print("reasoning: %s" % res.reasoning)
-    if res.message:
-        print("note: %s" % res.message)
+    notes = list(res.notes or [])
+    if res.message and res.message not in notes:
+        notes.insert(0, res.message)
+    for n in notes:
+        print("note: %s" % n)

@@ -35,6 +35,7 @@ def to_response(res, frame_id: str, stamp=None):
     out.latency_s = float(res.latency_s)
     out.outcome = int(res.outcome)
     out.message = res.message
+    out.notes = [str(n) for n in (res.notes or [])]
     return out
 
 
@@ -178,7 +179,9 @@ class RetrievalServer:
         import rospy
         from osmag_llm.retrieval.result import BACKEND_ERROR, RetrievalResult
         try:
-            res = self.retriever.retrieve(req.query, req.mode, int(req.max_rooms), int(req.max_nodes_per_room))
+            res = self.retriever.retrieve(req.query, req.mode, int(req.max_rooms), int(req.max_nodes_per_room),
+                                          robot_level=req.robot_level, exclude=list(req.exclude_node_ids),
+                                          searched=list(req.searched_room_ids), timeout_s=float(req.timeout_s))
         except Exception as e:  # noqa: BLE001 (the service must answer, whatever happened)
             rospy.logerr("retrieval_server: query '%s' failed: %s: %s", req.query, type(e).__name__, e)
             res = RetrievalResult(query=req.query, outcome=BACKEND_ERROR, message="%s: %s" % (type(e).__name__, e))

@@ -46,6 +46,9 @@ ANSWER_SCHEMA = {
 }
 
 
+REASONING_MAX_CHARS = 300   # bounded, so a constrained decoder cannot ramble past max_tokens
+
+
 def response_schema(max_rooms: int, max_nodes: int, with_nodes: bool = True,
                     rooms: Optional[Dict[str, List[str]]] = None) -> Dict[str, Any]:
     """The schema sent as ``response_format`` (structured output; servers with guided decoding enforce it).
@@ -74,8 +77,8 @@ def response_schema(max_rooms: int, max_nodes: int, with_nodes: bool = True,
     else:
         item = {"anyOf": [room_entry([r], rooms[r]) for r in sorted(rooms)]}
     return {"type": "object",
-            "properties": {"reasoning": {"type": "string"},
-                           "rooms": {"type": "array", "items": item, "minItems": 1, "maxItems": int(max_rooms)}},
+            "properties": {"rooms": {"type": "array", "items": item, "minItems": 1, "maxItems": int(max_rooms)},
+                           "reasoning": {"type": "string", "maxLength": REASONING_MAX_CHARS}},
             "required": ["reasoning", "rooms"], "additionalProperties": False}
 
 

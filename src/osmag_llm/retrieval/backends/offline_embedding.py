@@ -64,7 +64,7 @@ class OfflineParams:
     type_note_below: float = 0.35  # a named room type that no room has with at least this probability -> a note
     purpose_weight: float = 0.4    # times P(purpose types | room) for a purpose phrasing ("I want to toast ...")
     specificity_weight: float = 0.03   # malus of a viewpoint listing the object late or among many items
-    searched_penalty: float = 1.0  # malus of rooms already searched (searched_room_ids)
+    searched_penalty: float = 0.6  # malus of rooms already searched (searched_room_ids)
     level_bonus: float = 0.1       # bonus of rooms on the robot's level (when the query names no floor)
 
 
@@ -284,7 +284,7 @@ class OfflineRetriever:
                 elif nw and (re.search(r"(?<![a-z0-9])" + re.escape(pw) + r"(?![a-z0-9])", nw)
                              or re.search(r"(?<![a-z0-9])" + re.escape(nw) + r"(?![a-z0-9])", pw)):
                     hits[i] = max(hits.get(i, 0.0), 0.9)
-            if ptype is not None and not any(w >= 1.0 for w in hits.values()):
+            if ptype is not None:
                 accept_room(pq, start, phrase)
                 col = self.ptype[:, self.types.index(ptype)]
                 if float(col.max()) < self.p.type_note_below:
@@ -301,12 +301,14 @@ class OfflineRetriever:
                     for i in np.nonzero(sims >= max(self.p.room_phrase_min_sim, best - 0.05))[0]:
                         hits[int(i)] = 0.8 * float(sims[i]) / best
                 elif not len(self._node_flat) or float((self.vecs[self._node_flat] @ e).max()) < 0.7:
-                    unmatched.append(phrase)
+                    unmatched.append((start, phrase))
             if hits:
                 accept_room(pq, start, phrase)
                 return hits, None
         reject_rooms(pq)
-        for ph in unmatched[-1:]:
+        for start, ph in unmatched[-1:]:   # a place that is no room and no object: out of the object text
+            accept_room(pq, start, ph)
+            pq.room_phrase = ""
             notes.append("room phrase '%s' matches no room name or room type; searched every room" % ph)
         return {}, None
 
