@@ -8,13 +8,18 @@ package (``<2.3`` so it installs on the robot's Python 3.8).  ROS-free; shared b
 
 Behaviour:
 
-- The API key is read from the environment variable named by ``ChatConfig.api_key_env`` at each client creation; it
-  is never stored in the config, never logged and never put into exception messages.  When the variable is unset or
-  empty the dummy key ``EMPTY`` is used (local servers ignore it; a server that needs one answers 401, reported as
-  :class:`ChatHTTPError` naming the variable).
+- The API key comes from the key file ``ChatConfig.api_key_file`` when it exists (refused when group- or
+  world-readable), else from the environment variable named by ``ChatConfig.api_key_env``, at each client creation
+  (:mod:`.keys`); it is never stored in the config, never logged, and redacted from every text that leaves the
+  client (answer text, raw body, exception and log messages), should a server echo it.  No key at all: the dummy
+  ``EMPTY`` (local servers ignore it; a server that needs one answers 401, reported as :class:`ChatHTTPError`).
+- Each attempt is bounded in total time (every socket operation cut to the attempt's timeout: a server dripping a
+  byte per second cannot stretch it) and in size (``max_response_bytes`` on the wire and after gzip/deflate
+  decoding): :mod:`.bounded_http`.
 - ``response_format``: ``json_schema`` (or ``auto``) sends the schema as OpenAI structured output when one is given;
   when the server rejects it with HTTP 400 the client downgrades to ``json_object``, then to plain text, and remembers
-  the level once a downgraded request succeeded (any 400 counts as a rejection; after plain text it is raised).  ``json_object`` starts at that level; ``text`` never sends ``response_format``.
+  the level once a downgraded request succeeded (any 400 counts as a rejection; after plain text it is raised).
+  ``json_object`` starts at that level; ``text`` never sends ``response_format``.
 - Timeouts, connection errors, HTTP 429 and 5xx are retried ``max_retries`` times with exponential backoff
   (``retry_backoff_s * 2**n``); other HTTP errors are raised at once.
 """
@@ -26,10 +31,10 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
 
 from .images import image_content_part  # noqa: F401  (re-exported)
+from .keys import DUMMY_KEY, KeyFileError, redact, redact_obj, resolve_key
 
 log = logging.getLogger("osmag_llm.llm")
 
-DUMMY_KEY = "EMPTY"
 RESPONSE_FORMATS = ("json_schema", "json_object", "text", "auto")
 _LADDER = ["json_schema", "json_object", "text"]
 
@@ -59,6 +64,8 @@ class ChatConfig:
     base_url: str = "https://api.openai.com/v1"
     model: str = "gpt-4o-mini"
     api_key_env: str = "OPENAI_API_KEY"     # name of the environment variable holding the key (never the key)
+    api_key_file: str = ""                  # file holding the key (mode 0600); used first when it exists
+    max_response_bytes: int = 8 * 1024 * 1024   # a larger body (raw or decoded) is refused
     temperature: float = 0.0
     timeout_s: float = 30.0                 # per attempt
     max_retries: int = 2                    # extra attempts on timeouts / connection errors / 429 / 5xx
@@ -80,6 +87,10 @@ class ChatConfig:
             raise ValueError("ChatConfig.timeout_s must be > 0, got %r" % self.timeout_s)
         if self.max_retries < 0:
             raise ValueError("ChatConfig.max_retries must be >= 0, got %r" % self.max_retries)
+        if not (self.timeout_s < 1e6):
+            raise ValueError("ChatConfig.timeout_s must be finite and < 1e6 s, got %r" % self.timeout_s)
+        if not 1024 <= self.max_response_bytes <= 1 << 30:
+            raise ValueError("ChatConfig.max_response_bytes must be in [1024, 2^30], got %r" % self.max_response_bytes)
 
     @classmethod
     def from_dict(cls, d: Dict[str, Any]) -> "ChatConfig":
@@ -90,7 +101,7 @@ class ChatConfig:
             raise ValueError("unknown chat config key(s): %s (known: %s)" % (", ".join(bad), ", ".join(sorted(known))))
         kw = dict(d)
         for k, conv in (("temperature", float), ("timeout_s", float), ("retry_backoff_s", float),
-                        ("max_retries", int)):
+                        ("max_retries", int), ("max_response_bytes", int)):
             if k in kw:
                 try:
                     kw[k] = conv(kw[k])
@@ -125,12 +136,23 @@ def api_key_from_env(var: str) -> str:
     return v.strip() or DUMMY_KEY
 
 
+def _too_large(e: BaseException) -> bool:
+    from .bounded_http import ResponseTooLarge
+    while e is not None:
+        if isinstance(e, ResponseTooLarge):
+            return True
+        e = e.__cause__ or e.__context__
+    return False
+
+
 class OpenAIChat:
     """Chat completions against one OpenAI-compatible server.  Thread-safe for sequential use per thread."""
 
     def __init__(self, cfg: ChatConfig):
         self.cfg = cfg
         self._client = None
+        self._transport = None
+        self._key = DUMMY_KEY             # kept only to redact it; never logged
         self._client_key_hash = None  # type: Optional[int]
         self._format = None  # type: Optional[str]   # remembered level after a downgrade
 
@@ -141,14 +163,25 @@ class OpenAIChat:
     # ---- internals -----------------------------------------------------------------------------------------------
     def _get_client(self):
         openai = _import_openai()
-        key = api_key_from_env(self.cfg.api_key_env)
+        try:
+            key, source = resolve_key(self.cfg.api_key_file, self.cfg.api_key_env)
+        except KeyFileError as e:
+            raise ChatError("chat: %s" % e) from None
         kh = hash(key)
         if self._client is None or kh != self._client_key_hash:
+            import httpx
+            from .bounded_http import BoundedTransport
             if key == DUMMY_KEY:
-                log.debug("chat: $%s not set; using a dummy key (fine for local servers)", self.cfg.api_key_env)
+                log.debug("chat: no key file and $%s not set; using a dummy key (fine for local servers)",
+                          self.cfg.api_key_env)
+            else:
+                log.debug("chat: API key from %s", source)
+            self._transport = BoundedTransport(max_bytes=self.cfg.max_response_bytes)
+            http = httpx.Client(transport=self._transport, timeout=self.cfg.timeout_s, follow_redirects=False)
             self._client = openai.OpenAI(base_url=self.cfg.base_url, api_key=key, timeout=self.cfg.timeout_s,
-                                         max_retries=0)
+                                         max_retries=0, http_client=http)
             self._client_key_hash = kh
+            self._key = key
         return self._client
 
     def _start_level(self, json_schema: Optional[dict]) -> str:
@@ -171,7 +204,7 @@ class OpenAIChat:
         return None
 
     def _short(self, e: BaseException) -> str:
-        return _short(e, self.cfg.api_key_env)
+        return _short(e, self.cfg.api_key_env, key=self._key)
 
     def _describe(self) -> str:
         return "%s (model %s)" % (self.cfg.base_url, self.cfg.model)
@@ -209,11 +242,15 @@ class OpenAIChat:
             if self.cfg.extra_body:
                 kw["extra_body"] = dict(self.cfg.extra_body)
             try:
-                resp = client.chat.completions.create(**kw)
+                with self._transport.deadline(time.monotonic() + kw.get("timeout", self.cfg.timeout_s)):
+                    resp = client.chat.completions.create(**kw)
             except openai.APITimeoutError:
                 err = ChatTimeout("chat: no answer from %s within %.1f s" % (self._describe(),
                                                                               kw.get("timeout", self.cfg.timeout_s)))
             except openai.APIConnectionError as e:
+                if _too_large(e):
+                    raise ChatBadResponse("chat: %s sent a body over max_response_bytes (%d bytes)"
+                                          % (self._describe(), self.cfg.max_response_bytes)) from None
                 err = ChatHTTPError("chat: cannot reach %s: %s" % (self._describe(), self._short(e)), 0)
             except openai.APIStatusError as e:
                 status = int(getattr(e, "status_code", 0) or 0)
@@ -257,7 +294,8 @@ class OpenAIChat:
 
     def _reply(self, resp, t0: float, level: str, attempts: int) -> ChatReply:
         if isinstance(resp, str):  # openai returns the text when the body is not JSON
-            raise ChatBadResponse("chat: %s sent a body that is not JSON: %r" % (self._describe(), resp[:120]))
+            raise ChatBadResponse("chat: %s sent a body that is not JSON: %r"
+                                  % (self._describe(), redact(resp[:120], self._key)))
         try:
             choices = resp.choices
         except AttributeError:
@@ -272,12 +310,13 @@ class OpenAIChat:
         tin = int(getattr(usage, "prompt_tokens", 0) or 0) if usage is not None else 0
         tout = int(getattr(usage, "completion_tokens", 0) or 0) if usage is not None else 0
         try:
-            raw = resp.model_dump()
+            raw = redact_obj(resp.model_dump(), self._key)
         except Exception:  # noqa: BLE001 (raw is informative only)
             raw = {}
-        return ChatReply(text=str(text), tokens_in=tin, tokens_out=tout, latency_s=time.monotonic() - t0,
-                         model=str(getattr(resp, "model", "") or self.cfg.model), raw=raw, response_format=level,
-                         attempts=attempts)
+        return ChatReply(text=redact(str(text), self._key), tokens_in=tin, tokens_out=tout,
+                         latency_s=time.monotonic() - t0,
+                         model=redact(str(getattr(resp, "model", "") or self.cfg.model), self._key), raw=raw,
+                         response_format=level, attempts=attempts)
 
     def list_models(self) -> List[str]:
         """``GET /models`` (a cheap reachability check)."""
@@ -288,10 +327,9 @@ class OpenAIChat:
             raise ChatError("chat: cannot list models of %s: %s" % (self.cfg.base_url, self._short(e)))
 
 
-def _short(e: BaseException, key_env: str, limit: int = 200) -> str:
+def _short(e: BaseException, key_env: str, limit: int = 200, key: str = "") -> str:
     """One line of an exception's text, with the API key (should a server echo it) redacted."""
     s = " ".join(str(e).split())
-    key = os.environ.get(key_env, "").strip() if key_env else ""
-    if key and len(key) > 3:
-        s = s.replace(key, "***")
+    for k in (key, os.environ.get(key_env, "").strip() if key_env else ""):
+        s = redact(s, k)
     return s if len(s) <= limit else s[:limit] + "..."
