@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Retrieval benchmark (issue 5): offline query latency on a generated 1000-node map, cold start, and prompt tokens
-of the simplified map vs the raw .osm file for each test map and ../shared/maps/*.osm.
+"""Retrieval benchmark (issues 5, 12): offline query latency on a generated 1800-node map (query embedding
+included: every query is embedded anew), cold start, and prompt tokens of the simplified map vs the raw .osm file
+for each test map and ../shared/maps/*.osm.
 
-    OPENBLAS_NUM_THREADS=1 .ws/venv/bin/python bench/bench_retrieval.py [--nodes 1000] [--queries 200] [--json]
+    OPENBLAS_NUM_THREADS=1 .ws/venv/bin/python bench/bench_retrieval.py [--nodes 1800] [--queries 200] [--json]
                                                                           [--check]
 
-``--check`` exits 1 when a goal is missed: warm offline query <= 50 ms (median and p95), simplified map >= 10x
+``--check`` exits 1 when a goal is missed: warm offline query <= 10 ms (median and mean), simplified map >= 10x
 fewer tokens than the .osm for every test map with semantic content (the generated latency map is synthetic —
 4-vertex rooms, no passages, 30 % viewpoints — and only reported).  Figures go to docs/retrieval.md.
 """
@@ -116,7 +117,7 @@ def _load() -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--nodes", type=int, default=1000)
+    ap.add_argument("--nodes", type=int, default=1800)
     ap.add_argument("--queries", type=int, default=200)
     ap.add_argument("--model-dir", default="")
     ap.add_argument("--json", action="store_true")
@@ -156,8 +157,8 @@ def main(argv=None) -> int:
                                                                r["ratio"]))
     if args.check:
         bad = []
-        if off["warm_query_ms_median"] > 50 or off["warm_query_ms_p95"] > 50:
-            bad.append("warm offline query over 50 ms")
+        if off["warm_query_ms_median"] > 10 or off["warm_query_ms_mean"] > 10:
+            bad.append("warm offline query over 10 ms")
         for r in tok:   # the generated latency map is synthetic (see docs/retrieval.md): informational only
             if "error" not in r and r["semantic_nodes"] > 0 and r["ratio"] < 10 and not r.get("synthetic"):
                 bad.append("%s: only %.1fx fewer tokens" % (r["map"], r["ratio"]))

@@ -197,3 +197,20 @@ def test_strip_cli_prints_the_prompt_map(capsys):
     from osmag_llm.cli.main import main
     assert main(["strip", DEMO]) == 0
     assert capsys.readouterr().out == simplified_map(load_map(DEMO))
+
+
+def test_estimate_bound_against_cl100k(demo):
+    """The Python 3.8 estimate: within 8 % of cl100k, and estimate * ESTIMATE_MARGIN never below it (docs)."""
+    import glob
+    if not tokens.method().startswith("tiktoken"):
+        pytest.skip("tiktoken(-offline) absent: nothing to compare the estimate with")
+    texts = [simplified_map(demo), simplified_map(demo, with_nodes=False), open(DEMO, encoding="utf-8").read(),
+             simplified_map(load_map(HOME))]
+    shared = os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "maps")
+    for f in sorted(glob.glob(os.path.join(shared, "*.osm"))):
+        texts.append(simplified_map(load_map(f)))
+    for t in texts:
+        exact = tokens.count(t)
+        est = tokens.estimate_tokens(t)
+        assert abs(est - exact) <= 0.08 * exact + 2, (est, exact, t[:80])
+        assert int(est * tokens.ESTIMATE_MARGIN + 0.999) >= exact

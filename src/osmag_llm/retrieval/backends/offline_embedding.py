@@ -191,6 +191,13 @@ class OfflineRetriever:
         self._node_starts = np.array(starts, dtype=np.int64)
         self._node_room = np.array(node_room, dtype=np.int64)
         self._node_len = np.array([len(rows) for rows in node_rows], dtype=np.float32)
+        self._room_nodes = [np.nonzero(self._node_room == i)[0] for i in range(len(self.rooms))]
+        drooms = [i for i, rows in enumerate(room_rows) if rows]
+        self._desc_rooms = np.array(drooms, dtype=np.int64)
+        self._desc_flat = np.array([r for i in drooms for r in room_rows[i]], dtype=np.int64)
+        self._desc_starts = np.array(_starts([room_rows[i] for i in drooms]), dtype=np.int64)
+        self._type_flat = np.array([r for rows in self.type_rows for r in rows], dtype=np.int64)
+        self._type_starts = np.array(_starts(self.type_rows), dtype=np.int64)
         self._node_is_vp = np.array([s.kind != OBJECT for s in self.nodes], dtype=bool)
         self._node_vp_discount = np.array([0.0 if s.kind == OBJECT else self.p.viewpoint_discount
                                            for s in self.nodes], dtype=np.float32)
@@ -421,12 +428,11 @@ class OfflineRetriever:
         has_nodes = node_max > -1.0
         # rooms without (usable) nodes: their name/description stand in for the node evidence
         desc = np.zeros(R, dtype=np.float32)
-        for i, rows in enumerate(self.room_rows):
-            if rows:
-                desc[i] = float(sims[rows].max())
+        if len(self._desc_flat):
+            desc[self._desc_rooms] = np.maximum.reduceat(sims[self._desc_flat], self._desc_starts)
         name_s = sims[self.room_name_row]
         node_ev = np.where(has_nodes, node_max, np.maximum(desc, name_s) * 0.9)
-        plaus = np.array([float(sims[rows].max()) for rows in self.type_rows], dtype=np.float32)
+        plaus = np.maximum.reduceat(sims[self._type_flat], self._type_starts)
         plaus = plaus - plaus.mean()
         prior = self.ptype @ plaus
         # the better some node matches the object, the less descriptions and priors matter
@@ -445,10 +451,11 @@ class OfflineRetriever:
         if ctx.robot_level is not None:   # the chosen rooms on the robot's level first, then the others
             on = self._on_level(ctx.robot_level)[0]
             order = [i for i in order if on[i]] + [i for i in order if not on[i]]
-        # nodes per room: score, then stable id
+        # nodes per room (the chosen rooms only): score, then stable id
         by_room = {}  # type: Dict[int, List[Tuple[float, int]]]
-        for k in np.nonzero(node_ok)[0]:
-            by_room.setdefault(int(self._node_room[k]), []).append((float(node_s[k]), int(k)))
+        for i in order:
+            ks = self._room_nodes[i]
+            by_room[i] = [(float(node_s[k]), int(k)) for k in ks[node_ok[ks]]]
         choices = []
         for i in order:
             lst = sorted(by_room.get(i, []), key=lambda t: (-round(t[0], 6), self.nodes[t[1]].sid))[:max(1, max_nodes)]
@@ -514,6 +521,14 @@ class QueryContext:
 
 
 _DET = {"the", "a", "an", "my", "our", "some", "any"}
+
+
+def _starts(lists) -> List[int]:
+    out, k = [], 0
+    for x in lists:
+        out.append(k)
+        k += len(x)
+    return out
 
 
 def _num(lv: str) -> Optional[float]:

@@ -78,8 +78,8 @@ class OpenAIBackend:
         return self._rooms_text
 
     def one_stage_prompt_tokens(self, query: str, max_rooms: int, max_nodes: int) -> int:
-        return tokens.count(messages_text(one_stage_messages(self.prompts, self.map_text(), query, max_rooms,
-                                                             max_nodes)))
+        return tokens.count_upper(messages_text(one_stage_messages(self.prompts, self.map_text(), query, max_rooms,
+                                                                   max_nodes)))
 
     # ---- one question with validation and one retry -----------------------------------------------------------
     def id_enums(self, rooms: Optional[List[str]] = None) -> Optional[Dict[str, List[str]]]:
