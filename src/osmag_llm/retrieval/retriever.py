@@ -122,7 +122,7 @@ class Retriever:
             extra = json.dumps([ctx.robot_level, sorted(ctx.exclude), sorted(ctx.searched)])
             key = cache_key(q, self.map.content_hash, self.backend_id(), self.prompts.version,
                             (mode if self.cfg.backend != "offline" else "offline") + "|" + extra, max_rooms, max_nodes)
-            hit = self.cache.get(key)
+            hit = self.cache.get(key, self.ix)  # validated against the map like a fresh answer
             if hit is not None:
                 hit.cached = True
                 hit.tokens_in = hit.tokens_out = 0
