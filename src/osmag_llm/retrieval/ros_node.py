@@ -5,6 +5,8 @@ docs/retrieval.md.  A map / config that cannot be used ends the node with one FA
 """
 import sys
 
+from ..log_text import log_text
+
 NODE_NAME = "retrieval_server"
 SETTINGS = ("backend", "mode", "token_budget", "max_rooms", "max_nodes_per_room", "prompt_dir", "model_dir",
             "cache_dir", "response_cache", "fallback", "max_output_tokens", "chat", "offline")
@@ -183,9 +185,9 @@ class RetrievalServer:
                                           robot_level=req.robot_level, exclude=list(req.exclude_node_ids),
                                           searched=list(req.searched_room_ids), timeout_s=float(req.timeout_s))
         except Exception as e:  # noqa: BLE001 (the service must answer, whatever happened)
-            rospy.logerr("retrieval_server: query '%s' failed: %s: %s", req.query, type(e).__name__, e)
+            rospy.logerr("retrieval_server: query '%s' failed: %s: %s", log_text(req.query), type(e).__name__, e)
             res = RetrievalResult(query=req.query, outcome=BACKEND_ERROR, message="%s: %s" % (type(e).__name__, e))
-        rospy.loginfo("retrieval_server: '%s' -> %s (%s, %d nodes, %.0f ms%s%s)", req.query, res.outcome_name,
+        rospy.loginfo("retrieval_server: '%s' -> %s (%s, %d nodes, %.0f ms%s%s)", log_text(req.query), res.outcome_name,
                       res.backend, len(res.nodes), res.latency_s * 1000.0, ", cached" if res.cached else "",
                       ", FALLBACK" if res.fallback_used else "")
         stamp = rospy.Time.now()
