@@ -126,6 +126,29 @@ class DetectionTest(unittest.TestCase):
         self.assertEqual(res.views_checked, 1)
         self.assert_position(res)
 
+    def test_bad_goals_are_refused_before_anything_moves(self):
+        # before (issue #13): a NaN look hint became NaN head joint positions; unknown modes were searched as LOOK
+        nan, inf = float('nan'), float('inf')
+        cases = [dict(hint=('map', (nan, 0.0, 0.0))), dict(hint=('map', (1.0, inf, 0.0))),
+                 dict(pans=[0.0, nan]), dict(pans=[1e9]), dict(timeout_s=nan), dict(timeout_s=-1.0),
+                 dict(mode='lok')]
+        for kw in cases:
+            mode = kw.pop('mode', None)
+            before = len(self.trajectories)
+            if mode is None:
+                self.main.send('cup', **kw)
+            else:
+                goal = DetectObjectGoal(object='cup', mode=mode, pan_angles=PANS, timeout_s=5.0)
+                self.main.feedback = []
+                self.main.client.send_goal(goal, feedback_cb=lambda fb: self.main.feedback.append(fb))
+            state, res = self.main.wait(10.0)
+            self.assertEqual(state, GoalStatus.ABORTED, (kw, mode, res.message))
+            self.assertEqual(res.outcome, DetectObjectResult.BAD_GOAL, (kw, mode, res.message))
+            self.assertIn('bad goal', res.message)
+            self.assertEqual((res.views_checked, len(self.main.feedback)), (0, 0), (kw, mode))
+            rospy.sleep(0.2)
+            self.assertEqual(len(self.trajectories), before, 'the head was commanded for %s' % (kw or mode))
+
     def test_nowhere_is_not_found_after_all_views(self):
         state, res = self.main.run('teapot')
         self.assertEqual(state, GoalStatus.SUCCEEDED, res.message)

@@ -13,6 +13,8 @@ from osmag_llm.detection import outcome as oc
 from osmag_llm.detection.config import backend_options, load_config
 from osmag_llm.detection.debug_draw import draw
 from osmag_llm.detection.detector import Detector, create_detector
+from osmag_llm.detection.goal_check import goal_error
+from osmag_llm.detection.result import DetectionResult
 from osmag_llm.detection.search import DetectionSearch
 from osmag_llm.detection.verifier import Verifier, create_verifier
 from osmag_llm.resources import find_resource
@@ -162,6 +164,10 @@ class DetectionServer(object):
         self.debug_pub.publish(msg)
 
     def _execute(self, goal):
+        bad = self._refuse_bad_goal(goal)
+        if bad is not None:
+            self.server.set_aborted(result_msg(bad), bad.message)
+            return
         if hasattr(self.head, 'begin_goal'):
             self.head.begin_goal()
         hint = None
@@ -189,6 +195,16 @@ class DetectionServer(object):
             self.server.set_preempted(msg, result.message)
         else:
             self.server.set_aborted(msg, result.message)
+
+    @staticmethod
+    def _refuse_bad_goal(goal):
+        """A BAD_GOAL result for an unusable goal (detection/goal_check.py), before anything moves; else None."""
+        p = goal.look_hint.point
+        err = goal_error(goal.mode, goal.pan_angles, goal.look_hint.header.frame_id, (p.x, p.y, p.z), goal.timeout_s)
+        if err is None:
+            return None
+        rospy.logwarn('detection: goal refused (BAD_GOAL): %s', err)
+        return DetectionResult(outcome=oc.BAD_GOAL, message='bad goal: ' + err)
 
     def shutdown(self):
         logging.getLogger('osmag_llm').removeHandler(self._log_handler)
