@@ -30,6 +30,7 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/levels.cpp
   ${_osmag_map_dir}/loader.cpp
   ${_osmag_map_dir}/model.cpp
+  ${_osmag_map_dir}/observations.cpp
   ${_osmag_map_dir}/pycompat.cpp
   ${_osmag_map_dir}/stable_id.cpp
   ${_osmag_map_dir}/warnings.cpp
@@ -63,6 +64,7 @@ if(CATKIN_ENABLE_TESTING)
     test/cpp/test_map_errors.cpp
     test/cpp/test_map_units.cpp
     test/cpp/test_map_graph.cpp
+    test/cpp/test_map_observations.cpp
     test/cpp/test_map_main.cpp)
   if(TARGET osmag_test_map_model)
     target_link_libraries(osmag_test_map_model osmag_map)

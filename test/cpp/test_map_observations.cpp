@@ -1,0 +1,117 @@
+// The observations overlay in the C++ map model (osmag::loadMapWithObservations, observations.h): a node of the map
+// replaced by its observation moves (same pinned stable id, new room), a new node is added, the map alone when
+// there is no file, bad overlays are refused naming the file.  Same semantics as test/python/test_observations.py.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "osmag_llm/map/observations.h"
+#include "osmag_llm/osmag_map.h"
+
+namespace
+{
+
+std::string writeTemp(const std::string& name, const std::string& text)
+{
+  const std::string path = std::string(::testing::TempDir()) + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+const osmag::Area& areaNamed(const osmag::Map& m, const std::string& name)
+{
+  for (const osmag::Area& a : m.areas())
+    if (a.name == name)
+      return a;
+  throw std::runtime_error("no area " + name);
+}
+
+osmag::Point centroid(const osmag::Area& a)
+{
+  double x = 0, y = 0;
+  for (const osmag::Point& p : a.polygon)
+  {
+    x += p.x;
+    y += p.y;
+  }
+  return osmag::Point(x / a.polygon.size(), y / a.polygon.size());
+}
+
+std::string nodeXml(const std::string& id, double lat, double lon, const std::string& tags)
+{
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "  <node id='%s' visible='true' lat='%.11f' lon='%.11f'>\n", id.c_str(), lat, lon);
+  return std::string(buf) + tags + "  </node>\n";
+}
+
+TEST(Observations, AMovedNodeKeepsItsIdAndChangesRoom)
+{
+  const osmag::Map base = osmag::loadMap(OSMAG_DEMO_MAP);
+  const osmag::SemanticNode* kettle = base.semanticBySid("ocf410c");
+  ASSERT_NE(kettle, nullptr);
+  ASSERT_EQ(base.areas()[static_cast<size_t>(kettle->room)].name, "kitchen");
+  const osmag::Point target = centroid(areaNamed(base, "lounge"));
+  double lat = 0, lon = 0;
+  base.frame().inverse(target, &lat, &lon);
+  const std::string tags =
+      "    <tag k='semantic_osmAG:object_name' v='kettle'/>\n    <tag k='level' v='1'/>\n"
+      "    <tag k='semantic_osmAG:id' v='ocf410c'/>\n    <tag k='semantic_osmAG:missed_count' v='0'/>\n"
+      "    <tag k='semantic_osmAG:last_seen' v='2026-12-12T05:00:00Z'/>\n";
+  const std::string cup = "    <tag k='semantic_osmAG:object_name' v='measuring cup'/>\n    <tag k='level' v='1'/>\n";
+  const std::string obs = writeTemp("obs_moved.osm", "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n" +
+                                                         nodeXml(kettle->id, lat, lon, tags) +
+                                                         nodeXml("-999999", lat, lon + 2e-6, cup) + "</osm>\n");
+  const osmag::Map m = osmag::loadMapWithObservations(OSMAG_DEMO_MAP, obs);
+  const osmag::SemanticNode* moved = m.semanticBySid("ocf410c");
+  ASSERT_NE(moved, nullptr);
+  EXPECT_EQ(moved->id, kettle->id);
+  EXPECT_EQ(m.areas()[static_cast<size_t>(moved->room)].name, "lounge");
+  EXPECT_NEAR(moved->x, target.x, 0.01);
+  EXPECT_NEAR(moved->y, target.y, 0.01);
+  EXPECT_EQ(moved->tags.at("semantic_osmAG:last_seen"), "2026-12-12T05:00:00Z");
+  EXPECT_EQ(m.semanticNodes().size(), base.semanticNodes().size() + 1);
+  bool found_cup = false;
+  for (const osmag::SemanticNode& s : m.semanticNodes())
+    if (s.label == "measuring cup")
+    {
+      found_cup = true;
+      EXPECT_EQ(m.areas()[static_cast<size_t>(s.room)].name, "lounge");
+    }
+  EXPECT_TRUE(found_cup);
+  EXPECT_EQ(m.areas().size(), base.areas().size());
+  EXPECT_EQ(m.passages().size(), base.passages().size());
+  std::remove(obs.c_str());
+}
+
+TEST(Observations, NoFileIsTheMapAlone)
+{
+  const osmag::Map a = osmag::loadMap(OSMAG_DEMO_MAP);
+  const osmag::Map b = osmag::loadMapWithObservations(OSMAG_DEMO_MAP, "");
+  const osmag::Map c = osmag::loadMapWithObservations(OSMAG_DEMO_MAP, "/nonexistent/obs.osm");
+  EXPECT_EQ(a.semanticNodes().size(), b.semanticNodes().size());
+  EXPECT_EQ(a.semanticNodes().size(), c.semanticNodes().size());
+  EXPECT_EQ(osmag::canonicalJson(a), osmag::canonicalJson(b));
+}
+
+TEST(Observations, BadOverlaysAreRefusedNamingTheFile)
+{
+  const std::string way = writeTemp("obs_way.osm", "<osm><way id='1'/></osm>");
+  try
+  {
+    osmag::loadMapWithObservations(OSMAG_DEMO_MAP, way);
+    FAIL() << "a <way> in an observations file was accepted";
+  }
+  catch (const osmag::MapError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("only <node"), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), way);
+  }
+  const std::string broken = writeTemp("obs_broken.osm", "<osm><node id='1'");
+  EXPECT_THROW(osmag::loadMapWithObservations(OSMAG_DEMO_MAP, broken), osmag::MapError);
+  std::remove(way.c_str());
+  std::remove(broken.c_str());
+}
+
+}  // namespace
