@@ -1,19 +1,26 @@
-// Planner benchmark: far room-to-room plans on every level of osmAG maps, full A* vs hierarchical (+ shortcut).
+// Planner benchmark: seeded random room pairs on every level of osmAG maps, the hierarchical planner (cold first plan
+// and warm plans) against full-grid A* (path-cost ratio).
 //
-//   osmag_bench_planner [--resolution R] [--pairs K] [--robot-radius M] [--margin M] MAP.osm [MAP.osm ...]
+//   osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M] [--margin M]
+//                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--level L] [--no-full]
+//                       MAP.osm ...
 //
-// Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels + in-area
-// door costs); then the K room pairs farthest apart (straight line between points of the rooms), each planned with
-// full-grid A* and with the hierarchical planner, with and without line-of-sight shortcutting. Prints ms (mean /
-// median / max), cells expanded and the hierarchical / full ratios of cost and length. bench/run_bench_planner.sh
-// runs it on the demo map, the shared maps and a synthetic 150-area map.
+// Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels only: the
+// door costs are computed per area when a plan first needs them). Then K distinct room pairs drawn with seed S (a
+// point per room: pointInArea). The first plan of a fresh planner is the cold plan (it computes the areas it needs);
+// every pair is then planned again warm. Pairs whose plan fails are dropped and counted. With full A* (default) each
+// pair is also planned on the whole grid: worst and mean cost ratio hierarchical / full. Prints one table row per
+// level; the resolution chosen (and why, when it differs from R) goes to stderr. bench/run_bench_planner.sh runs it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <random>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "osmag_llm/map/loader.h"
@@ -28,87 +35,103 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
-/// `res`, or the next multiple of 0.05 m that keeps the grid under ~6 M cells (cad_small.osm is not to scale).
-double resolutionFor(const osmag::Map& map, double res)
-{
-  const osmag::Extent e = osmag::mapExtent(map);
-  while ((e.width() / res + 20) * (e.height() / res + 20) > 6e6)
-    res += 0.05;
-  return res;
-}
-
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-struct Series
+double percentile(std::vector<double> v, double p)
 {
-  std::vector<double> v;
-  void add(double x) { v.push_back(x); }
-  double mean() const
-  {
-    double s = 0;
-    for (double x : v)
-      s += x;
-    return v.empty() ? 0.0 : s / v.size();
-  }
-  double median() const
-  {
-    if (v.empty())
-      return 0.0;
-    std::vector<double> w(v);
-    std::sort(w.begin(), w.end());
-    return w[w.size() / 2];
-  }
-  double max() const { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
-};
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
+  return v[std::min(v.size() - 1, i)];
+}
 
 int usage()
 {
   std::fprintf(stderr,
-               "usage: osmag_bench_planner [--resolution R] [--pairs K] [--robot-radius M] [--margin M] MAP.osm ...\n");
+               "usage: osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M]\n"
+               "                           [--margin M] [--weight W] [--slack S] [--coarse R] [--allowance A]\n"
+               "                           [--scale F] [--reopen]\n"
+               "                           [--level L] [--no-full] MAP.osm ...\n");
   return 2;
+}
+
+bool number(const char* v, double* out)
+{
+  char* end = nullptr;
+  *out = std::strtod(v, &end);
+  return end != v && *end == '\0' && std::isfinite(*out);
 }
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  double res = 0.05, radius = 0.3, margin = 0.25;
-  size_t pairs = 20;
+  double res = 0.05, radius = 0.3, margin = 0.25, max_cells = 40e6, weight = 1.03, slack = 0.15, coarse = 0.2;
+  double pairs_d = 100, seed_d = 1, allowance = -1, scale = -1;
+  bool full = true, reopen = false;
+  std::string only_level;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (a == "--resolution" || a == "--pairs" || a == "--robot-radius" || a == "--margin")
-    {
-      const char* v = next();
-      if (!v)
-        return usage();
-      if (a == "--resolution")
-        res = std::atof(v);
-      else if (a == "--pairs")
-        pairs = static_cast<size_t>(std::atoi(v));
-      else if (a == "--robot-radius")
-        radius = std::atof(v);
-      else
-        margin = std::atof(v);
-    }
-    else if (a == "-h" || a == "--help")
-    {
+    double* target = nullptr;
+    if (a == "--resolution")
+      target = &res;
+    else if (a == "--pairs")
+      target = &pairs_d;
+    else if (a == "--seed")
+      target = &seed_d;
+    else if (a == "--robot-radius")
+      target = &radius;
+    else if (a == "--margin")
+      target = &margin;
+    else if (a == "--max-cells")
+      target = &max_cells;
+    else if (a == "--weight")
+      target = &weight;
+    else if (a == "--slack")
+      target = &slack;
+    else if (a == "--coarse")
+      target = &coarse;
+    else if (a == "--allowance")
+      target = &allowance;
+    else if (a == "--scale")
+      target = &scale;
+    else if (a == "--no-full")
+      full = false;
+    else if (a == "--reopen")
+      reopen = true;
+    else if (a == "--level" && i + 1 < argc)
+      only_level = argv[++i];
+    else if (a == "-h" || a == "--help" || (!a.empty() && a[0] == '-'))
       return usage();
-    }
     else
-    {
       files.push_back(a);
+    if (target)
+    {
+      if (i + 1 >= argc || !number(argv[i + 1], target))
+      {
+        std::fprintf(stderr, "osmag_bench_planner: %s needs a number\n", a.c_str());
+        return 2;
+      }
+      ++i;
     }
   }
   if (files.empty())
     return usage();
-  std::printf("| map | level | rooms | grid (cells @ m) | render ms | cost ms | setup ms | pairs | full ms mean / median / max "
-              "| hier ms mean / median / max | hier+shortcut ms mean | expanded full / hier | cost ratio max | "
-              "length ratio max | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  if (!(res > 0) || pairs_d < 1 || max_cells < 1 || weight < 1 || slack < 0)
+  {
+    std::fprintf(stderr, "osmag_bench_planner: --resolution > 0, --pairs >= 1, --weight >= 1, --slack >= 0\n");
+    return 2;
+  }
+  const size_t pairs = static_cast<size_t>(pairs_d);
+  std::printf("| map | level | rooms | grid (cells @ m) | render ms | cost ms | setup ms | pairs (dropped) | cold ms "
+              "(areas: n, ms) | warm p50 / p95 / max ms | expanded p50 | full A* p50 ms | cost ratio mean / max | "
+              "fallbacks "
+              "| fields MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : files)
   {
     const auto t0 = Clock::now();
@@ -124,14 +147,22 @@ int main(int argc, char** argv)
     }
     const double load_ms = msSince(t0);
     const RouteGraph graph = routeGraphFromMap(map);
-    std::string base = file.substr(file.rfind('/') == std::string::npos ? 0 : file.rfind('/') + 1);
+    const std::string base = file.substr(file.rfind('/') == std::string::npos ? 0 : file.rfind('/') + 1);
     std::fprintf(stderr, "%s: loaded in %.1f ms, %zu areas, %zu doors\n", base.c_str(), load_ms, graph.areas.size(),
                  graph.doors.size());
-    const double r = resolutionFor(map, res);
+    const osmag::Extent e = osmag::mapExtent(map);
+    double r = res;
+    while ((e.width() / r + 20) * (e.height() / r + 20) > max_cells)
+      r += 0.05;
     if (r != res)
-      std::fprintf(stderr, "%s: %.2f m cells (%.2f m would pass 6 M cells)\n", base.c_str(), r, res);
+      std::fprintf(stderr, "%s: resolution %.2f m, not %.2f m: at %.2f m the %.0f x %.0f m extent passes --max-cells "
+                   "%.0f\n", base.c_str(), r, res, res, e.width(), e.height(), max_cells);
+    else
+      std::fprintf(stderr, "%s: resolution %.2f m (as asked)\n", base.c_str(), r);
     for (const std::string& level : map.levels())
     {
+      if (!only_level.empty() && level != only_level)
+        continue;
       auto tr = Clock::now();
       const NavGrid grid = renderLevel(map, level, r);
       const double render_ms = msSince(tr);
@@ -139,11 +170,20 @@ int main(int argc, char** argv)
       cp.robot_radius = radius;
       cp.inflation_margin = margin;
       auto tc = Clock::now();
-      std::unique_ptr<CostGrid> cost(new CostGrid(grid, cp));
+      std::unique_ptr<CostGrid> cost;
+      try
+      {
+        cost.reset(new CostGrid(grid, cp));
+      }
+      catch (const std::exception& ex)
+      {
+        std::fprintf(stderr, "osmag_bench_planner: %s\n", ex.what());
+        return 2;
+      }
       const double cost_ms = msSince(tc);
       HierarchicalPlanner hp;
+      hp.setCoarseResolution(coarse);
       hp.setLevel(&graph, level, cost.get());
-      // rooms and a point in each
       std::vector<Vec2> pts;
       for (size_t a = 0; a < graph.areas.size(); ++a)
       {
@@ -152,49 +192,102 @@ int main(int argc, char** argv)
         if (!A.isStructure() && onLevel(A.levels, level) && hp.pointInArea(static_cast<int>(a), &p))
           pts.push_back(p);
       }
-      struct Pair
+      std::vector<std::pair<size_t, size_t>> chosen;
+      const size_t possible = pts.size() * (pts.size() > 0 ? pts.size() - 1 : 0) / 2;
+      std::mt19937 rng(static_cast<unsigned>(seed_d));
+      std::set<std::pair<size_t, size_t>> seen;
+      while (chosen.size() < std::min(pairs, possible))
       {
-        double d;
-        size_t i, j;
-      };
-      std::vector<Pair> all;
-      for (size_t i = 0; i < pts.size(); ++i)
-        for (size_t j = i + 1; j < pts.size(); ++j)
-          all.push_back(Pair{distance(pts[i], pts[j]), i, j});
-      std::sort(all.begin(), all.end(), [](const Pair& a, const Pair& b) { return a.d > b.d; });
-      if (all.size() > pairs)
-        all.resize(pairs);
-      Series full_ms, hier_ms, sc_ms;
-      size_t exp_full = 0, exp_hier = 0;
-      double worst_cost = 0.0, worst_len = 0.0;
-      int fallbacks = 0, n = 0;
+        size_t i = rng() % pts.size(), j = rng() % pts.size();
+        if (i == j)
+          continue;
+        if (i > j)
+          std::swap(i, j);
+        if (seen.insert(std::make_pair(i, j)).second)
+          chosen.push_back(std::make_pair(i, j));
+      }
+      HierarchicalOptions hopt;
+      hopt.heuristic_weight = weight;
+      hopt.route_slack = slack;
+      hopt.reopen = reopen;
+      if (allowance >= 0)
+        hopt.field_allowance = allowance;
+      if (scale >= 0)
+        hopt.field_scale = scale;
       HierarchicalOptions off;
       off.enabled = false;
-      PlanOptions sc;
-      sc.shortcut = true;
-      for (const Pair& p : all)
+      std::vector<double> warm, expanded, full_ms, ratio;
+      double cold_ms = 0.0, cold_areas_ms = 0.0;
+      size_t cold_areas = 0;
+      int fallbacks = 0, dropped = 0;
+      for (size_t k = 0; k < chosen.size(); ++k)
       {
-        const HierarchicalResult f = hp.plan(pts[p.i], pts[p.j], PlanOptions(), off);
-        const HierarchicalResult h = hp.plan(pts[p.i], pts[p.j]);
-        const HierarchicalResult s = hp.plan(pts[p.i], pts[p.j], sc);
-        if (!f.plan.ok() || !h.plan.ok())
+        const Vec2& s = pts[chosen[k].first];
+        const Vec2& g = pts[chosen[k].second];
+        if (k == 0)
+        {
+          const HierarchicalResult c = hp.plan(s, g, PlanOptions(), hopt);
+          cold_ms = c.total_ms;
+          cold_areas = c.areas_computed;
+          cold_areas_ms = c.areas_ms;
+        }
+        const HierarchicalResult h = hp.plan(s, g, PlanOptions(), hopt);
+        if (!h.plan.ok())
+        {
+          ++dropped;
+          std::fprintf(stderr, "%s level %s: pair %zu dropped: %s\n", base.c_str(), level.c_str(), k,
+                       h.plan.message.c_str());
           continue;
-        ++n;
-        full_ms.add(f.total_ms);
-        hier_ms.add(h.total_ms);
-        sc_ms.add(s.total_ms);
-        exp_full += f.expanded_total;
-        exp_hier += h.expanded_total;
-        worst_cost = std::max(worst_cost, h.plan.cost / f.plan.cost);
-        worst_len = std::max(worst_len, h.plan.grid_length / f.plan.grid_length);
-        fallbacks += h.mode == "fallback";
+        }
+        // warm = nothing left to compute: plan again when this call computed areas
+        const HierarchicalResult w = h.areas_computed ? hp.plan(s, g, PlanOptions(), hopt) : h;
+        warm.push_back(w.total_ms);
+        expanded.push_back(static_cast<double>(w.expanded_total));
+        fallbacks += w.mode == "fallback";
+        if (getenv("OSMAG_BENCH_VERBOSE"))
+          std::fprintf(stderr, "pair %zu: %s %.2f ms, %zu expanded, %zu cells, areas %d -> %d, corridor %zu\n", k,
+                       w.mode.c_str(), w.total_ms, w.expanded_total, w.plan.cells.size(), w.start_area, w.goal_area,
+                       w.route.corridor.size());
+        if (full)
+        {
+          const HierarchicalResult f = hp.plan(s, g, PlanOptions(), off);
+          if (f.plan.ok())
+          {
+            full_ms.push_back(f.total_ms);
+            ratio.push_back(w.plan.cost / f.plan.cost);
+            if (getenv("OSMAG_BENCH_VERBOSE") && ratio.back() > 1.02)
+            {
+              std::fprintf(stderr, "pair %zu: ratio %.4f, route", k, ratio.back());
+              for (int a : w.route.areas)
+                std::fprintf(stderr, " %d", a);
+              std::fprintf(stderr, "; full path areas:");
+              int last = -2;
+              for (const Cell& c : f.plan.cells)
+              {
+                const int l = hp.labels().at(cost->geometry().index(c));
+                if (l != last)
+                  std::fprintf(stderr, " %d", l);
+                last = l;
+              }
+              std::fprintf(stderr, "\n");
+            }
+          }
+        }
+        if ((k + 1) % 25 == 0)
+          std::fprintf(stderr, "%s level %s: %zu / %zu pairs\n", base.c_str(), level.c_str(), k + 1, chosen.size());
       }
-      std::printf("| %s | %s | %zu | %dx%d @ %.2f | %.1f | %.1f | %.1f | %d | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f | "
-                  "%zu / %zu | %.4f | %.4f | %d |\n",
-                  base.c_str(), level.c_str(), pts.size(), grid.geometry.width, grid.geometry.height, r, render_ms, cost_ms,
-                  hp.setupMs(), n, full_ms.mean(), full_ms.median(), full_ms.max(), hier_ms.mean(), hier_ms.median(),
-                  hier_ms.max(), sc_ms.mean(), n ? exp_full / n : 0, n ? exp_hier / n : 0, worst_cost, worst_len,
-                  fallbacks);
+      double rmean = 0.0;
+      for (double x : ratio)
+        rmean += x / ratio.size();
+      std::printf("| %s | %s | %zu | %dx%d @ %.2f | %.1f | %.1f | %.1f | %zu (%d) | %.1f (%zu, %.1f) | "
+                  "%.2f / %.2f / %.2f | %.0f | %s | %s | %d | %.1f |\n",
+                  base.c_str(), level.c_str(), pts.size(), grid.geometry.width, grid.geometry.height, r, render_ms,
+                  cost_ms, hp.setupMs(), chosen.size(), dropped, cold_ms, cold_areas, cold_areas_ms,
+                  percentile(warm, 0.5), percentile(warm, 0.95), percentile(warm, 1.0), percentile(expanded, 0.5),
+                  full ? std::to_string(percentile(full_ms, 0.5)).substr(0, 7).c_str() : "-",
+                  full ? (std::to_string(rmean).substr(0, 6) + " / " +
+                          std::to_string(percentile(ratio, 1.0)).substr(0, 6)).c_str() : "-",
+                  fallbacks, hp.doorFields().bytes() / 1e6);
       std::fflush(stdout);
     }
   }

@@ -17,6 +17,7 @@ add_library(osmag_planner STATIC
   ${_nav_dir}/cost_grid.cpp
   ${_nav_dir}/astar.cpp
   ${_nav_dir}/route_graph.cpp
+  ${_nav_dir}/door_fields.cpp
   ${_nav_dir}/hierarchical_planner.cpp
   ${_nav_dir}/multi_level_planner.cpp
   ${_nav_dir}/approach_pose.cpp
@@ -102,7 +103,7 @@ install(FILES config/fetch/move_base_osmag.yaml DESTINATION ${CATKIN_PACKAGE_SHA
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
-  foreach(_t test_planner test_planner_hierarchical test_planner_approach test_overlay)
+  foreach(_t test_planner test_planner_hierarchical test_planner_fields test_planner_approach test_overlay)
     catkin_add_gtest(osmag_${_t} test/cpp/${_t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     if(TARGET osmag_${_t})
       target_link_libraries(osmag_${_t} osmag_planner)

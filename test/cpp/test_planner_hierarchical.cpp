@@ -103,7 +103,7 @@ TEST(HierarchicalPlanner, NearlyOptimalAndFasterThanFullAStar)
     exp_h += h.expanded_total;
     exp_f += f.expanded_total;
   }
-  EXPECT_LE(worst, 1.05);
+  EXPECT_LE(worst, 1.03);
   EXPECT_LT(exp_h, exp_f);
   RecordProperty("worst_cost_ratio", std::to_string(worst));
 }
@@ -129,13 +129,31 @@ TEST(HierarchicalPlanner, BlockedCorridorFallsBackToFullAStar)
   // an obstacle across the corridor at x 8.5 (between N2's and N3's doors): S1 -> S3 must then go through N2 and N3
   // (their room door), which is not on any coarse route within the slack (they were computed without the obstacle)
   const GridGeometry& g = w.grid1.geometry;
+  // door costs computed before the obstacle appears (they are cached per area; overlay changes do not drop them)
+  ASSERT_TRUE(w.hp1.plan(Vec2(2.5, 2.0), Vec2(12.5, 2.0)).plan.ok());
   const Cell c0 = g.worldToCell(Vec2(8.5, 3.9));
   std::vector<uint8_t> wall(static_cast<size_t>(4 * 46), 1);
   w.cost1.setOverlay(CellWindow(c0.x, c0.y, c0.x + 3, c0.y + 45), wall);
   const HierarchicalResult h = w.hp1.plan(Vec2(2.5, 2.0), Vec2(12.5, 2.0));
   ASSERT_TRUE(h.plan.ok()) << h.plan.message;
-  EXPECT_EQ("fallback", h.mode);
-  EXPECT_NE(std::string::npos, h.note.find("no path")) << h.note;
+  // the corridor of near-optimal routes may already hold the detour (route); else full A* runs (fallback)
+  if (h.mode != "route")
+  {
+    EXPECT_EQ("fallback", h.mode);
+    EXPECT_NE(std::string::npos, h.note.find("no path")) << h.note;
+  }
+  HierarchicalOptions off;
+  off.enabled = false;
+  const HierarchicalResult f = w.hp1.plan(Vec2(2.5, 2.0), Vec2(12.5, 2.0), PlanOptions(), off);
+  ASSERT_TRUE(f.plan.ok());
+  EXPECT_LE(h.plan.cost, 1.03 * f.plan.cost);
+  // without the detour in any near-optimal route (no slack): the restricted search fails and full A* runs
+  HierarchicalOptions tight;
+  tight.route_slack = 0.0;
+  const HierarchicalResult t = w.hp1.plan(Vec2(2.5, 2.0), Vec2(12.5, 2.0), PlanOptions(), tight);
+  ASSERT_TRUE(t.plan.ok()) << t.plan.message;
+  EXPECT_EQ("fallback", t.mode);
+  EXPECT_NE(std::string::npos, t.note.find("no path")) << t.note;
   // fully blocked: N2-N3 door shut as well -> a clear failure
   const RouteDoor& d = w.graph.doors[9];  // N2-N3 on level 1
   std::vector<uint8_t> block(static_cast<size_t>(9 * 30), 1);

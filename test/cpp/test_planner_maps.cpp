@@ -136,7 +136,7 @@ void compareLevel(const RouteGraph& graph, Level& L, const std::string& name, St
       const double rc = h.plan.cost / f.plan.cost, rl = h.plan.grid_length / f.plan.grid_length;
       st->worst_cost = std::max(st->worst_cost, rc);
       st->worst_length = std::max(st->worst_length, rl);
-      EXPECT_LE(rc, 1.05) << name << " " << graph.areas[static_cast<size_t>(areas[i])].label() << " -> "
+      EXPECT_LE(rc, 1.03) << name << " " << graph.areas[static_cast<size_t>(areas[i])].label() << " -> "
                           << graph.areas[static_cast<size_t>(areas[j])].label() << " mode " << h.mode;
       EXPECT_LE(rl, 1.05) << name << " " << graph.areas[static_cast<size_t>(areas[i])].label() << " -> "
                           << graph.areas[static_cast<size_t>(areas[j])].label() << " mode " << h.mode;
@@ -169,14 +169,14 @@ void runMap(const std::string& file)
 }
 }  // namespace
 
-TEST(PlannerMaps, HierarchicalWithinFivePercentOfFullOnTheDemoMap)
+TEST(PlannerMaps, HierarchicalWithinThreePercentOfFullOnTheDemoMap)
 {
   if (!exists(demoMap()))
     GTEST_SKIP() << demoMap() << " is absent";
   runMap(demoMap());
 }
 
-TEST(PlannerMaps, HierarchicalWithinFivePercentOfFullOnTheSharedMaps)
+TEST(PlannerMaps, HierarchicalWithinThreePercentOfFullOnTheSharedMaps)
 {
   const std::vector<std::string> maps = sharedMaps();
   if (maps.empty())

@@ -8,6 +8,7 @@
 #define OSMAG_LLM_PLANNER_ASTAR_H
 
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,25 @@ private:
     uint32_t stamp;  ///< generation_: open, generation_ + 1: closed, else untouched in this search
     int32_t parent;
   };
-  std::vector<NodeState> state_;
+  /// Search state per cell: zero-filled pages from calloc, so a large grid costs only the pages a search touches
+  /// (a 12 M-cell grid's 290 MB are not written up front). Scratch: a copy starts empty.
+  class StateBuffer
+  {
+  public:
+    StateBuffer() = default;
+    StateBuffer(const StateBuffer&) {}
+    StateBuffer& operator=(const StateBuffer&) { return *this; }
+    ~StateBuffer() { std::free(data_); }
+    size_t size() const { return size_; }
+    NodeState* data() { return data_; }
+    /// n zeroed entries (stamp 0 = untouched); false when out of memory.
+    bool reset(size_t n);
+
+  private:
+    NodeState* data_ = nullptr;
+    size_t size_ = 0;
+  };
+  StateBuffer state_;
   uint32_t generation_ = 0;
   /// Open-list entry: key = f in 10 um steps (high bits) then -g in 0.25 mm steps (low 22 bits), so equal f are
   /// broken towards larger g exactly; a 4-ary min-heap of these.

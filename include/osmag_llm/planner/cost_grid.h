@@ -44,6 +44,12 @@ struct CostParams
   UnknownPolicy unknown = UnknownPolicy::kLethal;
   double unknown_penalty = 2.0;    ///< extra step factor on unknown cells under kPenalty
   int lethal_threshold = 65;       ///< base grid values >= this are occupied (map_server's occupied_thresh 0.65)
+
+  /// Largest robot_radius + inflation_margin accepted (m).
+  static constexpr double kMaxReach = 20.0;
+  /// "" when usable, else one line naming the bad field and its value: robot_radius and inflation_margin finite,
+  /// >= 0 and together <= kMaxReach and <= 100000 cells at `resolution`; cost_scale, unknown_penalty finite >= 0.
+  std::string validate(double resolution) const;
 };
 
 /// A rectangle of cells, inclusive; empty when x1 < x0.
@@ -71,9 +77,10 @@ public:
   CostGrid() = default;
   CostGrid(const NavGrid& grid, const CostParams& params) { reset(grid, params); }
 
-  /// Takes a copy of `grid`, clears the overlay and computes every cost.
+  /// Takes a copy of `grid`, clears the overlay and computes every cost. Throws std::invalid_argument (the message
+  /// of CostParams::validate) for bad parameters or a bad resolution.
   void reset(const NavGrid& grid, const CostParams& params);
-  /// New parameters, same grid and overlay.
+  /// New parameters, same grid and overlay (throws as reset()).
   void setParams(const CostParams& params);
   /// Takes the costs of a costmap_2d costmap (row-major, costmap_2d order) instead of inflating: 254 (lethal) and
   /// 253 (inscribed) are blocked; 255 (no information) is blocked unless allow_unknown (then cost 0 plus

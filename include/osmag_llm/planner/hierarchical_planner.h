@@ -4,16 +4,18 @@
 // Coarse route: Dijkstra over the open doors of the level, a vertex per (door, side crossed into). The start reaches
 // every door of its area (straight line to the door midpoint), a door reaches the other doors of the area it opens
 // into, and the doors of the goal's area reach the goal (straight line). Door-to-door costs inside an area are, with
-// DoorMetric::kGrid (the default), the grid cost between the two doors within that area (a Dijkstra per door over the
-// area's cells, computed once per level; doors an area does not connect inside are not linked), else the straight
-// line between their midpoints. A door is open when a traversable cell lies on its segment, so closed passages and
+// DoorMetric::kGrid (the default), the grid cost between the two doors within that area (DoorFields: a Dijkstra per
+// door over the area's cells of a coarse grid, computed when a plan first needs the area and cached; doors an area
+// does not connect inside are not linked), else the straight line between their midpoints. The coarse search is an
+// A* (straight line as the bound) that expands no state beyond the slack, so a plan computes only the areas near
+// its route. A door is open when a traversable cell lies on its segment, so closed passages and
 // blocked doors are routed around. The corridor handed to A* is every area on a coarse route at most
 // (1 + route_slack) times the best one (forward + backward Dijkstra), so near-ties are all searched.
 // With route_heuristic, the restricted A* is guided by the coarse cost-to-go: for a cell of area X (not the goal's),
-// the least, over the doors out of X into the corridor, of the straight line to the door segment plus the door's
-// backward Dijkstra cost to the goal, minus a per-door allowance for the grid's discretisation (so it stays a lower
-// bound); the search takes the larger of that and the octile distance and reopens cells, so it stays optimal within
-// the corridor.
+// the least, over the near-optimal doors out of X into the corridor, of X's field of that door at the cell plus the
+// door's backward cost to the goal, minus a per-door allowance for the coarse grid's discretisation; in the goal's
+// area, a field from the goal over that area. The search takes the larger of that and the octile distance: an
+// almost exact estimate, so the search expands little more than the path's cells.
 #ifndef OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 #define OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "osmag_llm/planner/astar.h"
+#include "osmag_llm/planner/door_fields.h"
 #include "osmag_llm/planner/route_graph.h"
 
 namespace osmag
@@ -44,6 +47,11 @@ struct HierarchicalOptions
   /// (bounded-suboptimal A*); 1 = optimal within the corridor, slower.
   double heuristic_weight = 1.03;
   bool fallback = true;      ///< full-grid A* when the restricted search fails
+  /// The route heuristic's estimate is scaled by this and lowered by field_allowance coarse cells per door crossed
+  /// (the coarse fields are not exact lower bounds of the fine costs).
+  double field_scale = 1.0;
+  double field_allowance = 0.0;
+  bool reopen = false;  ///< reopen closed cells reached cheaper (the field estimate is not exactly consistent)
   double area_snap = 1.0;    ///< m: a start / goal outside every area takes the label of the nearest area cell
 };
 
@@ -60,6 +68,8 @@ struct CoarseRoute
   std::vector<int> to_goal_doors;
   /// Per door state: on a coarse route within the slack (these doors guide the route heuristic).
   std::vector<uint8_t> near_optimal;
+  /// kGrid: the goal area's cost field from the goal (DoorFields::fieldFrom; empty when not computed).
+  std::vector<float> goal_field;
 };
 
 struct HierarchicalResult
@@ -73,6 +83,8 @@ struct HierarchicalResult
   double coarse_ms = 0.0;   ///< coarse route search
   double total_ms = 0.0;    ///< everything (coarse + restricted + fallback)
   size_t expanded_total = 0;  ///< cells expanded by every A* run of this call
+  size_t areas_computed = 0;  ///< areas whose door costs this call computed (lazy set-up)
+  double areas_ms = 0.0;      ///< time of that (part of total_ms)
 };
 
 class HierarchicalPlanner
@@ -80,20 +92,26 @@ class HierarchicalPlanner
 public:
   HierarchicalPlanner() = default;
 
-  /// Binds a level of `graph` to `grid` (both must outlive the planner), labels the cells by area and (kGrid)
-  /// computes the in-area door-to-door costs.
+  /// Binds a level of `graph` to `grid` (both must outlive the planner) and labels the cells by area. The in-area
+  /// door costs (kGrid) are computed per area when a plan first needs them (DoorFields).
   void setLevel(const RouteGraph* graph, const std::string& level, const CostGrid* grid,
                 DoorMetric metric = DoorMetric::kGrid);
   /// Plain A* only (no graph).
   void setGrid(const CostGrid* grid);
-  /// Re-labels the cells and recomputes the door costs, after the static grid changed. Overlay changes need not:
-  /// doors are checked for blockage at every plan and a blocked corridor falls back to full A*.
+  /// Re-labels the cells and drops every cached door cost, after the static grid changed (or was resized).
+  /// Overlay obstacles need not: they only raise costs, doors are checked for blockage at every plan and a blocked
+  /// corridor falls back to full A*.
   void relabel();
+  /// Drops the cached door costs of the areas touching `window` (cells changed there). Returns how many.
+  size_t invalidate(const CellWindow& window);
+  /// Resolution of the door fields (m; default 0.2; <= the grid's: the grid itself). Takes effect at relabel().
+  void setCoarseResolution(double r) { coarse_resolution_ = r; }
   DoorMetric doorMetric() const { return metric_; }
-  /// Cost between doors d1 and d2 inside area `area` (infinity when not connected inside it).
+  /// Cost between doors d1 and d2 inside area `area` (infinity when not connected inside it); computes the area.
   double doorCost(int area, int d1, int d2) const;
-  /// Milliseconds spent by the last relabel() (labels + door costs).
+  /// Milliseconds spent by the last relabel() (area labels; door costs are computed later, see doorFields()).
   double setupMs() const { return setup_ms_; }
+  const DoorFields& doorFields() const { return fields_; }
 
   const RouteGraph* graph() const { return graph_; }
   const std::string& level() const { return level_; }
@@ -113,16 +131,17 @@ public:
   bool pointInArea(int a, Vec2* out) const;
 
 private:
+  HierarchicalResult planImpl(const Vec2& start, const Vec2& goal, const PlanOptions& opt,
+                              const HierarchicalOptions& hopt);
   const RouteGraph* graph_ = nullptr;
   const CostGrid* grid_ = nullptr;
   std::string level_;
-  void computeDoorCosts();
 
   AreaLabels labels_;
   AStar astar_;
   DoorMetric metric_ = DoorMetric::kGrid;
-  // door_cost_[area]: row-major matrix over graph_->doorsOf(area, level_) (door_slot_ gives the position)
-  std::vector<std::vector<double>> door_cost_;
+  double coarse_resolution_ = 0.2;
+  mutable DoorFields fields_;  ///< a cache: filled by the (logically const) route queries
   std::vector<std::vector<int>> area_doors_;
   double setup_ms_ = 0.0;
 };

@@ -176,15 +176,14 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     return r;
   }
   const size_t n = g.size();
-  if (state_.size() != n)
+  if (state_.size() != n || generation_ >= std::numeric_limits<uint32_t>::max() - 4)
   {
-    state_.assign(n, NodeState{0.0, 0.0f, 0u, -1});
-    generation_ = 0;
-  }
-  if (generation_ >= std::numeric_limits<uint32_t>::max() - 4)
-  {
-    for (NodeState& ns : state_)
-      ns.stamp = 0;
+    if (!state_.reset(n))
+    {
+      r.status = PlanStatus::kNoGrid;
+      r.message = "out of memory for the search state of " + std::to_string(n) + " cells";
+      return r;
+    }
     generation_ = 0;
   }
   generation_ += 2;
@@ -318,6 +317,14 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
   r.length = polylineLength(r.points);
   r.ms = msSince(t0);
   return r;
+}
+
+bool AStar::StateBuffer::reset(size_t n)
+{
+  std::free(data_);
+  data_ = static_cast<NodeState*>(std::calloc(n, sizeof(NodeState)));
+  size_ = data_ ? n : 0;
+  return data_ != nullptr;
 }
 
 void AStar::heapPush(const HeapEntry& e)

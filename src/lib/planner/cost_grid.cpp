@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 namespace osmag
 {
@@ -77,6 +79,34 @@ void CellWindow::add(const CellWindow& o)
   add(o.x1, o.y1);
 }
 
+std::string CostParams::validate(double resolution) const
+{
+  char buf[200];
+  auto bad = [&](const char* name, double v, const char* rule) {
+    std::snprintf(buf, sizeof(buf), "%s %g: must be %s", name, v, rule);
+    return std::string(buf);
+  };
+  if (!std::isfinite(resolution) || resolution <= 0.0)
+    return bad("resolution", resolution, "a finite number > 0 (m per cell)");
+  if (!std::isfinite(robot_radius) || robot_radius < 0.0)
+    return bad("robot_radius", robot_radius, "a finite number >= 0 (m)");
+  if (!std::isfinite(inflation_margin) || inflation_margin < 0.0)
+    return bad("inflation_margin", inflation_margin, "a finite number >= 0 (m)");
+  if (robot_radius + inflation_margin > kMaxReach)
+  {
+    std::snprintf(buf, sizeof(buf), "robot_radius %g + inflation_margin %g: must be <= %g m together",
+                  robot_radius, inflation_margin, kMaxReach);
+    return buf;
+  }
+  if ((robot_radius + inflation_margin) / resolution > 1e5)
+    return bad("robot_radius + inflation_margin", robot_radius + inflation_margin, "<= 100000 cells");
+  if (!std::isfinite(cost_scale) || cost_scale < 0.0)
+    return bad("cost_scale", cost_scale, "a finite number >= 0");
+  if (!std::isfinite(unknown_penalty) || unknown_penalty < 0.0)
+    return bad("unknown_penalty", unknown_penalty, "a finite number >= 0");
+  return std::string();
+}
+
 int CostGrid::inflationCells() const
 {
   const double reach = params_.robot_radius + std::max(0.0, params_.inflation_margin);
@@ -103,6 +133,9 @@ void CostGrid::refreshObstacleBit(size_t i)
 
 void CostGrid::reset(const NavGrid& grid, const CostParams& params)
 {
+  const std::string err = params.validate(grid.geometry.resolution);
+  if (!err.empty())
+    throw std::invalid_argument(err);
   base_ = grid;
   params_ = params;
   const size_t n = base_.geometry.size();
@@ -128,6 +161,9 @@ void CostGrid::reset(const NavGrid& grid, const CostParams& params)
 
 void CostGrid::setParams(const CostParams& params)
 {
+  const std::string err = params.validate(base_.geometry.resolution);
+  if (!err.empty())
+    throw std::invalid_argument(err);
   params_ = params;
   for (size_t i = 0; i < flags_.size(); ++i)
   {

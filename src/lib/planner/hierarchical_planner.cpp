@@ -7,6 +7,8 @@
 #include <memory>
 #include <queue>
 
+#include "osmag_llm/planner/door_fields.h"
+
 namespace osmag
 {
 namespace nav
@@ -15,64 +17,76 @@ namespace nav
 namespace
 {
 using Clock = std::chrono::steady_clock;
+/// Largest goal area (coarse cells) that gets a per-plan cost field from the goal.
+const size_t kGoalFieldCells = 40000;
 double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-/// Octile distance (the 8-connected grid metric without cost) from p to the nearest point of segment a-b: the
-/// minimum of a convex piecewise-linear function of the segment parameter, at one of its breakpoints.
-double octileToSegment(const Vec2& p, const Vec2& a, const Vec2& b)
-{
-  const Vec2 d = b - a;
-  auto oct = [&](double t) {
-    const double vx = std::abs(p.x - (a.x + t * d.x)), vy = std::abs(p.y - (a.y + t * d.y));
-    return vx > vy ? vx + 0.41421356237309515 * vy : vy + 0.41421356237309515 * vx;
-  };
-  double best = std::min(oct(0.0), oct(1.0));
-  const double ts[4] = {std::abs(d.x) > 1e-12 ? (p.x - a.x) / d.x : -1.0,
-                        std::abs(d.y) > 1e-12 ? (p.y - a.y) / d.y : -1.0,
-                        std::abs(d.x - d.y) > 1e-12 ? ((p.x - a.x) - (p.y - a.y)) / (d.x - d.y) : -1.0,
-                        std::abs(d.x + d.y) > 1e-12 ? ((p.x - a.x) + (p.y - a.y)) / (d.x + d.y) : -1.0};
-  for (double t : ts)
-    if (t > 0.0 && t < 1.0)
-      best = std::min(best, oct(t));
-  return best;
-}
-
-/// The coarse cost-to-go as an A* heuristic (see the header).
-class RouteHeuristic : public CellHeuristic
+/// The coarse cost-to-go as an A* heuristic (see the header): per area of the corridor, the least over its
+/// near-optimal exits of (the area's field of that door + the door's cost-to-go) -- in the goal area, the goal's
+/// field -- combined once per plan; a cell's estimate is that interpolated bilinearly between the four nearest coarse
+/// cell centres (smooth, so nearly consistent), else the value of the cell's own coarse cell.
+class FieldHeuristic : public CellHeuristic
 {
 public:
-  struct Exit
-  {
-    Vec2 a, b;
-    double rest;  ///< lower bound of the cost from the door to the goal
-  };
-  RouteHeuristic(const GridGeometry& g, const std::vector<int32_t>& labels, int goal_area, size_t areas)
-    : g_(g), labels_(labels), goal_area_(goal_area), exits_(areas)
+  FieldHeuristic(const DoorFields& f, const std::vector<int32_t>& labels, size_t areas)
+    : f_(f), labels_(labels), area_(areas, nullptr), combined_(areas)
   {
   }
-  void add(int area, const Exit& e) { exits_[static_cast<size_t>(area)].push_back(e); }
+  /// Adds an exit of `area` (its cells' costs to reach it: `field`, then `rest` to the goal).
+  void add(int area, const DoorFields::Area* ar, const float* field, double rest, double scale)
+  {
+    std::vector<float>& c = combined_[static_cast<size_t>(area)];
+    if (!area_[static_cast<size_t>(area)])
+    {
+      area_[static_cast<size_t>(area)] = ar;
+      c.assign(ar->cells(), std::numeric_limits<float>::infinity());
+    }
+    const float r = static_cast<float>(rest);
+    const float sc = static_cast<float>(scale);
+    for (size_t i = 0; i < c.size(); ++i)
+      c[i] = std::min(c[i], std::max(0.0f, sc * (field[i] + r)));
+  }
   double estimate(int index, int x, int y) const override
   {
     const int32_t l = labels_[static_cast<size_t>(index)];
-    if (l < 0 || l == goal_area_)
+    if (l < 0)
       return 0.0;
-    const std::vector<Exit>& ex = exits_[static_cast<size_t>(l)];
-    if (ex.empty())
+    const DoorFields::Area* ar = area_[static_cast<size_t>(l)];
+    if (!ar)
       return 0.0;
-    const Vec2 c(g_.origin_x + (x + 0.5) * g_.resolution, g_.origin_y + (y + 0.5) * g_.resolution);
-    double best = std::numeric_limits<double>::infinity();
-    for (const Exit& e : ex)
-      best = std::min(best, octileToSegment(c, e.a, e.b) + e.rest);
-    return std::isfinite(best) ? best : 0.0;
+    const int li = f_.localOf(*ar, x, y);
+    if (li < 0)
+      return 0.0;
+    const float* c = combined_[static_cast<size_t>(l)].data();
+    const int k = f_.factorK();
+    const double u = (x + 0.5) / k - 0.5, v = (y + 0.5) / k - 0.5;
+    const int cx = static_cast<int>(std::floor(u)), cy = static_cast<int>(std::floor(v));
+    const double fu = u - cx, fv = v - cy;
+    const CellWindow& w = ar->window;
+    double val = c[li];
+    if (cx >= w.x0 && cy >= w.y0 && cx + 1 <= w.x1 && cy + 1 <= w.y1)
+    {
+      const size_t base = static_cast<size_t>((cy - w.y0) * w.width() + (cx - w.x0));
+      const int q0 = ar->local[base], q1 = ar->local[base + 1];
+      const int q2 = ar->local[base + static_cast<size_t>(w.width())];
+      const int q3 = ar->local[base + static_cast<size_t>(w.width()) + 1];
+      if (q0 >= 0 && q1 >= 0 && q2 >= 0 && q3 >= 0)
+      {
+        const double b = (1 - fu) * (1 - fv) * c[q0] + fu * (1 - fv) * c[q1] + (1 - fu) * fv * c[q2] + fu * fv * c[q3];
+        if (std::isfinite(b))
+          val = b;
+      }
+    }
+    return std::isfinite(val) ? val : 0.0;
   }
 
 private:
-  const GridGeometry& g_;
+  const DoorFields& f_;
   const std::vector<int32_t>& labels_;
-  int goal_area_;
-  std::vector<std::vector<Exit>> exits_;
+  std::vector<const DoorFields::Area*> area_;
+  std::vector<std::vector<float>> combined_;
 };
 }  // namespace
 
@@ -98,157 +112,35 @@ void HierarchicalPlanner::setGrid(const CostGrid* grid)
 void HierarchicalPlanner::relabel()
 {
   const auto t0 = Clock::now();
-  door_cost_.clear();
   area_doors_.clear();
   if (graph_ && grid_ && grid_->valid())
   {
     labels_.build(*graph_, level_, grid_->geometry());
-    computeDoorCosts();
+    area_doors_.resize(graph_->areas.size());
+    for (size_t a = 0; a < graph_->areas.size(); ++a)
+      area_doors_[a] = graph_->doorsOf(static_cast<int>(a), level_);
   }
   else
   {
     labels_ = AreaLabels();
   }
+  fields_.bind(graph_, level_, grid_, &labels_, coarse_resolution_);
   setup_ms_ = msSince(t0);
-}
-
-void HierarchicalPlanner::computeDoorCosts()
-{
-  const RouteGraph& G = *graph_;
-  const size_t na = G.areas.size();
-  door_cost_.assign(na, std::vector<double>());
-  area_doors_.assign(na, std::vector<int>());
-  for (size_t a = 0; a < na; ++a)
-    area_doors_[a] = G.doorsOf(static_cast<int>(a), level_);
-  if (metric_ != DoorMetric::kGrid)
-    return;
-  const GridGeometry& g = grid_->geometry();
-  const double inf = std::numeric_limits<double>::infinity();
-  const double res = g.resolution;
-  static const int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static const int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const double steps[8] = {res, res, res, res, res * std::sqrt(2.0), res * std::sqrt(2.0), res * std::sqrt(2.0),
-                           res * std::sqrt(2.0)};
-  std::vector<double> dist;
-  std::vector<int> seed_of;  // door slot + 1 of a seed cell, 0 otherwise (window-local)
-  using QE = std::pair<double, int>;
-  for (size_t a = 0; a < na; ++a)
-  {
-    const std::vector<int>& ds = area_doors_[a];
-    const size_t n = ds.size();
-    if (n < 2)
-      continue;
-    const RouteArea& A = G.areas[a];
-    const Cell lo = g.worldToCell(Vec2(A.min_x, A.min_y)), hi = g.worldToCell(Vec2(A.max_x, A.max_y));
-    const CellWindow w = CellWindow(lo.x, lo.y, hi.x, hi.y).grown(3).clipped(g);
-    if (w.empty())
-      continue;
-    const int ww = w.width(), wh = w.height();
-    const size_t wn = static_cast<size_t>(ww) * static_cast<size_t>(wh);
-    seed_of.assign(wn, 0);
-    std::vector<std::vector<int>> seeds(n);
-    for (size_t k = 0; k < n; ++k)
-    {
-      const RouteDoor& door = G.doors[static_cast<size_t>(ds[k])];
-      const int steps_n = std::max(1, static_cast<int>(std::ceil(door.width() / (0.5 * res))));
-      for (int i = 0; i <= steps_n; ++i)
-      {
-        const double t = static_cast<double>(i) / steps_n;
-        const Cell c = g.worldToCell(Vec2(door.a.x + t * (door.b.x - door.a.x), door.a.y + t * (door.b.y - door.a.y)));
-        if (!w.contains(c.x, c.y) || grid_->blocked(g.index(c)))
-          continue;
-        const int li = (c.y - w.y0) * ww + (c.x - w.x0);
-        if (seed_of[static_cast<size_t>(li)] == 0)
-        {
-          seed_of[static_cast<size_t>(li)] = static_cast<int>(k) + 1;
-          seeds[k].push_back(li);
-        }
-      }
-    }
-    std::vector<double>& M = door_cost_[a];
-    M.assign(n * n, inf);
-    for (size_t k = 0; k < n; ++k)
-      M[k * n + k] = 0.0;
-    auto admitted = [&](int x, int y, int li) {
-      const int gi = g.index(x, y);
-      return !grid_->blocked(gi) && (labels_.at(gi) == static_cast<int32_t>(a) || seed_of[static_cast<size_t>(li)]);
-    };
-    for (size_t k = 0; k + 1 < n; ++k)
-    {
-      if (seeds[k].empty())
-        continue;
-      dist.assign(wn, inf);
-      std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
-      for (int li : seeds[k])
-      {
-        dist[static_cast<size_t>(li)] = 0.0;
-        pq.push(QE(0.0, li));
-      }
-      // only doors j > k are needed from this one: stop once all their seed cells are settled
-      size_t targets = 0;
-      for (size_t j = k + 1; j < n; ++j)
-        targets += seeds[j].size();
-      while (!pq.empty() && targets > 0)
-      {
-        const QE top = pq.top();
-        pq.pop();
-        if (top.first > dist[static_cast<size_t>(top.second)])
-          continue;
-        const int so = seed_of[static_cast<size_t>(top.second)];
-        if (so > static_cast<int>(k) + 1)
-          --targets;
-        const int x = w.x0 + top.second % ww, y = w.y0 + top.second / ww;
-        for (int q = 0; q < 8; ++q)
-        {
-          const int nx = x + dxs[q], ny = y + dys[q];
-          if (!w.contains(nx, ny))
-            continue;
-          const int nl = (ny - w.y0) * ww + (nx - w.x0);
-          if (!admitted(nx, ny, nl))
-            continue;
-          if (q >= 4 && (!admitted(nx, y, (y - w.y0) * ww + (nx - w.x0)) ||
-                         !admitted(x, ny, (ny - w.y0) * ww + (x - w.x0))))
-            continue;
-          const double nd = top.first + steps[q] * grid_->factor(g.index(nx, ny));
-          if (nd < dist[static_cast<size_t>(nl)])
-          {
-            dist[static_cast<size_t>(nl)] = nd;
-            pq.push(QE(nd, nl));
-          }
-        }
-      }
-      for (size_t j = k + 1; j < n; ++j)
-      {
-        double best = inf;
-        for (int li : seeds[j])
-          best = std::min(best, dist[static_cast<size_t>(li)]);
-        M[k * n + j] = M[j * n + k] = best;
-      }
-    }
-  }
 }
 
 double HierarchicalPlanner::doorCost(int area, int d1, int d2) const
 {
   if (d1 == d2)
     return 0.0;
+  if (metric_ == DoorMetric::kGrid && area >= 0 && static_cast<size_t>(area) < area_doors_.size())
+    return fields_.doorCost(area, d1, d2);
   const RouteGraph& G = *graph_;
-  if (area >= 0 && static_cast<size_t>(area) < door_cost_.size() && !door_cost_[static_cast<size_t>(area)].empty())
-  {
-    const std::vector<int>& ds = area_doors_[static_cast<size_t>(area)];
-    const size_t n = ds.size();
-    size_t i = n, j = n;
-    for (size_t k = 0; k < n; ++k)
-    {
-      if (ds[k] == d1)
-        i = k;
-      if (ds[k] == d2)
-        j = k;
-    }
-    if (i < n && j < n)
-      return door_cost_[static_cast<size_t>(area)][i * n + j];
-  }
   return distance(G.doors[static_cast<size_t>(d1)].midpoint(), G.doors[static_cast<size_t>(d2)].midpoint());
+}
+
+size_t HierarchicalPlanner::invalidate(const CellWindow& window)
+{
+  return fields_.invalidate(window);
 }
 
 bool HierarchicalPlanner::doorOpen(int d) const
@@ -297,16 +189,40 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
   auto stateInto = [&](int d, int from_area) {  // crossing door d out of from_area
     return 2 * d + (G.doors[static_cast<size_t>(d)].area_a == from_area ? 1 : 0);
   };
-  auto mid = [&](int d) { return G.doors[static_cast<size_t>(d)].midpoint(); };
   auto segDist = [&](const Vec2& p, int d) {
     const RouteDoor& door = G.doors[static_cast<size_t>(d)];
     return pointSegmentDistance(p, door.a, door.b);
   };
   using QE = std::pair<double, int>;
   const bool need_all = slack > 0.0;
+  // the legs inside the start and goal areas: the doors' fields at the start / goal (kGrid), else the straight line
+  const DoorFields::Area* sar = nullptr;
+  const DoorFields::Area* gar = nullptr;
+  int sl = -1, gl = -1;
+  if (metric_ == DoorMetric::kGrid && !area_doors_.empty())
+  {
+    sar = fields_.area(sa);
+    gar = fields_.area(ga);
+    sl = sar ? fields_.localNear(*sar, start) : -1;
+    gl = gar ? fields_.localNear(*gar, goal) : -1;
+    // the goal's own field guides the search in the goal area, when that area is not too large for a per-plan
+    // Dijkstra (else the octile distance does)
+    if (gl >= 0 && need_all && gar->cells() <= kGoalFieldCells)
+      route.goal_field = fields_.fieldFrom(ga, goal);
+  }
+  auto legOf = [&](const DoorFields::Area* ar, int l, int d, const Vec2& p) {
+    if (!ar || l < 0)
+      return segDist(p, d);
+    const int slot = ar->slot(d);
+    return slot < 0 ? inf : static_cast<double>(ar->fields[static_cast<size_t>(slot) * ar->cells() + l]);
+  };
+  auto startLeg = [&](int d) { return legOf(sar, sl, d, start); };
+  auto goalLeg = [&](int d) { return legOf(gar, gl, d, goal); };
 
   // forward from the start
   double best = sa == ga ? distance(start, goal) : inf;
+  if (sa == ga && !route.goal_field.empty() && sl >= 0 && std::isfinite(route.goal_field[static_cast<size_t>(sl)]))
+    best = route.goal_field[static_cast<size_t>(sl)];
   int best_state = -1;
   {
     std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
@@ -315,27 +231,32 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       if (!isOpen(d))
         continue;
       const int s = stateInto(d, sa);
-      const double c = segDist(start, d);
+      const double c = startLeg(d);
+      if (!std::isfinite(c))
+        continue;
       if (c < fwd[static_cast<size_t>(s)])
       {
         fwd[static_cast<size_t>(s)] = c;
-        pq.push(QE(c, s));
+        pq.push(QE(c + segDist(goal, d), s));
       }
     }
+    // A* over the door states (the straight line to the goal is a lower bound): areas are computed only when the
+    // search enters them, and states beyond the slack are never expanded
     while (!pq.empty())
     {
       const QE top = pq.top();
       pq.pop();
       const int s = top.second;
-      if (top.first > fwd[static_cast<size_t>(s)])
-        continue;
-      if (!need_all && top.first >= best)
-        break;
       const int d = s / 2;
+      const double gs = fwd[static_cast<size_t>(s)];
+      if (top.first > gs + segDist(goal, d) + 1e-9)
+        continue;
+      if (top.first >= best * (need_all ? 1.0 + slack : 1.0) + 1e-9)
+        break;
       const int Y = entered(s);
       if (Y == ga)
       {
-        const double c = top.first + segDist(goal, d);
+        const double c = gs + goalLeg(d);
         if (c < best)
         {
           best = c;
@@ -350,12 +271,12 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
         if (!std::isfinite(dc))
           continue;
         const int s2 = stateInto(d2, Y);
-        const double c = top.first + dc;
+        const double c = gs + dc;
         if (c < fwd[static_cast<size_t>(s2)])
         {
           fwd[static_cast<size_t>(s2)] = c;
           prev[static_cast<size_t>(s2)] = s;
-          pq.push(QE(c, s2));
+          pq.push(QE(c + segDist(goal, d2), s2));
         }
       }
     }
@@ -389,12 +310,14 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       if (!isOpen(d))
         continue;
       const int s = 2 * d + (G.doors[static_cast<size_t>(d)].area_b == ga ? 1 : 0);
-      const double c = segDist(goal, d);
+      const double c = goalLeg(d);
+      if (!std::isfinite(c))
+        continue;
       if (c < bwd[static_cast<size_t>(s)])
       {
         bwd[static_cast<size_t>(s)] = c;
         hops[static_cast<size_t>(s)] = 1;
-        pq.push(QE(c, s));
+        pq.push(QE(c + segDist(start, d), s));
       }
     }
     const double limit = (1.0 + slack) * best + 1e-9;
@@ -403,9 +326,12 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
       const QE top = pq.top();
       pq.pop();
       const int s = top.second;
-      if (top.first > bwd[static_cast<size_t>(s)])
-        continue;
       const int d = s / 2;
+      const double gs = bwd[static_cast<size_t>(s)];
+      if (top.first > gs + segDist(start, d) + 1e-9)
+        continue;
+      if (top.first > limit)
+        break;
       const int Z = G.doors[static_cast<size_t>(d)].other(entered(s));  // the area before crossing d
       if (Z < 0)
         continue;
@@ -417,12 +343,12 @@ CoarseRoute HierarchicalPlanner::coarseRoute(const Vec2& start, int sa, const Ve
         if (!std::isfinite(dc))
           continue;
         const int s0 = 2 * d0 + (G.doors[static_cast<size_t>(d0)].area_b == Z ? 1 : 0);  // crossed into Z
-        const double c = top.first + dc;
+        const double c = gs + dc;
         if (c < bwd[static_cast<size_t>(s0)])
         {
           bwd[static_cast<size_t>(s0)] = c;
           hops[static_cast<size_t>(s0)] = hops[static_cast<size_t>(s)] + 1;
-          pq.push(QE(c, s0));
+          pq.push(QE(c + segDist(start, d0), s0));
         }
       }
     }
@@ -473,6 +399,17 @@ bool HierarchicalPlanner::pointInArea(int a, Vec2* out) const
 HierarchicalResult HierarchicalPlanner::plan(const Vec2& start, const Vec2& goal, const PlanOptions& opt,
                                              const HierarchicalOptions& hopt)
 {
+  const size_t n0 = fields_.computedAreas();
+  const double ms0 = fields_.computeMs();
+  HierarchicalResult hr = planImpl(start, goal, opt, hopt);
+  hr.areas_computed = fields_.computedAreas() - n0;
+  hr.areas_ms = fields_.computeMs() - ms0;
+  return hr;
+}
+
+HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& goal, const PlanOptions& opt,
+                                                 const HierarchicalOptions& hopt)
+{
   const auto t0 = Clock::now();
   HierarchicalResult hr;
   if (!hopt.enabled || !graph_ || labels_.labels().empty())
@@ -517,20 +454,20 @@ HierarchicalResult HierarchicalPlanner::plan(const Vec2& start, const Vec2& goal
               filter.allowed[static_cast<size_t>(o)] = 1;
           }
     }
-    std::unique_ptr<RouteHeuristic> heur;
-    if (hopt.route_heuristic && !hr.route.to_goal.empty())
+    std::unique_ptr<FieldHeuristic> heur;
+    if (hopt.route_heuristic && metric_ == DoorMetric::kGrid && !hr.route.to_goal.empty())
     {
-      // allowance per door for the discretisation of the door costs (a door is crossed up to a cell off its seed
-      // cells), at the largest step factor
-      const double fmax = 1.0 + std::max(0.0, grid_->params().cost_scale) +
-                          (grid_->params().unknown == UnknownPolicy::kPenalty ? grid_->params().unknown_penalty : 0.0);
-      const double per_door = grid_->geometry().resolution * fmax;
-      heur.reset(new RouteHeuristic(grid_->geometry(), labels_.labels(), hr.goal_area, G.areas.size()));
+      // allowance per door crossed for the coarse grid's discretisation, so the estimate stays about a lower bound
+      const double per_door = fields_.coarseResolution() * hopt.field_allowance;
+      heur.reset(new FieldHeuristic(fields_, labels_.labels(), G.areas.size()));
       for (size_t a = 0; a < G.areas.size(); ++a)
       {
         if (!filter.allowed[a] || static_cast<int>(a) == hr.goal_area)
           continue;
-        for (int d : area_doors_.empty() ? G.doorsOf(static_cast<int>(a), level_) : area_doors_[a])
+        const DoorFields::Area* ar = fields_.area(static_cast<int>(a));
+        if (!ar || ar->cells() == 0)
+          continue;
+        for (int d : area_doors_[a])
         {
           const RouteDoor& door = G.doors[static_cast<size_t>(d)];
           const int other = door.other(static_cast<int>(a));
@@ -538,15 +475,20 @@ HierarchicalResult HierarchicalPlanner::plan(const Vec2& start, const Vec2& goal
             continue;
           const size_t s = static_cast<size_t>(2 * d + (door.area_b == other ? 1 : 0));
           const double rest = hr.route.to_goal[s];
-          if (!std::isfinite(rest) || !hr.route.near_optimal[s])
+          const int slot = ar->slot(d);
+          if (!std::isfinite(rest) || !hr.route.near_optimal[s] || slot < 0)
             continue;
-          heur->add(static_cast<int>(a),
-                    RouteHeuristic::Exit{door.a, door.b, std::max(0.0, rest - per_door * hr.route.to_goal_doors[s])});
+          heur->add(static_cast<int>(a), ar, &ar->fields[static_cast<size_t>(slot) * ar->cells()],
+                    rest - per_door * (1 + hr.route.to_goal_doors[s]), hopt.field_scale);
         }
       }
+      if (!hr.route.goal_field.empty())
+        heur->add(hr.goal_area, fields_.cached(hr.goal_area), hr.route.goal_field.data(), -per_door,
+                  hopt.field_scale);
     }
     PlanOptions ropt = opt;
     ropt.heuristic_weight = opt.heuristic_weight * std::max(1.0, hopt.heuristic_weight);
+    ropt.reopen = hopt.reopen;
     hr.plan = astar_.plan(start, goal, ropt, &filter, heur.get());
     hr.expanded_total = hr.plan.expanded;
     if (hr.plan.ok() || !hopt.fallback)

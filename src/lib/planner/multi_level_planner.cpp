@@ -234,7 +234,8 @@ MultiLevelResult MultiLevelPlanner::plan(const Vec2& start, const std::string& s
       if (!hp->pointInArea(via[i], &leg.to))
       {
         out.status = PlanStatus::kNoPath;
-        out.message = "the " + graph_->areas[static_cast<size_t>(via[i])].label() + " has no traversable cell on level " +
+        out.message = "the " + graph_->areas[static_cast<size_t>(via[i])].label() +
+                      " has no traversable cell on level " +
                       levels[i];
         return finish();
       }

@@ -166,7 +166,8 @@ std::vector<int> RouteGraph::findAreas(const std::string& key, const std::string
   for (size_t i = 0; i < areas.size(); ++i)
   {
     const RouteArea& a = areas[i];
-    if ((a.id == key || (!a.sid.empty() && a.sid == key) || a.name == key) && (level.empty() || onLevel(a.levels, level)))
+    const bool named = a.id == key || (!a.sid.empty() && a.sid == key) || a.name == key;
+    if (named && (level.empty() || onLevel(a.levels, level)))
       out.push_back(static_cast<int>(i));
   }
   return out;
