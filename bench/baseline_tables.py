@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Aggregate the published-baseline runs of bench/run_benchmark_baseline.sh into Markdown tables: per map and query
 kind, mean [min, max] over the seeds of the retrieval metrics (osmag eval --json) and of the search metrics
-(eval_sim_search --json), the executive and the baseline sweep.
+(eval_sim_search --json), the executive and the baseline sweep.  DIR: mean [min, max] over the seeds that have a
+qualifying query, (n = qualifying queries over all seeds).
 
     bench/baseline_tables.py OUTDIR            # OUTDIR/<map>/seed<N>/{retrieval,search}.json (+ OUTDIR/demo/...)
 """
@@ -67,7 +68,7 @@ def table_for(run_dirs, title):
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             TITLES[k] if k != "all" else "**all**", n, first, _stat([x["at3"] for x in r]),
             _stat([x["sr"] for x in e]), _stat([x["spl"] for x in e], False),
-            _stat([x["dir"] for x in e]) + (" (n %.0f)" % (sum(x["dir_n"] for x in e) / len(e)) if e else ""),
+            _stat([x["dir"] for x in e]) + (" (n %d)" % sum(x["dir_n"] for x in e) if e else ""),
             _stat([x["nodes_visited"] for x in e], False), _stat([x["sr"] for x in s]),
             _stat([x["spl"] for x in s], False)))
     skipped = {}
