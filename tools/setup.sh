@@ -11,7 +11,7 @@
 #              OSMAG_JOBS=2, OSMAG_BUILD_TYPE=RelWithDebInfo, OSMAG_VERBOSE=1, OSMAG_CMAKE_ARGS="..."
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/.." && pwd)"
 WS="$ROOT/.ws"
 CATKIN_WS="$WS/catkin"
 ROS_PY=/usr/bin/python3
@@ -34,11 +34,24 @@ ensure_ws_dir() {
   mkdir -p "$CATKIN_WS/src" "$WS/logs"
   # .ws is inside the package: never let catkin / rospack crawl into it.
   [ -f "$WS/CATKIN_IGNORE" ] || touch "$WS/CATKIN_IGNORE"
-  local link="$CATKIN_WS/src/osmag_llm"
-  if [ ! -L "$link" ] || [ "$(readlink "$link")" != "../../.." ]; then
-    rm -rf "$link"
-    ln -s ../../.. "$link"
-  fi
+  # The package in the workspace is a directory of links to every top-level entry of the repository but .ws and
+  # .git. (A link to the whole repository contains .ws itself: rosrun's `find -L` then looped through it and offered
+  # each node up to 9 times. Now it finds the devel relay and the source script, the pair it resolves itself.)
+  local pkg="$CATKIN_WS/src/osmag_llm" e name
+  if [ -L "$pkg" ]; then rm -f "$pkg"; fi
+  mkdir -p "$pkg"
+  for e in "$ROOT"/* "$ROOT"/.[!.]*; do
+    [ -e "$e" ] || [ -L "$e" ] || continue
+    name="$(basename "$e")"
+    case "$name" in .ws|.git) continue ;; esac
+    if [ "$(readlink "$pkg/$name" 2>/dev/null)" != "../../../../$name" ]; then
+      rm -rf "${pkg:?}/$name"
+      ln -s "../../../../$name" "$pkg/$name"
+    fi
+  done
+  for e in "$pkg"/* "$pkg"/.[!.]*; do   # links whose entry left the repository
+    if [ -L "$e" ] && [ ! -e "$e" ]; then rm -f "$e"; fi
+  done
 }
 
 # ------------------------------------------------------------------ 1. system packages

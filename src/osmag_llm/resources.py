@@ -13,7 +13,7 @@ import os
 from typing import Iterator, List, Optional
 
 PACKAGE = "osmag_llm"
-_HERE = os.path.dirname(os.path.abspath(__file__))
+_HERE = os.path.dirname(os.path.realpath(__file__))  # real path: the workspace links each entry
 #: ``BIN_ENV`` names a directory holding the C++ binaries (``osmag_render``, ``osmag_plan``, ...)
 BIN_ENV = "OSMAG_LLM_BIN_DIR"
 
