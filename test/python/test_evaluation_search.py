@@ -218,6 +218,17 @@ def test_batch_planner(plan_binary):
         pl.close()
 
 
+def test_batch_planner_hierarchical(plan_binary):
+    full, hier = BatchPlanner(plan_binary, DEMO_MAP), BatchPlanner(plan_binary, DEMO_MAP, hierarchical=True)
+    try:
+        a = full.lengths("1", (8.0, 10.0), [(20.0, 10.0), (16.75, 15.0)])
+        b = hier.lengths("1", (8.0, 10.0), [(20.0, 10.0), (16.75, 15.0)])
+        assert all(x is not None and y is not None and y >= x - 0.05 and y <= 1.2 * x + 0.5 for x, y in zip(a, b))
+    finally:
+        full.close()
+        hier.close()
+
+
 @pytest.mark.parametrize("flag,value", [("--robot-radius", "1e9"), ("--margin", "-1"), ("--resolution", "0"),
                                         ("--resolution", "nan"), ("--weight", "inf"), ("--cost-scale", "1e12")])
 def test_plan_numeric_flags_one_line(plan_binary, flag, value):
