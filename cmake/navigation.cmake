@@ -20,6 +20,7 @@ add_library(osmag_planner STATIC
   ${_nav_dir}/door_fields.cpp
   ${_nav_dir}/hierarchical_planner.cpp
   ${_nav_dir}/multi_level_planner.cpp
+  ${_nav_dir}/path_lengths.cpp
   ${_nav_dir}/approach_pose.cpp
   ${_nav_dir}/obstacle_overlay.cpp
   ${_nav_dir}/pure_pursuit.cpp)

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "osmag_llm/ApproachPose.h"
+#include "osmag_llm/PathLengths.h"
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/map/model.h"
@@ -47,6 +49,7 @@
 #include "osmag_llm/planner/hierarchical_planner.h"
 #include "osmag_llm/planner/map_adapter.h"
 #include "osmag_llm/planner/obstacle_overlay.h"
+#include "osmag_llm/planner/path_lengths.h"
 #include "osmag_llm/planner/pure_pursuit.h"
 #ifdef OSMAG_HAVE_RASTERIZER
 #include "osmag_llm/rasterizer.h"
@@ -156,11 +159,19 @@ public:
     clear_srv_ = pnh_.advertiseService("clear_obstacles", &Navigator::onClearObstacles, this);
     if (!approach_service_.empty())
       approach_srv_ = nh_.advertiseService(approach_service_, &Navigator::onApproachPose, this);
+    if (!path_lengths_service_.empty())
+      path_lengths_srv_ = nh_.advertiseService(path_lengths_service_, &Navigator::onPathLengths, this);
     if (action_server_)
     {
       as_.reset(new actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>(
           nh_, action_name_, [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false));
       as_->start();
+      // as move_base: a PoseStamped on move_base_simple/goal (rviz's 2D Nav Goal) becomes a goal of the action
+      if (!simple_goal_topic_.empty())
+      {
+        goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>(action_name_ + "/goal", 1);
+        simple_goal_sub_ = nh_.subscribe(simple_goal_topic_, 1, &Navigator::onSimpleGoal, this);
+      }
     }
     obstacle_timer_ = nh_.createTimer(ros::Duration(1.0 / std::max(0.1, obstacles_rate_)),
                                       &Navigator::onObstacleTimer, this);
@@ -189,6 +200,8 @@ private:
     action_server_ = param<bool>(pnh_, "action_server", true);
     action_name_ = param<std::string>(pnh_, "action_name", "move_base");
     approach_service_ = param<std::string>(pnh_, "approach_service", "osmag/approach_pose");
+    path_lengths_service_ = param<std::string>(pnh_, "path_lengths_service", "osmag/path_lengths");
+    simple_goal_topic_ = param<std::string>(pnh_, "simple_goal_topic", "move_base_simple/goal");
 
     cost_.robot_radius = param<double>(pnh_, "robot_radius", 0.30);
     cost_.inflation_margin = param<double>(pnh_, "inflation_margin", 0.25);
@@ -198,6 +211,9 @@ private:
     const std::string unknown = param<std::string>(pnh_, "unknown", "lethal");
     if (!nav::parseUnknownPolicy(unknown, &cost_.unknown))
       ROS_WARN("osmag_navigator: ~unknown '%s' is not lethal|free|penalty: using lethal", unknown.c_str());
+    const std::string bad = cost_.validate(resolution_ > 0.0 ? resolution_ : 0.05);
+    if (!bad.empty())
+      throw std::invalid_argument("~" + bad);
 
     popt_.snap_radius = param<double>(pnh_, "snap_radius", 0.5);
     popt_.shortcut = param<bool>(pnh_, "shortcut", true);
@@ -341,7 +357,17 @@ private:
     const ros::WallTime t0 = ros::WallTime::now();
     grid_frame_ = grid.frame_id;
     const bool same_geometry = grid_ok_ && costs_.geometry().sameAs(grid.geometry);
-    costs_.reset(grid, cost_);
+    try
+    {
+      costs_.reset(grid, cost_);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      grid_ok_ = false;
+      ROS_ERROR("osmag_navigator: grid %dx%d @ %g m not usable: %s", grid.geometry.width, grid.geometry.height,
+                grid.geometry.resolution, e.what());
+      return;
+    }
     grid_ok_ = costs_.valid();
     if (!same_geometry)
       overlay_window_ = nav::CellWindow();
@@ -667,6 +693,85 @@ private:
     return true;
   }
 
+  void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
+  {
+    move_base_msgs::MoveBaseActionGoal g;
+    g.header.stamp = ros::Time::now();
+    g.goal.target_pose = *msg;
+    ROS_INFO("osmag_navigator: goal from %s (%.2f, %.2f) in '%s'", simple_goal_topic_.c_str(),
+             msg->pose.position.x, msg->pose.position.y, msg->header.frame_id.c_str());
+    goal_pub_.publish(g);
+  }
+
+  bool onPathLengths(osmag_llm::PathLengths::Request& req, osmag_llm::PathLengths::Response& res)
+  {
+    const ros::WallTime t0 = ros::WallTime::now();
+    auto fail = [&](const std::string& why) {
+      res.success = false;
+      res.message = why;
+      res.lengths.clear();
+      res.elapsed_s = static_cast<float>((ros::WallTime::now() - t0).toSec());
+      ROS_WARN("osmag_navigator: path_lengths: %s", why.c_str());
+      return true;
+    };
+    if (!req.goal_levels.empty() && req.goal_levels.size() != req.goals.size())
+      return fail("goal_levels has " + std::to_string(req.goal_levels.size()) + " entries for " +
+                  std::to_string(req.goals.size()) + " goals: give none or one per goal");
+    std::string err;
+    nav::Pose2 s;
+    if (req.start.header.frame_id.empty() ? !robotPose(&s, &err) : !toGrid(req.start, &s, &err))
+      return fail("start: " + err);
+    std::vector<nav::Vec2> goals(req.goals.size());
+    std::vector<bool> skip(req.goals.size(), false);
+    std::vector<std::string> notes(req.goals.size());
+    for (size_t i = 0; i < req.goals.size(); ++i)
+    {
+      nav::Pose2 g;
+      if (!toGrid(req.goals[i], &g, &err))
+      {
+        skip[i] = true;
+        notes[i] = err;
+        continue;
+      }
+      goals[i] = g.position();
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!grid_ok_)
+      return fail("no grid yet (" + map_topic_ + ")");
+    const std::string start_level = req.start_level.empty() ? level_ : req.start_level;
+    if (!level_.empty() && !nav::sameLevel(start_level, level_))
+      return fail("start_level '" + start_level + "' is not the current level '" + level_ +
+                  "': paths are planned on the current level's grid");
+    for (size_t i = 0; i < req.goals.size(); ++i)
+    {
+      const std::string gl = req.goal_levels.empty() || req.goal_levels[i].empty() ? start_level : req.goal_levels[i];
+      if (!skip[i] && !level_.empty() && !nav::sameLevel(gl, level_))
+      {
+        skip[i] = true;
+        notes[i] = "on level '" + gl + "', not the current level '" + level_ + "'";
+      }
+    }
+    const nav::PathLengths r = nav::pathLengths(planner_, s.position(), goals, popt_, hopt_, &skip);
+    res.success = true;
+    res.lengths = r.lengths;
+    size_t ok = 0;
+    std::string why;
+    for (size_t i = 0; i < r.lengths.size(); ++i)
+    {
+      if (r.lengths[i] >= 0.0)
+      {
+        ++ok;
+        continue;
+      }
+      const std::string& n = notes[i].empty() ? r.notes[i] : notes[i];
+      if (why.size() < 400)
+        why += "; goal " + std::to_string(i) + ": " + n;
+    }
+    res.message = std::to_string(ok) + " of " + std::to_string(r.lengths.size()) + " goals reachable" + why;
+    res.elapsed_s = static_cast<float>((ros::WallTime::now() - t0).toSec());
+    return true;
+  }
+
   bool onApproachPose(osmag_llm::ApproachPose::Request& req, osmag_llm::ApproachPose::Response& res)
   {
     res.same_level = true;
@@ -921,13 +1026,15 @@ private:
   ros::Publisher cmd_pub_, plan_pub_, obstacles_pub_, map_pub_;
   ros::Subscriber map_sub_, level_sub_;
   std::vector<ros::Subscriber> cloud_subs_, scan_subs_;
-  ros::ServiceServer make_plan_srv_, clear_srv_, approach_srv_;
+  ros::ServiceServer make_plan_srv_, clear_srv_, approach_srv_, path_lengths_srv_;
+  ros::Subscriber simple_goal_sub_;
+  ros::Publisher goal_pub_;
   ros::Timer obstacle_timer_;
   std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> as_;
 
   // parameters
   std::string global_frame_, base_frame_, map_topic_, level_topic_, fixed_level_, osmag_file_, cmd_vel_topic_,
-      action_name_, approach_service_, outside_, closed_passages_;
+      action_name_, approach_service_, outside_, closed_passages_, path_lengths_service_, simple_goal_topic_;
   bool render_self_ = false, action_server_ = true, clear_on_max_range_ = true;
   double resolution_ = 0.05, wall_thickness_ = 0.1, controller_frequency_ = 10.0, replan_period_ = 0.0,
          blocked_timeout_ = 5.0, tf_timeout_ = 1.0, map_timeout_ = 5.0, sensor_rate_ = 5.0, obstacles_rate_ = 1.0;
@@ -959,7 +1066,16 @@ int main(int argc, char** argv)
 {
   ros::init(argc, argv, "osmag_navigator");
   ros::NodeHandle nh, pnh("~");
-  Navigator navigator(nh, pnh);
+  std::unique_ptr<Navigator> navigator;
+  try
+  {
+    navigator.reset(new Navigator(nh, pnh));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_FATAL("osmag_navigator: %s", e.what());
+    return 2;
+  }
   ros::AsyncSpinner spinner(2);
   spinner.start();
   ros::waitForShutdown();

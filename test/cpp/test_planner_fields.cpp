@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "osmag_llm/planner/hierarchical_planner.h"
+#include "osmag_llm/planner/path_lengths.h"
 #include "planner_test_world.h"
 
 using namespace osmag::nav;
@@ -130,6 +131,32 @@ TEST(HierarchicalPlanner, WorstCostRatioToFullAStarAtMost103)
   }
   EXPECT_LE(worst, 1.03);
   RecordProperty("worst_cost_ratio", std::to_string(worst));
+}
+
+TEST(PathLengths, OneStartManyGoalsMinusOneWhenUnreachable)
+{
+  RouteGraph graph = planner_test::buildingGraph();
+  NavGrid grid = planner_test::buildingGrid(graph, "1");
+  CostGrid cost(grid, params());
+  HierarchicalPlanner hp;
+  hp.setLevel(&graph, "1", &cost);
+  const Vec2 start(2.5, 8.0);  // N1
+  const std::vector<Vec2> goals = {Vec2(17.5, 2.0), Vec2(7.5, 8.0), Vec2(-5.0, -5.0), Vec2(12.5, 2.0)};
+  const std::vector<bool> skip = {false, false, false, true};
+  const PathLengths r = pathLengths(hp, start, goals, PlanOptions(), HierarchicalOptions(), &skip, "skipped");
+  ASSERT_EQ(4u, r.lengths.size());
+  for (size_t i = 0; i < 2; ++i)
+  {
+    const HierarchicalResult h = hp.plan(start, goals[i]);
+    ASSERT_TRUE(h.plan.ok());
+    EXPECT_NEAR(h.plan.grid_length, r.lengths[i], 1e-6) << i;  // the dense path's length
+    EXPECT_GT(r.lengths[i], distance(start, goals[i]));
+    EXPECT_EQ("", r.notes[i]);
+  }
+  EXPECT_EQ(-1.0, r.lengths[2]);
+  EXPECT_NE(std::string::npos, r.notes[2].find("goal")) << r.notes[2];
+  EXPECT_EQ(-1.0, r.lengths[3]);
+  EXPECT_EQ("skipped", r.notes[3]);
 }
 
 TEST(CostGrid, RejectsUnusableRadiusAndMarginWithAClearError)

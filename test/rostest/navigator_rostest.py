@@ -15,7 +15,8 @@ from nav_msgs.srv import GetPlan, GetPlanRequest
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from navigator_common import Robot, demo_map, node_sid  # noqa: E402
 
-from osmag_llm.srv import ApproachPose, ApproachPoseRequest  # noqa: E402
+from actionlib_msgs.msg import GoalStatusArray  # noqa: E402
+from osmag_llm.srv import ApproachPose, ApproachPoseRequest, PathLengths, PathLengthsRequest  # noqa: E402
 
 PKG = 'osmag_llm'
 # demo map, level 1 (osmag frame): copy room x 11..14 y 2..9 (door D1-12 at (12.45, 9)), corridor y 9..11,
@@ -125,6 +126,62 @@ class NavigatorTest(unittest.TestCase):
         self.assertEqual(GoalStatus.SUCCEEDED, state, text)
         p = r.pose()
         self.assertLess(math.hypot(p[0] - KITCHEN_GOAL[0], p[1] - KITCHEN_GOAL[1]), 0.25)
+
+
+    def test_4_path_lengths_one_start_many_goals(self):
+        rospy.wait_for_service('osmag/path_lengths', 10.0)
+        lengths = rospy.ServiceProxy('osmag/path_lengths', PathLengths)
+        make_plan = rospy.ServiceProxy('osmag_navigator/make_plan', GetPlan)
+
+        def pose(x, y, frame='osmag'):
+            p = PoseStamped()
+            p.header.frame_id = frame
+            p.pose.position.x, p.pose.position.y = x, y
+            p.pose.orientation.w = 1.0
+            return p
+        start = pose(6.5, 5.5)                                    # lobby
+        goals = [pose(21.0, 14.5), pose(13.0, 13.3), pose(40.0, 40.0), pose(13.0, 13.3)]
+        res = lengths(PathLengthsRequest(start=start, goals=goals, goal_levels=['', '1', '', '2']))
+        self.assertTrue(res.success, res.message)
+        self.assertEqual(4, len(res.lengths))
+        for i in (0, 1):  # reachable: at least the straight line, about make_plan's (shortcut) length
+            g = goals[i].pose.position
+            self.assertGreater(res.lengths[i], math.hypot(g.x - 6.5, g.y - 5.5))
+            plan = make_plan(GetPlanRequest(start=start, goal=goals[i])).plan.poses
+            plan_len = sum(math.hypot(b.pose.position.x - a.pose.position.x, b.pose.position.y - a.pose.position.y)
+                           for a, b in zip(plan, plan[1:]))
+            self.assertGreater(res.lengths[i], 0.98 * plan_len)
+            self.assertLess(res.lengths[i], 1.15 * plan_len)
+        self.assertEqual(-1.0, res.lengths[2])                   # outside the building
+        self.assertEqual(-1.0, res.lengths[3])                   # another level
+        self.assertIn('goal 3: on level', res.message)
+        bad = lengths(PathLengthsRequest(start=start, goals=goals, goal_levels=['1']))
+        self.assertFalse(bad.success)
+        self.assertIn('goal_levels', bad.message)
+        self.assertEqual(0, len(bad.lengths))
+
+    def test_5_move_base_simple_goal_is_accepted(self):
+        r = self.robot
+        statuses = []
+        sub = rospy.Subscriber('move_base/status', GoalStatusArray, lambda m: statuses.append(m), queue_size=20)
+        pub = rospy.Publisher('move_base_simple/goal', PoseStamped, queue_size=1, latch=True)
+        goal = PoseStamped()
+        goal.header.frame_id = 'osmag'
+        goal.header.stamp = rospy.Time.now()
+        goal.pose.position.x, goal.pose.position.y = 13.0, 15.0   # kitchen, 1.7 m from the last goal
+        goal.pose.orientation.w = 1.0
+        pub.publish(goal)
+        deadline = rospy.Time.now() + rospy.Duration(25.0)
+        reached = False
+        while rospy.Time.now() < deadline and not rospy.is_shutdown():
+            p = r.pose()
+            if p and math.hypot(p[0] - 13.0, p[1] - 15.0) < 0.25 and abs(r.twist[0]) < 1e-3:
+                reached = True
+                break
+            rospy.sleep(0.2)
+        sub.unregister()
+        self.assertTrue(reached, 'the goal from move_base_simple/goal was not driven to')
+        self.assertTrue(any(s.status == GoalStatus.SUCCEEDED for m in statuses for s in m.status_list))
 
 
 if __name__ == '__main__':
