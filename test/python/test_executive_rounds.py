@@ -368,3 +368,20 @@ def test_observations_are_recorded_and_a_write_failure_keeps_the_result():
             return LineNav.navigate(self, pose, timeout_s, should_stop)
     ex, res, rt, nav, _ = run(b, ['r2', 'r3'], nav=StopAfterTwo(b), observations=sink, should_stop=stop.is_set)
     assert res.outcome == t.PREEMPTED and sink.missed_ == ['r2.n1', 'r2.n2'] and sink.commits == 1
+
+
+def test_the_sweep_takes_the_most_probable_rooms_the_budget_can_visit():
+    class TwoRoomSweep(RankRetriever):
+        def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
+            def room(i):
+                return ResponseNode('r%d' % i, 'room r%d' % i, '1', 'r%d' % i, 'room', 'room', 10.0 * i + 0.5, 0.0)
+            return [(room(15), 0.5), (room(5), 0.3)]          # the probable room is far, the less probable near
+    b = Building(object_room='r15')
+    rt = TwoRoomSweep(b, ['r2', 'r3', 'r4'])
+    nav = LineNav(b)
+    ex = SearchExecutive(rt, Approach(), nav, RoomDetector(b), ExecutiveConfig(max_rounds=1),
+                         odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now,
+                         path_lengths=CountingLengths())
+    res = ex.run('find the cup holder', budget_rooms=4)
+    assert res.found and res.node.room_id == 'r15' and res.rooms_visited == 4
+    assert 5 not in [int(round(x / 10)) for x, _ in nav.goals]     # the near improbable room was left out

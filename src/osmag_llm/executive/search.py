@@ -264,6 +264,8 @@ class SearchExecutive(object):
             swept = self.retriever.sweep_rooms(query, res.object_name, self.current_level() or '',
                                                list(st.rooms_searched), stop.remaining(cfg.retrieve_timeout_s))
             swept = [(n, p) for n, p in swept if n.node_id not in st.tried and n.room_id not in st.rooms_searched]
+            if st.budget_rooms > 0:     # the most probable rooms the budget can still visit, then in cost order
+                swept = swept[:max(0, st.budget_rooms - len(st.rooms_started))]
             if cfg.max_nodes > 0:
                 swept = swept[:max(0, cfg.max_nodes - len(res.visits))]
             if swept:
