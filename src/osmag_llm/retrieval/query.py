@@ -59,7 +59,11 @@ _FILLERS = [
 ]
 _LEAD = re.compile(r"^(?:(?:" + "|".join(_FILLERS) + r")\b[\s,]*)+", re.I)
 _ARTICLE = re.compile(r"^(?:(?:the|a|an|some|my|our|any|one)\s+)+", re.I)
-_TRAIL = re.compile(r"[\s?.!,;:]+$|\s+(?:please|for me|now)$", re.I)
+_TRAIL = re.compile(r"[\s?.!,;:]+$|\s+(?:please|for me|now)$|\s+(?:that|which)\s+(?:is|are)(?:\s+located)?$", re.I)
+# "go to the kitchen and find the kettle" -> "the kettle in the kitchen"
+_GO_AND = re.compile(r"^(?:please\s+)?(?:go|head|walk|drive|move)\s+(?:to|into|over\s+to)\s+(?P<room>.+?)\s+and\s+"
+                     r"(?:find|get|fetch|bring|look\s+for|search\s+for|grab|pick\s+up|locate)(?:\s+me)?\s+(?P<obj>.+)$",
+                     re.I)
 
 
 class BadQuery(ValueError):
@@ -155,6 +159,9 @@ def parse_query(query: str) -> ParsedQuery:
         rest = rest[:mo.start()] + " " + rest[mo.end():]
         break
     rest_n = " ".join(rest.split())
+    mo = _GO_AND.match(rest_n)
+    if mo:
+        rest_n = "%s in %s" % (mo.group("obj").strip(), mo.group("room").strip())
     cands = []  # type: List[Tuple[int, str]]
     for mo in _ROOM_PREP.finditer(rest_n):
         tail = _TRAIL.sub("", rest_n[mo.end():]).strip()

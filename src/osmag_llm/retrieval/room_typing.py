@@ -28,7 +28,7 @@ W_DESC = 0.5
 W_NAME = 0.25
 ITEM_TEMP = 0.04      # softmax temperature of an item's similarity to the types (cosine units)
 SOFT_TEMP = 1.0 / 12.0
-VERSION = "1"         # bump when the rules above change (part of the offline cache keys)
+VERSION = "2"         # bump when the rules above change (part of the offline cache keys)
 
 
 def named_type(usage: str, name: str, area_type: str = "") -> Optional[str]:
@@ -47,14 +47,21 @@ def named_type(usage: str, name: str, area_type: str = "") -> Optional[str]:
 
 def described_type(description: str) -> Optional[str]:
     """The type of the earliest type synonym in a description ("A staff kitchen with ..." -> kitchen)."""
+    hit = described_phrase(description)
+    return RT.synonym_index()[hit] if hit else None
+
+
+def described_phrase(description: str) -> Optional[str]:
+    """The earliest (longest at one place) type synonym in a description ("This is an electronics lab." ->
+    "electronics lab")."""
     if not description:
         return None
     low = description.replace("_", " ").lower()
     best = None  # type: Optional[tuple]
-    for s, t in RT.synonym_index().items():
+    for s in RT.synonym_index():
         mo = re.search(r"(?<![a-z])" + re.escape(s) + r"s?(?![a-z])", low)
         if mo and (best is None or (mo.start(), -len(s)) < best[:2]):
-            best = (mo.start(), -len(s), t)
+            best = (mo.start(), -len(s), s)
     return best[2] if best else None
 
 
@@ -74,14 +81,17 @@ class RoomTypes:
         tdesc = vecs[list(type_desc_rows)]                                   # [T, d]
         P = np.zeros((len(rooms), T), dtype=np.float32)
         self.named = []  # type: List[Optional[str]]
+        self.described_phrase = []  # type: List[Optional[str]]
         self.evidence = []  # type: List[Dict[str, object]]
         phrase_rows = [r for rows in type_phrase_rows for r in rows]
         phrase_type = np.array([t for t, rows in enumerate(type_phrase_rows) for _ in rows], dtype=np.int64)
         pvec = vecs[phrase_rows]                                             # [phrases, d]
         for i, a in enumerate(rooms):
             named = named_type(a.usage, a.name, a.area_type)
-            described = described_type(a.description)
+            phrase = described_phrase(a.description)
+            described = RT.synonym_index()[phrase] if phrase else None
             self.named.append(named)
+            self.described_phrase.append(phrase)
             parts = []  # (weight, distribution)
             if described is not None:
                 d = np.zeros(T, dtype=np.float32)

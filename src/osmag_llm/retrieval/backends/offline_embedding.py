@@ -60,6 +60,7 @@ class OfflineParams:
     gate_low: float = 0.6          # best node score at or below which description + prior weigh fully ...
     gate_high: float = 0.95        # ... and at or above which they weigh gate_floor of that
     gate_floor: float = 0.25
+    described_weight: float = 0.5  # match weight of rooms whose description names the query's room subtype
     room_type_weight: float = 0.6  # times log(P(type|room) / max over rooms) for a room type named by the query
     type_note_below: float = 0.35  # a named room type that no room has with at least this probability -> a note
     purpose_weight: float = 0.4    # times P(purpose types | room) for a purpose phrasing ("I want to toast ...")
@@ -293,13 +294,18 @@ class OfflineRetriever:
                     hits[i] = max(hits.get(i, 0.0), 0.9)
             if ptype is not None:
                 accept_room(pq, start, phrase)
+                key = p if p in syn else (pw if pw in syn else None)
+                if key is not None and key != ptype:   # a subtype named by the description ("electronics lab")
+                    for i, dp in enumerate(self.typing.described_phrase):
+                        if dp == key and hits.get(i, 0.0) < self.p.described_weight:
+                            hits[i] = self.p.described_weight
                 col = self.ptype[:, self.types.index(ptype)]
                 if float(col.max()) < self.p.type_note_below:
                     j = int(col.argmax())
                     notes.append("room type '%s' (from '%s'): no room is clearly of that type (most likely: %s %s, "
                                  "p=%.2f); ranked by type probability" % (ptype, phrase, self.rooms[j].name,
                                                                          self.rooms[j].sid, float(col[j])))
-                return {i: w for i, w in hits.items() if w >= 0.9}, ptype
+                return {i: w for i, w in hits.items() if w >= self.p.described_weight}, ptype
             if not hits:
                 e = self.emb.encode_one(phrase)
                 sims = self.vecs[self.room_name_row] @ e
