@@ -83,6 +83,29 @@ def test_the_retrieval_answer_follows_an_update(files):
     assert KETTLE in [n.node_id for n in r1.nodes if n.room_name == 'lounge']
 
 
+def test_retrieval_discounts_missed_nodes_and_prefers_seen_ones(files):
+    from osmag_llm.retrieval import RetrievalConfig, Retriever
+    mp, op = files
+
+    def first_nodes():
+        r = Retriever(O.load_map_with_observations(mp, op), RetrievalConfig(response_cache=False)).retrieve(
+            'find the kettle')
+        assert r.ok
+        return [n.node_id for n in r.nodes if n.room_name == 'kitchen']
+    before = first_nodes()
+    assert before[0] == KETTLE
+    ob = O.Observations(mp, op)
+    for _ in range(3):
+        ob.missed(KETTLE)
+    assert ob.write() == ''
+    after = first_nodes()
+    assert after[0] != KETTLE and KETTLE in after           # missed three times: no longer the first node
+    assert O.observation_term({O.MISSED_COUNT: '3'}) == pytest.approx(-3 * O.MISS_PENALTY)
+    assert O.observation_term({O.MISSED_COUNT: '9'}) == pytest.approx(-O.MAX_MISSES * O.MISS_PENALTY)
+    assert O.observation_term({O.LAST_SEEN: '2026-12-12T05:00:00Z', O.MISSED_COUNT: '0'}) == O.SEEN_BONUS
+    assert O.observation_term({O.MISSED_COUNT: 'x'}) == 0.0 and O.observation_term({}) == 0.0
+
+
 def test_a_file_changed_underneath_is_not_overwritten(files):
     mp, op = files
     ob = O.Observations(mp, op)

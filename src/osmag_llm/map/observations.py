@@ -129,6 +129,23 @@ def map_version(map_path: str, obs_path: str = '') -> str:
     return h.hexdigest()
 
 
+MISS_PENALTY = 0.15        # retrieval: node score malus per miss since last seen (at most MAX_MISSES of them)
+MAX_MISSES = 3
+SEEN_BONUS = 0.1           # retrieval: node score bonus of a node seen by a search (its position is confirmed)
+
+
+def observation_term(tags: Dict[str, str]) -> float:
+    """The offline retriever's ``observed`` node-score term (docs/executive.md, "Observations"): recently seen
+    nodes up, missed ones down: ``SEEN_BONUS`` when seen and not missed since, ``-MISS_PENALTY`` per miss since."""
+    try:
+        missed = max(0, int(tags.get(MISSED_COUNT, '0') or 0))
+    except ValueError:
+        missed = 0
+    if missed:
+        return -MISS_PENALTY * min(missed, MAX_MISSES)
+    return SEEN_BONUS if tags.get(LAST_SEEN) else 0.0
+
+
 def _words(s: str) -> List[str]:
     out = []
     for w in re.findall(r'[a-z0-9]+', s.lower()):

@@ -202,6 +202,8 @@ class OfflineRetriever:
         self._node_is_vp = np.array([s.kind != OBJECT for s in self.nodes], dtype=bool)
         self._node_vp_discount = np.array([0.0 if s.kind == OBJECT else self.p.viewpoint_discount
                                            for s in self.nodes], dtype=np.float32)
+        from ...map.observations import observation_term   # E: searches' misses down, sightings up (executive.md)
+        self._node_observed = np.array([observation_term(s.tags) for s in self.nodes], dtype=np.float32)
 
     def _cache_path(self) -> Optional[str]:
         if not self.cache_dir:
@@ -367,7 +369,8 @@ class OfflineRetriever:
     def node_terms(self, ctx: "QueryContext") -> Dict[str, object]:
         """Named additive terms of the node score (arrays over nodes)."""
         return {"viewpoint": -self._node_vp_discount,
-                "specificity": -self.p.specificity_weight * self._node_spec(ctx)}
+                "specificity": -self.p.specificity_weight * self._node_spec(ctx),
+                "observed": self._node_observed}
 
     def _node_spec(self, ctx: "QueryContext"):
         """Per viewpoint node, how unspecific its listing of the object is: 0.5 * (position of the best item in
