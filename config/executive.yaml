@@ -41,8 +41,8 @@ object_look_hint: true
 # search past the first answer (docs/executive.md, "Rounds, budget, cost order")
 budget_rooms: 12                  # rooms a search may visit (a goal's 0 = this; 0 here = no limit)
 budget_distance_m: 0.0            # metres a search may drive (a goal's 0 = this; 0 here = no limit)
-max_rounds: 6                     # retrieval rounds before the sweep
-later_round_rooms: 5              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
+max_rounds: 2                     # retrieval rounds before the sweep (bench/bench_search.py: more rounds do not pay)
+later_round_rooms: 3              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
 sweep: true                       # last round: the remaining rooms by room-type probability
 order: cost                       # cost: likelihood against travel cost | rank: the answer's order
 rank_decay: 0.6                   # likelihood of the answer's k-th room ~ rank_decay^(k-1)

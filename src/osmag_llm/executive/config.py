@@ -20,8 +20,8 @@ class ExecutiveConfig:
     # ---- search past the first answer (docs/executive.md, "Rounds and budget")
     budget_rooms: int = 12                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
     budget_distance_m: float = 0.0          # metres the search may drive (a goal's 0 = this; 0 here = no limit)
-    max_rounds: int = 6                     # retrieval rounds before the sweep (1 = the first answer only)
-    later_round_rooms: int = 5              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
+    max_rounds: int = 2                     # retrieval rounds before the sweep (1 = the first answer only)
+    later_round_rooms: int = 3              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
     sweep: bool = True                      # a last round over the remaining rooms by room-type probability
     order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
     rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)

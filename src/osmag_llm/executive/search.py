@@ -57,7 +57,7 @@ def object_of_query(query: str, room_names=()) -> str:
     """The object to look for in a query: fillers and levels removed, and a trailing room phrase ("in the kitchen")
     when it names one of ``room_names`` or shares a word with one: "find the pillow in the living room" -> "pillow".
     """
-    from osmag_llm.retrieval.query import BadQuery, accept_room, parse_query
+    from osmag_llm.retrieval.query import BadQuery, accept_room, parse_query, reject_rooms
     try:
         pq = parse_query(query)
     except BadQuery:
@@ -71,6 +71,8 @@ def object_of_query(query: str, room_names=()) -> str:
         if any(low == n or low in n or n in low for n in names) or (words & room_words) - generic:
             accept_room(pq, start, phrase)
             break
+    else:
+        reject_rooms(pq)        # no tail names a room: "cup of coffee" stays whole
     return pq.object.strip() or query.strip()
 
 
