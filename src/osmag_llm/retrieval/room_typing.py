@@ -32,14 +32,13 @@ VERSION = "2"         # bump when the rules above change (part of the offline ca
 
 
 def named_type(usage: str, name: str, area_type: str = "") -> Optional[str]:
-    """The type a usage tag or a name names (longest synonym first), else None."""
+    """The type a usage tag or a name names (the longest synonym in either: usage ``lab`` + name ``robotics lab``
+    -> robotics lab), else None."""
     syn = RT.synonym_index()
-    for src in ((usage or "").replace("_", " ").lower(), (name or "").replace("_", " ").lower()):
-        if not src:
-            continue
-        for s in sorted(syn, key=lambda s: -len(s)):
-            if re.search(r"(?<![a-z])" + re.escape(s) + r"(?![a-z])", src):
-                return syn[s]
+    srcs = [x for x in ((usage or "").replace("_", " ").lower(), (name or "").replace("_", " ").lower()) if x]
+    for s in sorted(syn, key=lambda s: -len(s)):
+        if any(re.search(r"(?<![a-z])" + re.escape(s) + r"(?![a-z])", src) for src in srcs):
+            return syn[s]
     if area_type == "outside":
         return "outside"
     return None
