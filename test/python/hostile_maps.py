@@ -31,3 +31,40 @@ def nested_map(depth: int, deepest_first: bool = True) -> str:
     if deepest_first:
         ways.reverse()
     return "\n".join(lines + ways + ["</osm>", ""])
+
+
+def corridor_map(doors: int) -> str:
+    """One corridor (structure-free, level 1) ``doors`` metres long with a 1 m room above each metre, each room
+    joined to the corridor by a door (references by way id).  The corridor has ``doors`` doors."""
+    lines = ["<?xml version='1.0' encoding='UTF-8'?>", "<osm version='0.6'>",
+             "  <node id='1' lat='%.10f' lon='%.10f'><tag k='name' v='root'/></node>" % (LAT0, LON0)]
+    ways = []
+    ids = {}
+
+    def node(x, y):
+        key = (round(x, 3), round(y, 3))
+        if key not in ids:
+            ids[key] = len(ids) + 2
+            lines.append("  <node id='%d' lat='%.11f' lon='%.11f'/>" % (ids[key], LAT0 + y * _DLAT, LON0 + x * _DLON))
+        return ids[key]
+
+    def way(wid, pts, tags, close=True):
+        refs = [node(x, y) for x, y in pts]
+        if close:
+            refs.append(refs[0])
+        body = "".join("<nd ref='%d'/>" % r for r in refs) + "".join("<tag k='%s' v='%s'/>" % kv for kv in tags)
+        ways.append("  <way id='%d'>%s</way>" % (wid, body))
+
+    bottom = [(float(i), 0.0) for i in range(doors + 1)]
+    top = []
+    for i in range(doors, -1, -1):
+        if i < doors:
+            top += [(i + 0.7, 2.0), (i + 0.3, 2.0)]
+        top.append((float(i), 2.0))
+    way(100, bottom + top, [("osmAG:type", "area"), ("name", "corridor"), ("level", "1")])
+    for i in range(doors):
+        way(1000 + i, [(float(i), 2.0), (i + 0.3, 2.0), (i + 0.7, 2.0), (i + 1.0, 2.0), (i + 1.0, 3.0),
+                       (float(i), 3.0)], [("osmAG:type", "area"), ("name", "room%d" % i), ("level", "1")])
+        way(500000 + i, [(i + 0.3, 2.0), (i + 0.7, 2.0)], [("osmAG:type", "passage"), ("osmAG:from", "100"),
+                                                          ("osmAG:to", str(1000 + i)), ("level", "1")], close=False)
+    return "\n".join(lines + ways + ["</osm>", ""])

@@ -66,8 +66,10 @@ public:
   bool isDoor(int passage) const { return is_door_.at(static_cast<size_t>(passage)); }
   /// Midpoint of passage `passage` (any passage, door or not).
   const Point& doorPoint(int passage) const { return door_point_.at(static_cast<size_t>(passage)); }
-  /// Door-graph edges out of door `door` (empty for a passage that is not a door).
-  const std::vector<DoorLink>& doorLinks(int door) const { return door_links_.at(static_cast<size_t>(door)); }
+  /// Door-graph edges out of door `door` (empty for a passage that is not a door), built on each call from the
+  /// door's areas (O(doors of those areas)): a corridor with k doors would hold k^2 links if they were stored
+  /// (7.5 GB at 50,000 rooms).
+  std::vector<DoorLink> doorLinks(int door) const;
   /// Straight-line distance between the midpoints of doors `a` and `b` of area `area`; -1 when one of them does not
   /// open onto that area.  0 for a == b.
   double inAreaDistance(int area, int a, int b) const;
@@ -79,7 +81,6 @@ private:
   std::vector<bool> is_door_;
   std::vector<Point> door_point_;
   std::vector<std::pair<int, int>> door_areas_;
-  std::vector<std::vector<DoorLink>> door_links_;
 };
 
 }  // namespace osmag

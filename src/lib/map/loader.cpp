@@ -139,6 +139,7 @@ private:
   std::string path_;
   Map m_;
   std::vector<std::vector<std::string>> raw_levels_;  // per area: split_levels(level_raw)
+  std::unordered_map<std::string, std::vector<int>> by_name_;  // area name -> indices, file order (resolve by name)
 };
 
 // ---------------------------------------------------------------------------------------------- helpers
@@ -307,6 +308,8 @@ Map MapBuilder::build(const XmlElement& root)
   }
 
   // ---- references, levels
+  for (size_t i = 0; i < m_.areas_.size(); ++i)
+    by_name_[m_.areas_[i].name].push_back(static_cast<int>(i));
   resolveParents();
   inheritAreaLevels();
   resolvePassages();
@@ -408,9 +411,11 @@ ResolvedRef MapBuilder::resolveRef(const std::string& value, const std::vector<s
     return r;
   }
   std::vector<int> named;
-  for (size_t i = 0; i < m_.areas_.size(); ++i)
-    if (m_.areas_[i].name == value && static_cast<int>(i) != exclude)
-      named.push_back(static_cast<int>(i));
+  auto by = by_name_.find(value);
+  if (by != by_name_.end())
+    for (int i : by->second)
+      if (i != exclude)
+        named.push_back(i);
   if (named.size() == 1)
   {
     r.area = named[0];
@@ -440,10 +445,8 @@ ResolvedRef MapBuilder::resolveRef(const std::string& value, const std::vector<s
 std::string MapBuilder::describeFailure(const std::string& value) const
 {
   // describe_failure: why `value` did not resolve
-  size_t n = 0;
-  for (const Area& a : m_.areas_)
-    if (a.name == value)
-      ++n;
+  auto by = by_name_.find(value);
+  const size_t n = by == by_name_.end() ? 0 : by->second.size();
   if (n > 1)
     return "matches " + std::to_string(n) + " areas named '" + value + "' and the level does not single one out";
   return "matches no area";

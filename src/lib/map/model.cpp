@@ -289,7 +289,6 @@ PassageGraph::PassageGraph(const std::vector<Area>& areas, const std::vector<Pas
   , is_door_(passages.size(), false)
   , door_point_(passages.size())
   , door_areas_(passages.size(), std::make_pair(-1, -1))
-  , door_links_(passages.size())
 {
   for (size_t i = 0; i < passages.size(); ++i)
   {
@@ -306,20 +305,25 @@ PassageGraph::PassageGraph(const std::vector<Area>& areas, const std::vector<Pas
     doors_[static_cast<size_t>(p.from)].push_back(pi);
     doors_[static_cast<size_t>(p.to)].push_back(pi);
   }
-  for (size_t a = 0; a < doors_.size(); ++a)
-  {
-    const std::vector<int>& ds = doors_[a];
-    for (size_t i = 0; i < ds.size(); ++i)
-      for (size_t j = 0; j < ds.size(); ++j)
-      {
-        if (i == j)
-          continue;
-        const Point& pa = door_point_[static_cast<size_t>(ds[i])];
-        const Point& pb = door_point_[static_cast<size_t>(ds[j])];
-        door_links_[static_cast<size_t>(ds[i])].push_back(
-            DoorLink{ ds[j], static_cast<int>(a), std::hypot(pa.x - pb.x, pa.y - pb.y) });
-      }
-  }
+}
+
+std::vector<DoorLink> PassageGraph::doorLinks(int door) const
+{
+  std::vector<DoorLink> out;
+  if (!isDoor(door))
+    return out;
+  const std::pair<int, int>& ar = door_areas_[static_cast<size_t>(door)];
+  const int areas[2] = { std::min(ar.first, ar.second), std::max(ar.first, ar.second) };  // area index order
+  const Point& pa = door_point_[static_cast<size_t>(door)];
+  for (int a : areas)
+    for (int other : doors_[static_cast<size_t>(a)])
+    {
+      if (other == door)
+        continue;
+      const Point& pb = door_point_[static_cast<size_t>(other)];
+      out.push_back(DoorLink{ other, a, std::hypot(pa.x - pb.x, pa.y - pb.y) });
+    }
+  return out;
 }
 
 double PassageGraph::inAreaDistance(int area, int a, int b) const

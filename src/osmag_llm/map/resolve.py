@@ -17,13 +17,26 @@ ON_BOUNDARY_TOL = 0.15      # m: passage end point counts as on an area's wall
 CONTAIN_TOL = 0.05          # m: child vertex counts as inside its parent
 
 
+def _by_name(m: OsmagMap) -> Dict[str, List[str]]:
+    """Area name -> area ids in file order, built once per map (rebuilt when areas were added): a reference by name
+    is a dict lookup, not a scan of every area (20,000 rooms by name took 93 s)."""
+    cached = getattr(m, "_by_name_index", None)
+    if cached is None or cached[0] != len(m.areas):
+        index = {}  # type: Dict[str, List[str]]
+        for a in m.areas.values():
+            index.setdefault(a.name, []).append(a.id)
+        cached = (len(m.areas), index)
+        m._by_name_index = cached  # type: ignore[attr-defined]
+    return cached[1]
+
+
 def resolve_ref(m: OsmagMap, value: str, levels: List[str], exclude: Optional[str] = None) -> Tuple[Optional[str], str]:
     """(area id, how) for a reference value, without inference."""
     if not value:
         return None, NONE
     if value in m.areas and value != exclude:
         return value, BY_ID
-    named = [a for a in m.areas.values() if a.name == value and a.id != exclude]
+    named = [m.areas[i] for i in _by_name(m).get(value, ()) if i != exclude]
     if len(named) == 1:
         return named[0].id, BY_NAME
     if len(named) > 1 and levels:
@@ -35,7 +48,7 @@ def resolve_ref(m: OsmagMap, value: str, levels: List[str], exclude: Optional[st
 
 def describe_failure(m: OsmagMap, value: str) -> str:
     """Why ``value`` did not resolve: it names nothing, or it names several areas none of them on the level."""
-    n = sum(1 for a in m.areas.values() if a.name == value)
+    n = len(_by_name(m).get(value, ()))
     if n > 1:
         return "matches %d areas named '%s' and the level does not single one out" % (n, value)
     return "matches no area"
