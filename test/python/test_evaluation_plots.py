@@ -136,3 +136,25 @@ def test_matplotlib_only_imported_by_plots():
     env["PYTHONPATH"] = os.pathsep.join([p for p in sys.path if p])
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.stdout.strip() == "False", out.stderr
+
+
+def test_visits_on_other_levels_are_left_out(tmp_path):
+    m = load_map(DEMO_MAP)
+    ep = _episode()
+    ep["visits"].append({"x": 25.0, "y": 5.0, "status": "skipped_other_level", "rank": 3, "level": "2"})
+    out = plots.episode_plots([ep], {"1": plots.floor_plan(m, "1")}, str(tmp_path))
+    assert _has_colour(_pixels(out[0]), status_rgb("skipped_other_level")) == 0
+
+
+def test_search_record_of_an_executive_result(tmp_path):
+    from osmag_llm.executive import types as t
+    n1 = t.ResponseNode("r1", "kitchen", "1", "o1", "object", "kettle", 16.0, 14.0, rank=1)
+    n2 = t.ResponseNode("r2", "pantry", "1", "o2", "object", "kettle", 12.0, 16.0, rank=2)
+    res = t.SearchResult(found=True, visits=[t.Visit(n1, t.SEARCHED), t.Visit(n2, t.FOUND)],
+                         detection=t.DetectResult(True, position=(12.1, 16.2, 0.9)))
+    rec = plots.search_record("kettle", "find the kettle", (4.0, 8.0, "1"), [(6.0, 9.0), (12.0, 16.0)], res,
+                              [(12.0, 16.2)], "1")
+    assert rec["found_at"] == [12.1, 16.2] and [v["status"] for v in rec["visits"]] == ["not_found", "found"]
+    assert rec["path"] == [[6.0, 9.0], [12.0, 16.0]] and rec["start"] == [4.0, 8.0]
+    out = plots.episode_plots([rec], {"1": plots.floor_plan(load_map(DEMO_MAP), "1")}, str(tmp_path))
+    assert os.path.basename(out[0]) == "episode_001_find_the_kettle.png"

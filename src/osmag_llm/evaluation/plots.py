@@ -181,7 +181,7 @@ def _xy(v, where):
 
 def check_episode(ep: Any, index: int = 0) -> Dict[str, Any]:
     """An episode record, checked: ``name`` (str), ``found`` (bool), ``start`` [x, y(, yaw)], ``path`` [[x, y], ...]
-    (the path driven), ``visits`` [{x, y, status, rank, label}], ``objects`` [[x, y], ...] (where the object
+    (the path driven), ``visits`` [{x, y, status, rank, label, level}], ``objects`` [[x, y], ...] (where the object
     really is), optional ``found_at`` [x, y], ``level``, ``query``.  PlotError names the episode and the field."""
     if not isinstance(ep, dict):
         raise PlotError('episode %d: not an object' % index)
@@ -206,7 +206,8 @@ def check_episode(ep: Any, index: int = 0) -> Dict[str, Any]:
             raise PlotError('%s: visits[%d]: not an object' % (where, i))
         x, y = _xy((v.get('x'), v.get('y')), '%s: visits[%d]' % (where, i))
         out['visits'].append({'x': x, 'y': y, 'status': str(v.get('status', 'pending')),
-                              'rank': int(v.get('rank', i + 1) or i + 1), 'label': str(v.get('label', ''))})
+                              'rank': int(v.get('rank', i + 1) or i + 1), 'label': str(v.get('label', '')),
+                              'level': str(v.get('level', '') or '')})
     out['found_at'] = _xy(ep['found_at'], where + ': found_at') if ep.get('found_at') is not None else None
     return out
 
@@ -237,6 +238,9 @@ def episode_plot(episode: Dict[str, Any], floor: Dict[str, Any], out_path: str, 
         pts = [ep['start']] + ep['path']
         ax.plot([p[0] for p in pts], [p[1] for p in pts], color=rgb('plan'), linewidth=2.0, zorder=3,
                 label='path driven')
+    lv = ep['level']
+    others = [v for v in ep['visits'] if lv and v['level'] and lv not in v['level'].split(';')]
+    ep['visits'] = [v for v in ep['visits'] if v not in others]    # nodes of other levels: counted in the title
     for v in ep['visits']:
         ax.scatter([v['x']], [v['y']], s=70, color=status_rgb(v['status']), edgecolors='k', linewidths=0.6,
                    zorder=4)
@@ -262,8 +266,9 @@ def episode_plot(episode: Dict[str, Any], floor: Dict[str, Any], out_path: str, 
     ax.set_aspect('equal')
     ax.set_xlabel('x (m)')
     ax.set_ylabel('y (m)')
-    ax.set_title('%s - %s%s' % (ep['query'], 'found' if ep['found'] else 'NOT found',
-                                (' (level %s)' % ep['level']) if ep['level'] else ''))
+    ax.set_title('%s - %s%s%s' % (ep['query'], 'found' if ep['found'] else 'NOT found',
+                                  (' (level %s)' % ep['level']) if ep['level'] else '',
+                                  '; %d answer node(s) on other levels' % len(others) if others else ''))
     ax.legend(loc='upper left', bbox_to_anchor=(1.01, 1.0), fontsize=8)
     fig.tight_layout()
     return save_png(fig, out_path, inputs)
@@ -302,3 +307,16 @@ def plots_available() -> Optional[str]:
         return 'matplotlib is not installed (%s): apt-get install python3-matplotlib or pip install "matplotlib<3.8"' \
             % e
     return None
+
+
+def search_record(name: str, query: str, start, trace, result, goals, level: str = '') -> Dict[str, Any]:
+    """The episode record of one simulated search for :func:`episode_plot`: ``start`` (x, y, ...), ``trace`` the
+    points driven, ``result`` an executive ``SearchResult`` (found, visits, detection), ``goals`` the world
+    objects (x, y) of the episode."""
+    visits = [{'x': v.node.x, 'y': v.node.y, 'status': v.status, 'rank': v.node.rank or i + 1,
+               'label': v.node.label, 'level': v.node.level} for i, v in enumerate(result.visits)]
+    det = result.detection
+    found_at = list(det.position[:2]) if result.found and det is not None and det.position is not None else None
+    return {'name': name, 'query': query, 'found': bool(result.found), 'level': str(level),
+            'start': [float(start[0]), float(start[1])], 'path': [[float(p[0]), float(p[1])] for p in trace],
+            'visits': visits, 'objects': [[float(g[0]), float(g[1])] for g in goals], 'found_at': found_at}
