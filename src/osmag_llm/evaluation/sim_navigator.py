@@ -38,6 +38,7 @@ class PlannedNavigator(object):
                  step_m: float = SPEED_M_S * CHECK_PERIOD_S):
         self.robot, self.planner, self.detector, self.step_m = robot, planner, detector, float(step_m)
         self.legs = 0
+        self.trace = []   # type: List[Point]   # the path driven, every leg's points (eval_sim_search --png)
 
     def navigate(self, pose, timeout_s, should_stop):
         from ..executive import types as t
@@ -52,9 +53,11 @@ class PlannedNavigator(object):
             for x, y, heading, along in steps:
                 self.detector.check_forward(x, y, heading)
                 if should_stop():
+                    self.trace.extend((sx, sy) for sx, sy, _, d in steps if d <= along)
                     r.odo += length * (along / total if total > 0 else 1.0)
                     r.x, r.y, r.yaw = x, y, heading
                     return t.NavResult(False, 'stopped on the way')
+        self.trace.extend(pts)
         r.odo += length
         r.x, r.y, r.yaw = pose.x, pose.y, pose.yaw
         return t.NavResult(True)

@@ -51,6 +51,7 @@ class EpisodeResult(object):
         self.seconds = 0.0
         self.planner_ms = 0.0  # planner time spent in this run (requests answered from the cache cost nothing)
         self.message = ""
+        self.plot = None       # type: Optional[Dict[str, Any]]   # plots.search_record (eval_sim_search --png)
 
     def episode(self) -> metrics.Episode:
         return metrics.Episode(self.found, self.shortest_m, self.path_m, self.nodes_visited, self.spec.name)
@@ -222,6 +223,8 @@ class Evaluator(object):
         r.top_miss = metrics.nodes_miss_instances(top, [(o.x, o.y, o.level) for o in goals]) if top else True
         r.start, r.seconds, r.message = start, time.time() - t0, res.message
         r.planner_ms = self.planner.plan_ms - ms0
+        from .plots import search_record
+        r.plot = search_record(spec.name, spec.query, start, nav.trace, res, [(o.x, o.y) for o in goals], start[2])
         return r
 
     def _run_sweep(self, spec, start, l_i, top_miss) -> EpisodeResult:

@@ -43,6 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--limit", type=int, default=0, help="only the first N queries (0 = all)")
     ap.add_argument("--json", help="write episodes + summaries as JSON")
     ap.add_argument("--markdown", help="write the summary table as Markdown")
+    ap.add_argument("--png", metavar="DIR", help="one floor plan per episode in DIR: start, path driven, nodes "
+                                                 "visited coloured by outcome, the object (matplotlib)")
     ap.add_argument("-q", "--quiet", action="store_true", help="no per-episode lines")
     return ap
 
@@ -162,6 +164,10 @@ def _main(a) -> int:
         if out and os.path.exists(out) and any(os.path.exists(p) and os.path.samefile(out, p)
                                                for p in (a.world, a.queries)):
             raise UsageError("%s: is an input; refusing to overwrite it" % out)
+    if a.png:
+        from .plots import plots_available
+        if plots_available():
+            raise UsageError("--png: %s" % plots_available())
     binary = find_planner(a.planner_binary)
     if not binary:
         sys.stderr.write("eval_sim_search: osmag_plan is not built (tools/setup.sh build), or --planner-binary / "
@@ -227,6 +233,12 @@ def _main(a) -> int:
         write_atomic(a.json, (search_json(results, ex, sw, sk, meta) + "\n").encode("utf-8"))
     if a.markdown:
         write_atomic(a.markdown, md.encode("utf-8"))
+    if a.png:
+        from .plots import episode_plots, floor_plan
+        recs = [r.plot for r in results if r.method == "executive" and r.plot]
+        floors = dict((lv, floor_plan(ev.world.osm_map, lv)) for lv in sorted(set(x["level"] for x in recs)))
+        out = episode_plots(recs, floors, a.png, inputs=[a.world, a.queries])
+        sys.stderr.write("eval_sim_search: %d episode plots in %s\n" % (len(out), a.png))
     return 0
 
 
