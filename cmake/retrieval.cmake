@@ -7,4 +7,6 @@ install(FILES launch/retrieval.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINA
 
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/retrieval.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
+  # the API key stays out of logs, caches, params and answers (issue 13; docs/hardening.md)
+  add_rostest(test/rostest/key_leak.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
 endif()

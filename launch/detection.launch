@@ -17,6 +17,7 @@
   <arg name="base_url" default="https://api.openai.com/v1"/>
   <arg name="model" default="gpt-4o-mini"/>
   <arg name="api_key_env" default="OPENAI_API_KEY"/>
+  <arg name="api_key_file" default="$(optenv HOME /root)/.config/osmag_llm/api_key"/>   <!-- mode 0600 -->
   <arg name="output" default="screen"/>
 
   <node pkg="osmag_llm" type="detection_server" name="detection_server" output="$(arg output)" required="true">
@@ -32,5 +33,6 @@
     <param name="verifier/openai/base_url" value="$(arg base_url)"/>
     <param name="verifier/openai/model" value="$(arg model)"/>
     <param name="verifier/openai/api_key_env" value="$(arg api_key_env)"/>
+    <param name="verifier/openai/api_key_file" value="$(arg api_key_file)"/>
   </node>
 </launch>

@@ -12,6 +12,9 @@
   <arg name="base_url" default="https://api.openai.com/v1"/>
   <arg name="model" default="gpt-4o-mini"/>
   <arg name="api_key_env" default="OPENAI_API_KEY"/>
+  <!-- the key lives in this file (mode 0600); never pass a key as an arg, param or launch-prefix: roslaunch logs
+       all of them, and its environment (docs/hardening.md) -->
+  <arg name="api_key_file" default="$(optenv HOME /root)/.config/osmag_llm/api_key"/>
   <arg name="frame_id" default="osmag"/>
   <arg name="output" default="screen"/>
 
@@ -25,6 +28,7 @@
     <param name="chat/base_url" value="$(arg base_url)"/>
     <param name="chat/model" value="$(arg model)"/>
     <param name="chat/api_key_env" value="$(arg api_key_env)"/>
+    <param name="chat/api_key_file" value="$(arg api_key_file)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
 </launch>

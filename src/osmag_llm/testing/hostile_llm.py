@@ -45,19 +45,20 @@ def _gzip_of_spaces(n: int) -> bytes:
 
 
 class HostileLLMServer:
-    def __init__(self, mode: str, size: int = 16 * 1024 * 1024, interval_s: float = 0.5):
+    def __init__(self, mode: str, size: int = 16 * 1024 * 1024, interval_s: float = 0.5, port: int = 0):
         if mode not in MODES:
             raise ValueError("mode must be one of %s" % ", ".join(MODES))
         self.mode, self.size, self.interval_s = mode, int(size), float(interval_s)
         self._stop = threading.Event()
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        self._sock.bind(("127.0.0.1", 0))
+        self._sock.bind(("127.0.0.1", int(port)))
         self._sock.listen(16)
         self._sock.settimeout(0.2)
         self.port = self._sock.getsockname()[1]
         self.base_url = "http://127.0.0.1:%d/v1" % self.port
         self.requests = 0
+        self.keys_seen = []  # type: List[str]
         self._threads = []  # type: List[threading.Thread]
         self._bomb = _gzip_of_spaces(self.size) if mode == "gzip_bomb" else b""
 
@@ -127,6 +128,7 @@ class HostileLLMServer:
                 return
             self.requests += 1
             key = headers.get("authorization", "").replace("Bearer ", "")
+            self.keys_seen.append(key)
             m, enc = self.mode, ""
             if m == "hang":
                 self._stop.wait(600)
