@@ -158,3 +158,48 @@ def test_search_record_of_an_executive_result(tmp_path):
     assert rec["path"] == [[6.0, 9.0], [12.0, 16.0]] and rec["start"] == [4.0, 8.0]
     out = plots.episode_plots([rec], {"1": plots.floor_plan(load_map(DEMO_MAP), "1")}, str(tmp_path))
     assert os.path.basename(out[0]) == "episode_001_find_the_kettle.png"
+
+
+# ---- the two flags -------------------------------------------------------------------------------------------
+def _cli(*args):
+    import subprocess
+    import sys
+    from conftest import REPO
+    r = subprocess.run([sys.executable] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, timeout=300, cwd=REPO, env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    return r.returncode, r.stdout, r.stderr
+
+
+def test_osmag_eval_plots_flag(tmp_path):
+    from conftest import REPO
+    from osmag_llm.retrieval.embedder import ModelDirError, check_model_dir, default_model_dir, runtime_missing
+    if runtime_missing():
+        pytest.skip("offline retriever needs %s" % runtime_missing())
+    try:
+        check_model_dir(default_model_dir())
+    except ModelDirError as e:
+        pytest.skip("no offline model: %s" % e)
+    osmag = os.path.join(REPO, "scripts", "osmag")
+    queries = os.path.join(REPO, "maps", "demo_building_queries.json")
+    rc, out, err = _cli(osmag, "eval", DEMO_MAP, queries, "--plots", str(tmp_path / "p"), "-q", "--cache-dir", "none")
+    assert rc == 0, err
+    assert sorted(os.listdir(str(tmp_path / "p"))) == ["retrieval_latency.png", "retrieval_mrr.png",
+                                                       "retrieval_success_at_k.png"]
+    assert "osmag eval: plot" in err
+    rc, out, err = _cli(osmag, "eval", DEMO_MAP, queries, "--plots", DEMO_MAP, "-q")
+    assert rc == 1 and err.strip() == "osmag eval: error: --plots: %s: exists and is not a directory" % DEMO_MAP
+    assert out == ""                       # refused before the run
+
+
+def test_eval_sim_search_png_flag(tmp_path):
+    from conftest import REPO
+    from osmag_llm.evaluation.planner_client import find_planner
+    if not find_planner(""):
+        pytest.skip("osmag_plan is not built")
+    script = os.path.join(REPO, "scripts", "eval_sim_search")
+    rc, out, err = _cli(script, "--limit", "2", "--no-sweep", "-q", "--png", str(tmp_path / "png"))
+    assert rc == 0, err
+    files = sorted(os.listdir(str(tmp_path / "png")))
+    assert len(files) == 2 and all(f.startswith("episode_00") and f.endswith(".png") for f in files)
+    img = _pixels(str(tmp_path / "png" / files[0]))
+    assert _has_colour(img, rgb("plan")) > 50 and _has_colour(img, rgb("room")) > 200

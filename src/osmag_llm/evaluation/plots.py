@@ -299,8 +299,11 @@ def episode_plots(episodes: Sequence[Dict[str, Any]], floors, out_dir: str, inpu
     return out
 
 
-def plots_available() -> Optional[str]:
-    """None when matplotlib can be imported, else the reason (for a CLI's clear error before a long run)."""
+def plots_available(out_dir: str = '') -> Optional[str]:
+    """None when plots can be drawn into ``out_dir``, else why not (matplotlib missing, ``out_dir`` a file): a
+    CLI's clear error before a long run."""
+    if out_dir and os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        return '%s: exists and is not a directory' % out_dir
     try:
         import matplotlib  # noqa: F401
     except ImportError as e:
