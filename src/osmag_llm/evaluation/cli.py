@@ -18,6 +18,8 @@ def add_parser(sub) -> None:
                     help="success@k cut-offs (default: 1 3)")
     sp.add_argument("--json", metavar="OUT", help="write the full report (every query) as JSON ('-' = stdout)")
     sp.add_argument("--markdown", metavar="OUT", help="write the Markdown report to a file")
+    sp.add_argument("--plots", metavar="DIR", help="also draw success@k by kind, MRR and the latency histogram "
+                                                   "as PNGs into DIR (matplotlib)")
     sp.add_argument("--max-rooms", type=int, default=0, help="rooms per answer; 0 = config default (3)")
     sp.add_argument("--config", help="YAML retrieval settings (config/retrieval.yaml format)")
     sp.add_argument("--model-dir", help="offline model directory (model.onnx + tokenizer.json)")
@@ -56,6 +58,11 @@ def cmd_eval(args) -> int:
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s %(message)s")
     refuse_inputs({"--json": args.json if args.json != "-" else None, "--markdown": args.markdown},
                   {"map": args.map, "query file": args.queries})
+    if args.plots:
+        from .plots import plots_available
+        if plots_available(args.plots):
+            sys.stderr.write("osmag eval: error: --plots: %s\n" % plots_available(args.plots))
+            return 1
     queries = load_queries(args.queries)
     m = load_map(args.map, max_bytes=int(args.max_mb * 1024 * 1024))
     check_against_map(queries, m, args.queries)
@@ -88,6 +95,10 @@ def cmd_eval(args) -> int:
             write_atomic(args.json, (report_json(rep) + "\n").encode("utf-8"))
     if args.markdown:
         write_atomic(args.markdown, (report_markdown(rep) + ("" if md.endswith("\n") else "\n")).encode("utf-8"))
+    if args.plots:
+        from .plots import retrieval_plots
+        for p in retrieval_plots(rep.to_dict(), args.plots, inputs=[args.map, args.queries]):
+            sys.stderr.write("osmag eval: plot %s\n" % p)
     errors = rep.summary["all"]["errors"]
     if errors:
         sys.stderr.write("osmag eval: %d of %d queries did not succeed (see the misses)\n"

@@ -166,8 +166,8 @@ def _main(a) -> int:
             raise UsageError("%s: is an input; refusing to overwrite it" % out)
     if a.png:
         from .plots import plots_available
-        if plots_available():
-            raise UsageError("--png: %s" % plots_available())
+        if plots_available(a.png):
+            raise UsageError("--png: %s" % plots_available(a.png))
     binary = find_planner(a.planner_binary)
     if not binary:
         sys.stderr.write("eval_sim_search: osmag_plan is not built (tools/setup.sh build), or --planner-binary / "
