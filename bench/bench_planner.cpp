@@ -3,19 +3,21 @@
 //
 //   osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M] [--margin M]
 //                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--level L] [--no-full]
-//                       MAP.osm ...
+//                       [--wall] MAP.osm ...
 //
 // Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels only: the
 // door costs are computed per area when a plan first needs them). Then K distinct room pairs drawn with seed S (a
 // point per room: pointInArea). The first plan of a fresh planner is the cold plan (it computes the areas it needs);
 // every pair is then planned again warm. Pairs whose plan fails are dropped and counted. With full A* (default) each
 // pair is also planned on the whole grid: worst and mean cost ratio hierarchical / full. Prints one table row per
-// level; the resolution chosen (and why, when it differs from R) goes to stderr. bench/run_bench_planner.sh runs it.
+// level; the resolution chosen (and why, when it differs from R) goes to stderr. Times are this thread's CPU time
+// (robust on a shared machine); --wall: wall-clock. bench/run_bench_planner.sh runs it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <set>
@@ -35,9 +37,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
-double msSince(Clock::time_point t0)
+bool g_wall = false;  ///< --wall: wall-clock ms; default: this thread's CPU ms (robust on a shared, loaded machine)
+double nowMs()
 {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (g_wall)
+    return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count();
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double percentile(std::vector<double> v, double p)
@@ -55,7 +62,7 @@ int usage()
                "usage: osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M]\n"
                "                           [--margin M] [--weight W] [--slack S] [--coarse R] [--allowance A]\n"
                "                           [--scale F] [--reopen]\n"
-               "                           [--level L] [--no-full] MAP.osm ...\n");
+               "                           [--level L] [--no-full] [--wall] MAP.osm ...\n");
   return 2;
 }
 
@@ -104,6 +111,8 @@ int main(int argc, char** argv)
       full = false;
     else if (a == "--reopen")
       reopen = true;
+    else if (a == "--wall")
+      g_wall = true;
     else if (a == "--level" && i + 1 < argc)
       only_level = argv[++i];
     else if (a == "-h" || a == "--help" || (!a.empty() && a[0] == '-'))
@@ -134,7 +143,7 @@ int main(int argc, char** argv)
               "| fields MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : files)
   {
-    const auto t0 = Clock::now();
+    const double t0 = nowMs();
     osmag::Map map;
     try
     {
@@ -145,7 +154,7 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "%s\n", e.what());
       return 1;
     }
-    const double load_ms = msSince(t0);
+    const double load_ms = (nowMs() - t0);
     const RouteGraph graph = routeGraphFromMap(map);
     const std::string base = file.substr(file.rfind('/') == std::string::npos ? 0 : file.rfind('/') + 1);
     std::fprintf(stderr, "%s: loaded in %.1f ms, %zu areas, %zu doors\n", base.c_str(), load_ms, graph.areas.size(),
@@ -163,13 +172,13 @@ int main(int argc, char** argv)
     {
       if (!only_level.empty() && level != only_level)
         continue;
-      auto tr = Clock::now();
+      double tr = nowMs();
       const NavGrid grid = renderLevel(map, level, r);
-      const double render_ms = msSince(tr);
+      const double render_ms = (nowMs() - tr);
       CostParams cp;
       cp.robot_radius = radius;
       cp.inflation_margin = margin;
-      auto tc = Clock::now();
+      double tc = nowMs();
       std::unique_ptr<CostGrid> cost;
       try
       {
@@ -180,7 +189,7 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "osmag_bench_planner: %s\n", ex.what());
         return 2;
       }
-      const double cost_ms = msSince(tc);
+      const double cost_ms = (nowMs() - tc);
       HierarchicalPlanner hp;
       hp.setCoarseResolution(coarse);
       hp.setLevel(&graph, level, cost.get());
@@ -226,8 +235,9 @@ int main(int argc, char** argv)
         const Vec2& g = pts[chosen[k].second];
         if (k == 0)
         {
+          const double tc0 = nowMs();
           const HierarchicalResult c = hp.plan(s, g, PlanOptions(), hopt);
-          cold_ms = c.total_ms;
+          cold_ms = nowMs() - tc0;
           cold_areas = c.areas_computed;
           cold_areas_ms = c.areas_ms;
         }
@@ -239,9 +249,10 @@ int main(int argc, char** argv)
                        h.plan.message.c_str());
           continue;
         }
-        // warm = nothing left to compute: plan again when this call computed areas
-        const HierarchicalResult w = h.areas_computed ? hp.plan(s, g, PlanOptions(), hopt) : h;
-        warm.push_back(w.total_ms);
+        // warm = nothing left to compute: the same pair planned again
+        const double tw0 = nowMs();
+        const HierarchicalResult w = hp.plan(s, g, PlanOptions(), hopt);
+        warm.push_back(nowMs() - tw0);
         expanded.push_back(static_cast<double>(w.expanded_total));
         fallbacks += w.mode == "fallback";
         if (getenv("OSMAG_BENCH_VERBOSE"))
@@ -250,10 +261,12 @@ int main(int argc, char** argv)
                        w.route.corridor.size());
         if (full)
         {
+          const double tf0 = nowMs();
           const HierarchicalResult f = hp.plan(s, g, PlanOptions(), off);
+          const double f_ms = nowMs() - tf0;
           if (f.plan.ok())
           {
-            full_ms.push_back(f.total_ms);
+            full_ms.push_back(f_ms);
             ratio.push_back(w.plan.cost / f.plan.cost);
             if (getenv("OSMAG_BENCH_VERBOSE") && ratio.back() > 1.02)
             {

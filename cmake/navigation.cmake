@@ -16,6 +16,7 @@ set(_nav_dir ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/planner)
 add_library(osmag_planner STATIC
   ${_nav_dir}/cost_grid.cpp
   ${_nav_dir}/astar.cpp
+  ${_nav_dir}/costmap_mirror.cpp
   ${_nav_dir}/route_graph.cpp
   ${_nav_dir}/door_fields.cpp
   ${_nav_dir}/hierarchical_planner.cpp
@@ -65,15 +66,6 @@ if(TARGET osmag_map)
   install(TARGETS osmag_plan osmag_navigator osmag_bench_planner
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-  # the same pairs with navfn and global_planner, when the navigation stack is there (not installed)
-  find_package(navfn QUIET)
-  find_package(global_planner QUIET)
-  if(navfn_FOUND AND global_planner_FOUND)
-    add_executable(osmag_bench_planner_navfn bench/bench_planner_navfn.cpp)
-    target_include_directories(osmag_bench_planner_navfn SYSTEM PRIVATE
-      ${navfn_INCLUDE_DIRS} ${global_planner_INCLUDE_DIRS})
-    target_link_libraries(osmag_bench_planner_navfn osmag_planner_map ${navfn_LIBRARIES} ${global_planner_LIBRARIES})
-  endif()
 else()
   message(WARNING "osmag_llm: target osmag_map missing: osmag_plan and osmag_navigator are not built")
 endif()
@@ -82,8 +74,12 @@ endif()
 if(OSMAG_HAVE_NAV_CORE AND OSMAG_HAVE_COSTMAP_2D)
   add_library(osmag_global_planner SHARED src/plugins/osmag_global_planner.cpp)
   add_dependencies(osmag_global_planner ${OSMAG_MSG_DEPS})
-  target_link_libraries(osmag_global_planner osmag_planner
-    ${OSMAG_NAV_CORE_LIBRARIES} ${OSMAG_COSTMAP_2D_LIBRARIES} ${catkin_LIBRARIES})
+  if(TARGET osmag_planner_map)
+    target_link_libraries(osmag_global_planner osmag_planner_map
+      ${OSMAG_NAV_CORE_LIBRARIES} ${OSMAG_COSTMAP_2D_LIBRARIES} ${catkin_LIBRARIES})
+  else()
+    message(WARNING "osmag_llm: osmag_planner_map missing: OsmagGlobalPlanner is not built")
+  endif()
   # the navigation headers are not warning-clean under -Wextra: include them as system headers
   target_include_directories(osmag_global_planner SYSTEM PRIVATE
     ${OSMAG_NAV_CORE_INCLUDE_DIRS} ${OSMAG_COSTMAP_2D_INCLUDE_DIRS})
@@ -91,6 +87,18 @@ if(OSMAG_HAVE_NAV_CORE AND OSMAG_HAVE_COSTMAP_2D)
   install(TARGETS osmag_global_planner
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  # the same pairs with navfn and global_planner through makePlan, when the navigation stack is there
+  find_package(navfn QUIET)
+  find_package(global_planner QUIET)
+  if(navfn_FOUND AND global_planner_FOUND AND TARGET osmag_planner_map)
+    add_executable(osmag_bench_planner_navfn bench/bench_planner_navfn.cpp)
+    add_dependencies(osmag_bench_planner_navfn ${OSMAG_MSG_DEPS})
+    target_include_directories(osmag_bench_planner_navfn SYSTEM PRIVATE
+      ${navfn_INCLUDE_DIRS} ${global_planner_INCLUDE_DIRS} ${OSMAG_NAV_CORE_INCLUDE_DIRS}
+      ${OSMAG_COSTMAP_2D_INCLUDE_DIRS})
+    target_link_libraries(osmag_bench_planner_navfn osmag_global_planner osmag_planner_map ${navfn_LIBRARIES}
+      ${global_planner_LIBRARIES} ${OSMAG_COSTMAP_2D_LIBRARIES} ${catkin_LIBRARIES})
+  endif()
 else()
   message(STATUS "osmag_llm: nav_core/costmap_2d not found: the OsmagGlobalPlanner plugin is not built")
 endif()
@@ -104,7 +112,8 @@ install(FILES config/fetch/move_base_osmag.yaml DESTINATION ${CATKIN_PACKAGE_SHA
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
-  foreach(_t test_planner test_planner_hierarchical test_planner_fields test_planner_approach test_overlay)
+  foreach(_t test_planner test_planner_hierarchical test_planner_fields test_planner_costmap test_planner_approach
+             test_overlay)
     catkin_add_gtest(osmag_${_t} test/cpp/${_t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     if(TARGET osmag_${_t})
       target_link_libraries(osmag_${_t} osmag_planner)

@@ -14,6 +14,7 @@
   <arg name="osmag_file"/>
   <arg name="level" default="1"/>
   <arg name="use_move_base" default="true"/>
+  <arg name="fetch_depth_layer" default="true"/>  <!-- fetch_ros FetchDepthLayer in the global costmap -->
   <arg name="map_server" default="true"/>        <!-- osmag_map_server: osmag/map, osmag/current_level, tf -->
   <arg name="map_to_osmag_x" default="0.0"/>
   <arg name="map_to_osmag_y" default="0.0"/>
@@ -48,6 +49,13 @@
       <rosparam command="load" file="$(find fetch_navigation)/config/fetch/move_base.yaml"/>
       <rosparam command="load" file="$(find osmag_llm)/config/fetch/move_base_osmag.yaml"/>
       <rosparam command="load" ns="global_costmap" file="$(find osmag_llm)/config/fetch/costmap_global_osmag.yaml"/>
+      <!-- fetch_depth_layer:=true (default): fetch_ros's FetchDepthLayer (laser + head camera) instead of the
+           stock ObstacleLayer of costmap_global_osmag.yaml -->
+      <rosparam if="$(arg fetch_depth_layer)" ns="global_costmap" param="plugins">
+        [{name: osmag, type: "osmag_llm::OsmagLayer"}, {name: obstacles, type: "costmap_2d::FetchDepthLayer"},
+         {name: inflater, type: "costmap_2d::InflationLayer"}]
+      </rosparam>
+      <param name="OsmagGlobalPlanner/osmag_file" value="$(arg osmag_file)"/>
       <!-- the OsmagLayer follows osmag/current_level of osmag_map_server (costmap_global_osmag.yaml) -->
       <remap from="cmd_vel" to="/cmd_vel"/>
       <remap from="odom" to="/odom"/>

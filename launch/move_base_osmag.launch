@@ -5,6 +5,12 @@
 
        roslaunch osmag_llm move_base_osmag.launch osmag_file:=/path/building.osm level:=1 map_to_osmag_yaw:=0.012
        roslaunch osmag_llm move_base_osmag.launch ... global_costmap_config:=/path/my_costmap.yaml
+       roslaunch osmag_llm move_base_osmag.launch ... base_global_planner:=osmag_llm/OsmagGlobalPlanner
+
+     Works with the stock navigation stack: the global costmap's obstacle layer is costmap_2d::ObstacleLayer;
+     fetch_depth_layer:=true makes it fetch_ros's costmap_2d::FetchDepthLayer (exists only with fetch_ros installed:
+     without it move_base aborts with a pluginlib exception).  OsmagGlobalPlanner gets ~osmag_file and follows
+     osmag/current_level (hierarchical planning); docs/navigation.md.
 
      The global planner is global_planner/GlobalPlanner as A* (use_dijkstra: false) with allow_unknown: false: no
      plan through cells the osmAG map leaves unknown (track_unknown_space: true in the costmap config).  The local
@@ -25,6 +31,7 @@
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="robot_radius" default="0.30"/>
   <arg name="start_move_base" default="true"/>
+  <arg name="fetch_depth_layer" default="false"/>
 
   <include if="$(arg map_server)" file="$(find osmag_llm)/launch/osmag_map_server.launch">
     <arg name="osmag_file" value="$(arg osmag_file)"/>
@@ -37,6 +44,10 @@
 
   <group ns="move_base">
     <rosparam command="load" ns="global_costmap" file="$(arg global_costmap_config)"/>
+    <rosparam if="$(arg fetch_depth_layer)" ns="global_costmap" param="plugins">
+      [{name: osmag, type: "osmag_llm::OsmagLayer"}, {name: obstacles, type: "costmap_2d::FetchDepthLayer"},
+       {name: inflater, type: "costmap_2d::InflationLayer"}]
+    </rosparam>
     <rosparam subst_value="true">
       base_global_planner: $(arg base_global_planner)
       base_local_planner: base_local_planner/TrajectoryPlannerROS
@@ -54,6 +65,10 @@
         default_tolerance: 0.0
         visualize_potential: false
       NavfnROS:
+        allow_unknown: false
+      OsmagGlobalPlanner:
+        osmag_file: $(arg osmag_file)
+        level_topic: osmag/current_level
         allow_unknown: false
       TrajectoryPlannerROS:
         holonomic_robot: false

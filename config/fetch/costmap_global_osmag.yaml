@@ -1,5 +1,7 @@
-# move_base global costmap of the Fetch on an osmAG map: the OsmagLayer (the building: walls, doors, the current
-# level) + Fetch's depth obstacle layer (base laser and head camera) + inflation.  Load it into the global_costmap
+# move_base global costmap on an osmAG map: the OsmagLayer (the building: walls, doors, the current level) + an
+# obstacle layer (base laser) + inflation.  The obstacle layer is stock costmap_2d::ObstacleLayer, so this works with
+# the navigation stack alone; launch/fetch_nav.launch (and move_base_osmag.launch fetch_depth_layer:=true) replace
+# it by fetch_ros's costmap_2d::FetchDepthLayer (laser + head camera depth), which exists only with fetch_ros.  Load it into the global_costmap
 # namespace (launch/move_base_osmag.launch and launch/fetch_nav.launch do):
 #   <rosparam command="load" ns="global_costmap" file="$(find osmag_llm)/config/fetch/costmap_global_osmag.yaml"/>
 global_frame: map
@@ -20,7 +22,7 @@ track_unknown_space: true
 
 plugins:
   - {name: osmag,     type: "osmag_llm::OsmagLayer"}
-  - {name: obstacles, type: "costmap_2d::FetchDepthLayer"}
+  - {name: obstacles, type: "costmap_2d::ObstacleLayer"}   # FetchDepthLayer with fetch_depth_layer:=true
   - {name: inflater,  type: "costmap_2d::InflationLayer"}
 
 osmag:
@@ -29,12 +31,14 @@ osmag:
   closed_passages_topic: osmag/closed_passages
   osmag_frame: osmag                      # rendered in global_frame through the static tf map -> osmag
   size_costmap: true                      # the static-layer replacement: the costmap is the osmAG extent
+  extent: level                           # of the current level only (resized when the level changes); map: all
+  wait_for_map: true                      # as StaticLayer: move_base waits until the map is in and sized
   use_maximum: false                      # first layer: overwrite (it is the static map)
   wall_thickness: 0.10
   outside: unknown
   furniture: lethal
 
-obstacles:                                # FetchDepthLayer (a VoxelLayer): base laser + head camera depth
+obstacles:                                # ObstacleLayer, or FetchDepthLayer (a VoxelLayer: + head camera depth)
   observation_sources: base_scan
   base_scan:
     data_type: LaserScan

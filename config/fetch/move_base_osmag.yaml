@@ -19,5 +19,8 @@ OsmagGlobalPlanner:
   cost_scale: 3.0                # step factor 1 + cost_scale * cost / 252 over the inflation gradient
   shortcut: true                 # line-of-sight shortcutting
   snap_radius: 0.5               # m: start / goal in an inscribed / lethal cell move to the nearest free one
-  heuristic_weight: 1.0
+  hierarchical: true             # with osmag_file (fetch_nav.launch sets it): passage-graph route + restricted A*
+  heuristic_weight: 1.03         # restricted A* weight (path cost <= 1.03 x the corridor's best)
+  plan_spacing: 0.0              # m between published poses (0 = the costmap resolution), whatever the shortcut
+  level_topic: osmag/current_level
 

@@ -84,6 +84,8 @@ private:
 
   void readParams(const ros::NodeHandle& nh);
   bool resolveFrame(double timeout);
+  /// Blocks onInitialize() until the map is loaded and the transform known (~wait_for_map), spinning as StaticLayer.
+  void waitForMap();
   void applyPending();
   void rebuildInput();
   void sizeMasterToExtent();
@@ -99,7 +101,9 @@ private:
   std::string level_topic_;
   std::string closed_topic_;
   std::string osmag_frame_;
-  std::string extent_mode_ = "map";
+  std::string extent_mode_ = "level";
+  bool wait_for_map_ = true;
+  double wait_timeout_ = 0.0;
   bool size_costmap_ = true;
   bool use_maximum_ = false;
   bool closed_from_tags_ = false;

@@ -10,11 +10,9 @@
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2_ros/buffer.h>
 
-#include "osmag_llm/map/errors.h"
-#include "osmag_llm/map/levels.h"
-#include "osmag_llm/map/loader.h"
 #include "osmag_llm/render/render_map.h"
 #include "osmag_llm/render/ros_params.h"
+#include "osmag_llm/ros/map_helpers.h"
 
 #ifdef OSMAG_HAVE_DYNAMIC_RECONFIGURE
 #include <dynamic_reconfigure/server.h>
@@ -27,55 +25,9 @@ PLUGINLIB_EXPORT_CLASS(osmag_llm::OsmagLayer, costmap_2d::Layer)
 namespace osmag_llm
 {
 
-namespace
-{
-std::shared_ptr<const osmag::Map> loadMapFile(const std::string& path, std::string* error)
-{
-  try
-  {
-    return std::make_shared<osmag::Map>(osmag::loadMap(path));
-  }
-  catch (const osmag::MapError& e)
-  {
-    *error = e.what();
-  }
-  catch (const std::exception& e)
-  {
-    *error = path + ": " + e.what();
-  }
-  return nullptr;
-}
-
-/// The map's own spelling of `level` ("1.0" -> "1"), "" when the map has no such level.
-std::string matchLevel(const osmag::Map& m, const std::string& level)
-{
-  for (const std::string& l : m.levels())
-    if (l == level)
-      return l;
-  for (const std::string& l : m.levels())
-    if (osmag::sameLevel(l, level))
-      return l;
-  return "";
-}
-
-std::set<std::string> resolvePassages(const osmag::Map& m, const std::vector<std::string>& refs, bool from_tags)
-{
-  std::set<std::string> ids;
-  for (const osmag::Passage& p : m.passages())
-  {
-    for (const std::string& r : refs)
-      if (!r.empty() && (r == p.id || r == p.name))
-        ids.insert(p.id);
-    if (from_tags)
-    {
-      auto it = p.tags.find("osmAG:passage_status");
-      if (it != p.tags.end() && it->second == "closed")
-        ids.insert(p.id);
-    }
-  }
-  return ids;
-}
-}  // namespace
+using osmag::ros_helpers::loadMapFile;
+using osmag::ros_helpers::matchLevel;
+using osmag::ros_helpers::resolvePassages;
 
 OsmagLayer::OsmagLayer() = default;
 
@@ -93,25 +45,26 @@ void OsmagLayer::readParams(const ros::NodeHandle& nh)
   closed_param_ = osmag::ros_params::readStringList(nh, "closed_passages");
   nh.param("closed_from_tags", closed_from_tags_, false);
   nh.param("osmag_frame", osmag_frame_, std::string("osmag"));
-  nh.param("extent", extent_mode_, std::string("map"));
+  nh.param("extent", extent_mode_, std::string("level"));
   if (extent_mode_ != "map" && extent_mode_ != "level")
   {
-    ROS_ERROR("OsmagLayer %s: extent must be map or level, got '%s': using map", name_.c_str(), extent_mode_.c_str());
-    extent_mode_ = "map";
+    ROS_ERROR("OsmagLayer %s: extent must be map or level, got '%s': using level", name_.c_str(),
+              extent_mode_.c_str());
+    extent_mode_ = "level";
   }
+  nh.param("wait_for_map", wait_for_map_, true);
+  nh.param("wait_for_map_timeout", wait_timeout_, 0.0);
   nh.param("size_costmap", size_costmap_, true);
   nh.param("use_maximum", use_maximum_, false);
   nh.param("transform_timeout", transform_timeout_, 5.0);
   nh.param("resolution", resolution_param_, 0.0);
   nh.param("padding", padding_, 0.5);
   bool enabled = true;
-  nh.param("enabled", enabled, true);
-  enabled_ = enabled;
+  nh.param("enabled", enabled, true), enabled_ = enabled;
   render_options_ = osmag::ros_params::readRenderOptions(nh);
   have_map_to_osmag_ = osmag::ros_params::readMapToOsmag(nh, "map_to_osmag", &map_to_osmag_);
   bool track = layered_costmap_->isTrackingUnknown();
-  nh.param("track_unknown_space", track, track);
-  track_unknown_ = track;
+  nh.param("track_unknown_space", track, track), track_unknown_ = track;
 }
 
 void OsmagLayer::onInitialize()
@@ -199,11 +152,41 @@ void OsmagLayer::onInitialize()
   server->setCallback([this](OsmagLayerConfig& config, uint32_t level) { onReconfigure(config, level); });
   dsrv_ = server;
 #endif
+  if (wait_for_map_)
+    waitForMap();
   ROS_INFO("OsmagLayer %s: %s level %s in frame %s (%s), %s, %zu closed passages", name_.c_str(),
            following_ ? "(the map server's file)" : osmag_file_.c_str(),
            level_.empty() ? "(not yet known)" : level_.c_str(), layered_costmap_->getGlobalFrameID().c_str(),
            frame_ok_ ? "transform resolved" : "waiting for the transform",
            size_costmap_ ? "sizes the costmap" : "overlay", closed_ids_.size());
+}
+
+void OsmagLayer::waitForMap()
+{
+  // as StaticLayer: move_base (its make_plan too) waits here until the map is in and the costmap sized to it
+  const ros::WallTime t0 = ros::WallTime::now();
+  ros::WallTime last_note = t0;
+  while (ros::ok() && !(map_ && frame_ok_))
+  {
+    if (wait_timeout_ > 0.0 && (ros::WallTime::now() - t0).toSec() > wait_timeout_)
+    {
+      ROS_ERROR("OsmagLayer %s: no map after %.1f s (wait_for_map_timeout): the costmap starts without it",
+                name_.c_str(), wait_timeout_);
+      return;
+    }
+    if ((ros::WallTime::now() - last_note).toSec() > 5.0 && (last_note = ros::WallTime::now(), true))
+      ROS_INFO("OsmagLayer %s: waiting for %s", name_.c_str(), map_ ? "the transform to the osmag frame" : "the map");
+    ros::spinOnce();
+    applyPending();
+    if (map_ && !frame_ok_ && resolveFrame(0.1))
+    {
+      rebuildInput();
+      if (size_costmap_ && !layered_costmap_->isRolling())
+        sizeMasterToExtent();
+      need_render_ = true;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
 }
 
 bool OsmagLayer::resolveFrame(double timeout)

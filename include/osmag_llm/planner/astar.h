@@ -85,6 +85,9 @@ struct PlanResult
 
 /// Length in metres of a polyline.
 double polylineLength(const std::vector<Vec2>& pts);
+/// The polyline with points added on every segment longer than `spacing` (evenly, so no gap exceeds it); the
+/// original vertices are kept. spacing <= 0: unchanged.
+std::vector<Vec2> densifyPolyline(const std::vector<Vec2>& pts, double spacing);
 
 class AStar
 {

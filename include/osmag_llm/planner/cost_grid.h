@@ -87,6 +87,9 @@ public:
   /// unknown_penalty); 1..252 scale to the cost levels. The overlay functions must not be used on such a grid.
   void resetFromCostmap(const GridGeometry& geometry, const unsigned char* costs, double cost_scale,
                         bool allow_unknown, double unknown_penalty = 0.0);
+  /// After resetFromCostmap(): takes the cells of `window` (inclusive, clipped) again from `costs` (the whole
+  /// costmap, same geometry), with the parameters of the reset.
+  void updateFromCostmap(const CellWindow& window, const unsigned char* costs);
 
   const GridGeometry& geometry() const { return base_.geometry; }
   const CostParams& params() const { return params_; }
@@ -126,6 +129,7 @@ private:
   static constexpr uint8_t kObstacleBit = 8;
 
   void updateFactors();
+  void setFromCostmap(size_t i, unsigned char c, bool allow_unknown);
   void recompute(const CellWindow& inner);
   void refreshObstacleBit(size_t i);
 

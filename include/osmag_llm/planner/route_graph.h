@@ -81,6 +81,9 @@ public:
 
   /// Computes areas' m2 and boxes and the door lists. Call after filling the vectors.
   void finalize();
+  /// Moves every polygon, door and target by the 2-D rigid transform p' = R(yaw) p + (tx, ty) (into another frame,
+  /// e.g. a costmap's) and finalizes again.
+  void transform(double tx, double ty, double yaw);
 
   /// Doors (indices) opening onto area `area`.
   const std::vector<int>& doorsOf(int area) const { return doors_of_.at(static_cast<size_t>(area)); }

@@ -41,6 +41,28 @@ double polylineLength(const std::vector<Vec2>& pts)
   return l;
 }
 
+std::vector<Vec2> densifyPolyline(const std::vector<Vec2>& pts, double spacing)
+{
+  if (!(spacing > 0.0) || pts.size() < 2)
+    return pts;
+  std::vector<Vec2> out;
+  out.reserve(pts.size());
+  out.push_back(pts.front());
+  for (size_t i = 1; i < pts.size(); ++i)
+  {
+    const Vec2& a = pts[i - 1];
+    const Vec2& b = pts[i];
+    const int n = static_cast<int>(std::ceil(distance(a, b) / spacing - 1e-9));
+    for (int k = 1; k < n; ++k)
+    {
+      const double t = static_cast<double>(k) / n;
+      out.push_back(Vec2(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)));
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
 namespace
 {
 using Clock = std::chrono::steady_clock;

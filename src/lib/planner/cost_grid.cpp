@@ -199,29 +199,48 @@ void CostGrid::resetFromCostmap(const GridGeometry& geometry, const unsigned cha
   cell_factor_.assign(n, 1.0f);
   overlay_count_ = 0;
   for (size_t i = 0; i < n; ++i)
+    setFromCostmap(i, costs[i], allow_unknown);
+}
+
+void CostGrid::setFromCostmap(size_t i, unsigned char c, bool allow_unknown)
+{
+  uint8_t level;
+  flags_[i] = 0;
+  if (c == 255)
   {
-    const unsigned char c = costs[i];
-    uint8_t level;
-    if (c == 255)
-    {
-      base_.data[i] = kUnknownCell;
-      flags_[i] = kUnknownBit;
-      level = allow_unknown ? 0 : kBlocked;
-    }
-    else if (c >= 253)
-    {
-      base_.data[i] = kOccupiedCell;
-      flags_[i] = kOccupiedBit;
-      level = kBlocked;
-    }
-    else
-    {
-      level = static_cast<uint8_t>(std::lround(kMaxCost * c / 252.0));
-    }
-    refreshObstacleBit(i);
-    cost_[i] = level;
-    cell_factor_[i] = static_cast<float>((flags_[i] & kUnknownBit) ? factor_unknown_[level] : factor_[level]);
+    base_.data[i] = kUnknownCell;
+    flags_[i] = kUnknownBit;
+    level = allow_unknown ? 0 : kBlocked;
   }
+  else if (c >= 253)
+  {
+    base_.data[i] = kOccupiedCell;
+    flags_[i] = kOccupiedBit;
+    level = kBlocked;
+  }
+  else
+  {
+    base_.data[i] = kFreeCell;
+    level = static_cast<uint8_t>(std::lround(kMaxCost * c / 252.0));
+  }
+  refreshObstacleBit(i);
+  cost_[i] = level;
+  cell_factor_[i] = static_cast<float>((flags_[i] & kUnknownBit) ? factor_unknown_[level] : factor_[level]);
+}
+
+void CostGrid::updateFromCostmap(const CellWindow& window, const unsigned char* costs)
+{
+  const GridGeometry& g = base_.geometry;
+  const CellWindow w = window.clipped(g);
+  if (w.empty())
+    return;
+  const bool allow_unknown = params_.unknown != UnknownPolicy::kLethal;
+  for (int y = w.y0; y <= w.y1; ++y)
+    for (int x = w.x0; x <= w.x1; ++x)
+    {
+      const size_t i = static_cast<size_t>(g.index(x, y));
+      setFromCostmap(i, costs[i], allow_unknown);
+    }
 }
 
 CellWindow CostGrid::setOverlay(const CellWindow& window, const std::vector<uint8_t>& lethal)

@@ -123,6 +123,26 @@ std::string RouteArea::label() const
   return (name.empty() ? std::string("?") : name) + " (way " + id + ")";
 }
 
+void RouteGraph::transform(double tx, double ty, double yaw)
+{
+  const double c = std::cos(yaw), sn = std::sin(yaw);
+  auto move = [&](Vec2& p) { p = Vec2(c * p.x - sn * p.y + tx, sn * p.x + c * p.y + ty); };
+  for (RouteArea& a : areas)
+    for (Vec2& p : a.polygon)
+      move(p);
+  for (RouteDoor& d : doors)
+  {
+    move(d.a);
+    move(d.b);
+  }
+  for (SemanticTarget& t : targets)
+  {
+    move(t.position);
+    t.yaw += yaw;
+  }
+  finalize();
+}
+
 void RouteGraph::finalize()
 {
   doors_of_.assign(areas.size(), std::vector<int>());
