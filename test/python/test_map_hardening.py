@@ -117,3 +117,15 @@ def test_geometry_warnings_and_validate_exit(tmp_path):
                    ("room_disconnected", "way -805 'island'")]
     r = subprocess.run([sys.executable, OSMAG, "validate", p], stdout=subprocess.PIPE, timeout=60)
     assert r.returncode == 1 and b"[room_disconnected]" in r.stdout and b"3 warnings" in r.stdout
+
+
+def test_xml_errors_are_one_line(tmp_path):
+    # found by bench/probe_hostile.py: libxml2's "Input is not proper UTF-8" message holds a line break, so the
+    # CLI printed two lines
+    p = tmp_path / "bad_utf8.osm"
+    p.write_bytes(b"<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n  <node id='1' lat='1' lon='\x96'/>"
+                  b"\n</osm>\n")
+    r = subprocess.run([sys.executable, OSMAG, "info", str(p)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       timeout=30)
+    err = r.stderr.decode()
+    assert r.returncode == 1 and err.count("\n") == 1 and "not well-formed XML" in err, err

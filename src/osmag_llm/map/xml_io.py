@@ -47,7 +47,8 @@ def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
         root = etree.fromstring(data, parser=_parser())
     except etree.XMLSyntaxError as e:
         line = e.position[0] if getattr(e, "position", None) else None
-        raise MapError("not well-formed XML: %s" % (e.msg if hasattr(e, "msg") else e), path, line)
+        msg = " ".join(str(e.msg if hasattr(e, "msg") else e).split())   # libxml2 messages can hold line breaks
+        raise MapError("not well-formed XML: %s" % msg, path, line)
     except ValueError as e:  # e.g. unicode strings with encoding declaration
         raise MapError("not XML: %s" % e, path)
     tree = root.getroottree()
