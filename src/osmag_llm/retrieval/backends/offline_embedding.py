@@ -297,7 +297,7 @@ class OfflineRetriever:
             if ptype is not None:
                 accept_room(pq, start, phrase)
                 key = p if p in syn else (pw if pw in syn else None)
-                if key is not None and key != ptype:   # a subtype named by the description ("electronics lab")
+                if key is not None:   # rooms whose description names the phrase ("an electronics lab", "an office")
                     for i, dp in enumerate(self.typing.described_phrase):
                         if dp == key and hits.get(i, 0.0) < self.p.described_weight:
                             hits[i] = self.p.described_weight
