@@ -58,13 +58,17 @@ def bench_offline(n_nodes: int, n_queries: int, model_dir: str):
     t_cached = time.monotonic() - t2
     assert rt2.offline().cache_hit
     lat = []
+    cpu = []   # this thread's CPU time: what the query costs, whatever else runs on the machine
     for i in range(n_queries):
         q = QUERIES[i % len(QUERIES)]
         t = time.monotonic()
+        c = time.thread_time()
         r = rt.retrieve(q)
+        cpu.append((time.thread_time() - c) * 1000.0)
         lat.append((time.monotonic() - t) * 1000.0)
         assert r.ok, r.message
     lat.sort()
+    cpu.sort()
     return {
         "map": "generated (%d semantic nodes: %d objects, %d viewpoints; %d rooms, %d levels; %d texts embedded)"
                % (len(m.semantic_nodes), sum(1 for s in m.semantic_nodes.values() if s.kind == "object"),
@@ -79,6 +83,8 @@ def bench_offline(n_nodes: int, n_queries: int, model_dir: str):
         "warm_query_ms_mean": round(statistics.mean(lat), 2),
         "warm_query_ms_p95": round(lat[int(0.95 * (len(lat) - 1))], 2),
         "warm_query_ms_max": round(lat[-1], 2),
+        "warm_query_cpu_ms_median": round(statistics.median(cpu), 2),
+        "warm_query_cpu_ms_mean": round(statistics.mean(cpu), 2),
         "queries": n_queries,
         "generated_osm_path": path,
     }
@@ -144,6 +150,8 @@ def main(argv=None) -> int:
         print("  first query %.1f ms; warm query over %d: median %.2f ms, mean %.2f, p95 %.2f, max %.2f"
               % (off["first_query_ms"], off["queries"], off["warm_query_ms_median"], off["warm_query_ms_mean"],
                  off["warm_query_ms_p95"], off["warm_query_ms_max"]))
+        print("  warm query CPU time (this thread): median %.2f ms, mean %.2f"
+              % (off["warm_query_cpu_ms_median"], off["warm_query_cpu_ms_mean"]))
         print("  (load average 1/5/15 min at start: %s, %s CPUs)" % (out["load"], out["cpus"]))
         print("prompt tokens (%s): raw .osm vs simplified map" % out["token_counter"])
         print("  | map | semantic nodes | .osm tokens | simplified map | rooms only | ratio |")
