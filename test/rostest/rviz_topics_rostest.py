@@ -22,6 +22,7 @@ NAME = 'rviz_topics_rostest'
 # display topic -> the node that publishes it when it was launched (for the skip message)
 OPTIONAL = {'/osmag/map': 'map_server', '/osmag/markers': 'map_server', '/osmag_navigator/plan': 'navigator'}
 QUERY = 'find the measuring cup'
+GOAL_XY = (20.0, 10.0)     # a clicked 2D Nav Goal in the corridor, away from the start
 
 
 class RvizTopics(unittest.TestCase):
@@ -157,6 +158,50 @@ class RvizTopics(unittest.TestCase):
         self.assertGreater(count, 10)
         self.assertEqual(small, [], 'text markers under %.0f px at %.0f px/m:\n  ' % (self.min_px, self.scale)
                          + '\n  '.join(small))
+
+    def test_d_a_clicked_nav_goal_ends_the_search_with_operator_goal(self):
+        """rviz's 2D Nav Goal during a search: PREEMPTED with "operator goal" (no tug-of-war)."""
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from geometry_msgs.msg import PoseStamped
+        from osmag_llm.msg import FindObjectAction, FindObjectGoal, FindObjectResult
+        tool = [t for t in self.cfg.tools() if t['class'] == 'rviz/SetGoal']
+        self.assertEqual(len(tool), 1)
+        client = actionlib.SimpleActionClient('find_object', FindObjectAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(60.0)))
+        pub = rospy.Publisher(tool[0]['topic'], PoseStamped, queue_size=1, latch=True)
+        fb = []
+        client.send_goal(FindObjectGoal(query='kettle'), feedback_cb=fb.append)
+        deadline = time.time() + 40.0
+        while time.time() < deadline and not any(f.state == 'NAVIGATING' for f in fb):
+            time.sleep(0.2)
+        self.assertTrue(any(f.state == 'NAVIGATING' for f in fb), 'the search never started driving')
+        goal = PoseStamped()
+        goal.header.frame_id, goal.header.stamp = 'map', rospy.Time.now()
+        goal.pose.position.x, goal.pose.position.y, goal.pose.orientation.w = GOAL_XY[0], GOAL_XY[1], 1.0
+        pub.publish(goal)
+        self.assertTrue(client.wait_for_result(rospy.Duration(30.0)), 'the search did not end after the goal')
+        r = client.get_result()
+        self.assertEqual(client.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(r.outcome, FindObjectResult.PREEMPTED, r.message)
+        self.assertIn('operator goal', r.message)
+        if not self.launched['navigator']:
+            print('[%s] the stand-in move_base does not take %s: not checking the drive' % (NAME, tool[0]['topic']))
+            return
+        # osmag_navigator (as move_base) drives to the clicked goal
+        import tf2_ros
+        buf = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buf)
+
+        def dist():
+            t = buf.lookup_transform('map', 'base_link', rospy.Time(0), rospy.Duration(5.0)).transform.translation
+            return ((t.x - GOAL_XY[0]) ** 2 + (t.y - GOAL_XY[1]) ** 2) ** 0.5
+        d0 = dist()
+        self.assertGreater(d0, 2.0)
+        deadline = time.time() + 30.0
+        while time.time() < deadline and dist() > 0.5 * d0:
+            time.sleep(0.5)
+        self.assertLess(dist(), 0.5 * d0, 'the robot does not drive to the clicked goal (%.1f m away)' % d0)
 
 
 if __name__ == '__main__':
