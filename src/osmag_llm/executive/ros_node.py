@@ -46,6 +46,16 @@ class RosLogHandler(logging.Handler):
          rospy.loginfo if record.levelno >= logging.INFO else rospy.logdebug)(msg)
 
 
+def node_msg(n):
+    """osmag_llm/ResponseNode of a node the executive made itself (a sweep room)."""
+    from osmag_llm.msg import ResponseNode
+    m = ResponseNode(room_id=n.room_id, room_name=n.room_name, level=n.level, node_id=n.node_id, kind=n.kind,
+                     label=n.label, rank=max(0, min(255, n.rank)))
+    m.position.header.frame_id = n.frame_id
+    m.position.point.x, m.position.point.y, m.position.point.z = n.x, n.y, n.z
+    return m
+
+
 # ---------------------------------------------------------------------------------------------- the node
 class ExecutiveNode(object):
 
@@ -278,8 +288,8 @@ class ExecutiveNode(object):
         out.rounds_total = len(res.rounds)
         out.rooms_visited = res.rooms_visited
         out.found_on_the_way = res.found_on_the_way
-        if res.node is not None and res.node.raw is not None:
-            out.node = res.node.raw
+        if res.node is not None:
+            out.node = res.node.raw if res.node.raw is not None else node_msg(res.node)
         det = res.detection
         if det is not None and det.position is not None:
             out.position.header.frame_id = det.frame_id
