@@ -131,7 +131,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("align", help="estimate the map -> osmag transform from >= 2 point correspondences",
                         description="Least-squares map -> osmag transform (x, y, yaw[, scale]) from pairs of the "
                                     "same point in the robot's map frame and in the osmag frame; prints residuals.")
-    sp.add_argument("--pair", nargs=4, type=finite_float, action="append", metavar=("MAP_X", "MAP_Y", "OSMAG_X", "OSMAG_Y"))
+    sp.add_argument("--pair", nargs=4, type=finite_float, action="append",
+                    metavar=("MAP_X", "MAP_Y", "OSMAG_X", "OSMAG_Y"))
     sp.add_argument("--pairs", help="file with one 'map_x map_y osmag_x osmag_y' per line ('#' comments)")
     sp.add_argument("--scale", action="store_true", help="also estimate a scale factor")
     sp.set_defaults(fn=cmd_align)

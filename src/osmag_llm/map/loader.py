@@ -41,8 +41,10 @@ def load_map_bytes(data: bytes, path: str = "<bytes>") -> OsmagMap:
 
 
 def _tags(el) -> Dict[str, str]:
-    out = {}
-    for t in el.findall("tag"):
+    out = {}  # type: Dict[str, str]
+    if not len(el):      # most nodes have no children: skip the search
+        return out
+    for t in el.iterchildren("tag"):
         k = t.get("k")
         if k is not None:
             out[k] = t.get("v", "")

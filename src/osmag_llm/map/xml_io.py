@@ -59,9 +59,8 @@ def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
     if not isinstance(root.tag, str) or root.tag != "osm":
         raise MapError("root element is <%s>, expected <osm>" % (root.tag if isinstance(root.tag, str) else "?"),
                        path, root.sourceline, "<%s>" % root.tag)
-    for el in root.iter():
-        if isinstance(el, etree._Entity):
-            raise MapError("entity references are not allowed", path, el.sourceline, "&%s;" % el.name)
+    for el in root.iter(etree.Entity):   # filtered in C: no Python object per element
+        raise MapError("entity references are not allowed", path, el.sourceline, "&%s;" % el.name)
     return tree
 
 
