@@ -48,6 +48,8 @@ install(TARGETS osmag_render osmag_map_server
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES include/osmag_llm/rasterizer.h DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/osmag_llm)
 install(DIRECTORY include/osmag_llm/render DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/osmag_llm)
+install(FILES include/osmag_llm/ros/render_params.h include/osmag_llm/ros/map_markers.h  # roscpp helpers
+  DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/osmag_llm/ros)
 foreach(_d launch config rviz)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d})
     install(DIRECTORY ${_d} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)

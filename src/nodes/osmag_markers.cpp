@@ -1,5 +1,5 @@
-// rviz markers of one level of an osmAG map (include/osmag_llm/render/markers.h).
-#include "osmag_llm/render/markers.h"
+// rviz markers of one level of an osmAG map (include/osmag_llm/ros/map_markers.h).
+#include "osmag_llm/ros/map_markers.h"
 
 #include <cmath>
 

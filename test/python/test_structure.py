@@ -236,8 +236,9 @@ def test_the_import_check_sees_a_violation(tmp_path, monkeypatch):
 # ---- C++: the ROS-free headers include no ROS --------------------------------------------------------------------
 ROS_FREE_HEADER_DIRS = ("include/osmag_llm/map", "include/osmag_llm/render", "include/osmag_llm/planner")
 ROS_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](ros/|xmlrpcpp/|tf2_ros/|tf2/|costmap_2d/|nav_core/|pluginlib/|'
-                         r'actionlib/|\w+_msgs/|\w+_srvs/|osmag_llm/[A-Z]\w*\.h)', re.M)   # [A-Z]: generated msgs
-# roscpp helpers among the ROS-free headers (their home is include/osmag_llm/ros/ of the navigation issue).
+                         r'actionlib/|\w+_msgs/|\w+_srvs/|osmag_llm/[A-Z]\w*\.h|osmag_llm/ros/)', re.M)
+# [A-Z]: generated message headers; osmag_llm/ros/: the ROS-side helper headers
+# forwarding headers of the roscpp helpers now in include/osmag_llm/ros/ (gone when the nodes include the new paths)
 ROS_HEADER_ALLOWED = {"include/osmag_llm/render/ros_params.h": 14, "include/osmag_llm/render/markers.h": 14}
 
 
