@@ -24,22 +24,14 @@ OVER_600_ALLOWED = {
     "src/lib/map/loader.cpp": 13,            # split in resolve.cpp / semantic_nodes.cpp after the hardening issue
     "src/lib/map/xml_io.cpp": 13,            # xml_prescan.cpp after the hardening issue
     "src/nodes/osmag_navigator.cpp": 14,     # split in the navigation issue
-    "src/plugins/osmag_layer.cpp": 14,       # shared node helpers of the navigation issue
 }
 LONG_LINES_ALLOWED = {
-    "bench/bench_planner.cpp": 14,
-    "bench/run_benchmark_baseline.sh": 10,
-    "bench/run_bench_planner.sh": 14,
     "include/osmag_llm/map/stable_id.h": 13,
     "src/lib/map/geo.cpp": 13,
     "src/lib/map/loader.cpp": 13,
     "src/lib/map/xml_io.cpp": 13,
-    "src/lib/planner/multi_level_planner.cpp": 14,
-    "src/lib/planner/route_graph.cpp": 14,
-    "src/osmag_llm/llm/openai_chat.py": 13,
     "src/osmag_llm/map/__init__.py": 13,
     "tools/setup.sh": 13,
-    "tools/test_llm.sh": 12,
 }
 
 
