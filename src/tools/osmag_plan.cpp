@@ -26,6 +26,7 @@
 #include "osmag_llm/planner/approach_pose.h"
 #include "osmag_llm/planner/map_adapter.h"
 #include "osmag_llm/planner/multi_level_planner.h"
+#include "plan_batch_dijkstra.h"
 #include "plan_batch_json.h"
 
 using namespace osmag::nav;
@@ -61,6 +62,8 @@ const char* kUsage =
     "                        asked); a bad line answers {\"error\": ...}; grids are set up once per level, on\n"
     "                        this level only (no level change); set-up messages go to stderr\n"
     "  -q, --quiet           only the result line\n";
+
+const size_t kDijkstraGoals = 4;  // --batch: requests with this many goals (and no path) use one Dijkstra
 
 double msSince(Clock::time_point t0)
 {
@@ -387,39 +390,35 @@ std::string answerRequest(const std::string& line, Session& session, const std::
                           MultiLevelPlanner& ml, const PlanOptions& opt, const HierarchicalOptions& hopt,
                           const MultiLevelOptions& mopt)
 {
-  using plan_batch::Json;
-  const Json req = plan_batch::Parser(line).parseDocument();
-  if (req.type != Json::kObject)
-    throw std::runtime_error("a request is a JSON object {\"level\", \"from\", \"to\"}");
-  for (const auto& kv : req.fields)
-    if (kv.first != "level" && kv.first != "from" && kv.first != "to" && kv.first != "path")
-      throw std::runtime_error("unknown field '" + kv.first + "' (allowed: level, from, to, path)");
-  const Json* lv = req.get("level");
-  if (!lv || lv->type != Json::kString)
-    throw std::runtime_error("field 'level': a string such as \"1\" is required");
+  const plan_batch::Request req = plan_batch::parseRequest(line);
   std::string level;
   for (const std::string& l : levels)
-    if (sameLevel(l, lv->str))
+    if (sameLevel(l, req.level))
       level = l;
   if (level.empty())
-    throw std::runtime_error("field 'level': no level '" + lv->str + "' in the map");
-  Vec2 from;
-  if (!plan_batch::readPoint(req.get("from"), &from.x, &from.y))
-    throw std::runtime_error("field 'from': [x, y] in metres is required");
-  const Json* to = req.get("to");
-  if (!to || to->type != Json::kArray || to->items.empty() || to->items.size() > 10000)
-    throw std::runtime_error("field 'to': a list of 1 to 10000 points [x, y] is required");
-  std::vector<Vec2> goals(to->items.size());
-  for (size_t i = 0; i < goals.size(); ++i)
-    if (!plan_batch::readPoint(&to->items[i], &goals[i].x, &goals[i].y))
-      throw std::runtime_error("field 'to': item " + std::to_string(i) + " is not [x, y]");
-  const Json* want = req.get("path");
-  const bool want_path = want && want->type == Json::kBool && want->b;
+    throw std::runtime_error("field 'level': no level '" + req.level + "' in the map");
+  const Vec2 from(req.from_x, req.from_y);
+  std::vector<Vec2> goals;
+  for (const auto& g : req.goals)
+    goals.push_back(Vec2(g.first, g.second));
+  const bool want_path = req.want_path;
   session.level(level);  // set-up (once per level) before the clock starts
   const auto t0 = Clock::now();
   std::string lengths, status, path;
   char buf[64];
-  for (size_t i = 0; i < goals.size(); ++i)
+  const bool one_search = !want_path && goals.size() >= kDijkstraGoals;  // one Dijkstra for many goals
+  if (one_search)
+  {
+    std::vector<std::string> st;
+    const std::vector<double> d = plan_batch::dijkstraLengths(session.level(level)->cost, from, goals, 0.5, &st);
+    for (size_t i = 0; i < goals.size(); ++i)
+    {
+      std::snprintf(buf, sizeof(buf), "%.3f", d[i]);
+      lengths += (i ? ", " : "") + std::string(buf);
+      status += (i ? ", " : "") + plan_batch::quote(st[i]);
+    }
+  }
+  for (size_t i = 0; !one_search && i < goals.size(); ++i)
   {
     const MultiLevelResult r = ml.plan(from, level, goals[i], level, opt, hopt, mopt);
     std::snprintf(buf, sizeof(buf), "%.3f", r.ok() ? r.length : -1.0);

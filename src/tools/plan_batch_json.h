@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace plan_batch
@@ -191,6 +192,43 @@ inline bool readPoint(const Json* j, double* x, double* y)
   *x = j->items[0].num;
   *y = j->items[1].num;
   return true;
+}
+
+/// A parsed request line: {"level": L, "from": [x, y], "to": [[x, y], ...], "path": bool}.
+struct Request
+{
+  std::string level;
+  double from_x = 0.0, from_y = 0.0;
+  std::vector<std::pair<double, double>> goals;
+  bool want_path = false;
+};
+
+/// Parses and checks one request line; throws std::runtime_error naming the field.
+inline Request parseRequest(const std::string& line)
+{
+  const Json req = Parser(line).parseDocument();
+  if (req.type != Json::kObject)
+    throw std::runtime_error("a request is a JSON object {\"level\", \"from\", \"to\"}");
+  for (const auto& kv : req.fields)
+    if (kv.first != "level" && kv.first != "from" && kv.first != "to" && kv.first != "path")
+      throw std::runtime_error("unknown field '" + kv.first + "' (allowed: level, from, to, path)");
+  Request r;
+  const Json* lv = req.get("level");
+  if (!lv || lv->type != Json::kString)
+    throw std::runtime_error("field 'level': a string such as \"1\" is required");
+  r.level = lv->str;
+  if (!readPoint(req.get("from"), &r.from_x, &r.from_y))
+    throw std::runtime_error("field 'from': [x, y] in metres is required");
+  const Json* to = req.get("to");
+  if (!to || to->type != Json::kArray || to->items.empty() || to->items.size() > 10000)
+    throw std::runtime_error("field 'to': a list of 1 to 10000 points [x, y] is required");
+  r.goals.resize(to->items.size());
+  for (size_t i = 0; i < r.goals.size(); ++i)
+    if (!readPoint(&to->items[i], &r.goals[i].first, &r.goals[i].second))
+      throw std::runtime_error("field 'to': item " + std::to_string(i) + " is not [x, y]");
+  const Json* want = req.get("path");
+  r.want_path = want && want->type == Json::kBool && want->b;
+  return r;
 }
 
 inline std::string quote(const std::string& s)

@@ -218,6 +218,21 @@ def test_batch_planner(plan_binary):
         pl.close()
 
 
+def test_batch_many_goals_one_search_matches_astar(plan_binary):
+    goals = [(20.0, 10.0), (16.75, 15.0), (500.0, 500.0), (12.0, 10.5), (8.0, 10.0)]
+    pl = BatchPlanner(plan_binary, DEMO_MAP)
+    try:
+        many = pl.lengths("1", (8.0, 10.0), goals)             # >= 4 goals: one Dijkstra
+        pl.cache.clear()
+        one = [pl.lengths("1", (8.0, 10.0), [g])[0] for g in goals]   # one A* each
+    finally:
+        pl.close()
+    assert many[2] is None and one[2] is None and many[4] == 0.0
+    for a, b in zip(many, one):
+        if a is not None:
+            assert b is not None and abs(a - b) <= 0.02 * b + 0.05, (many, one)
+
+
 def test_batch_planner_hierarchical(plan_binary):
     full, hier = BatchPlanner(plan_binary, DEMO_MAP), BatchPlanner(plan_binary, DEMO_MAP, hierarchical=True)
     try:
