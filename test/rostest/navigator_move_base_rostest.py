@@ -37,9 +37,9 @@ def unavailable():
     return ''
 
 
-def pose(x, y):
+def pose(x, y, frame='osmag'):
     p = PoseStamped()
-    p.header.frame_id = 'osmag'
+    p.header.frame_id = frame
     p.pose.position.x, p.pose.position.y = x, y
     p.pose.orientation.w = 1.0
     return p
@@ -102,6 +102,19 @@ class MoveBasePluginTest(unittest.TestCase):
             return False
         self.assertTrue(near(12.45, 9.0, 0.45), 'not through D1-12 (copy room door)')
         self.assertTrue(near(15.45, 11.0, 0.45), 'not through D1-04 (kitchen door)')
+        # dense whatever the shortcut: no gap longer than the costmap resolution (0.05 m)
+        gaps = [math.hypot(bx - ax, by - ay) for (ax, ay), (bx, by) in zip(pts, pts[1:])]
+        self.assertLess(max(gaps), 0.05 + 1e-6, 'a plan gap of %.2f m' % max(gaps))
+        # start and goal in the map frame (map -> osmag: x 1.0, y -0.5, yaw 0.05) are transformed, not refused
+        c, s = math.cos(0.05), math.sin(0.05)
+
+        def in_map(x, y):
+            return pose(c * x - s * y + 1.0, s * x + c * y - 0.5, frame='map')
+        path_m = make_plan(GetPlanRequest(start=in_map(12.45, 6.0), goal=in_map(13.0, 13.3), tolerance=0.0)).plan
+        self.assertGreater(len(path_m.poses), 2, 'no plan for poses in the map frame')
+        last = path_m.poses[-1].pose.position
+        self.assertEqual('osmag', path_m.poses[-1].header.frame_id)  # move_base leaves the Path header empty
+        self.assertLess(math.hypot(last.x - 13.0, last.y - 13.3), 0.1)
         rospy.sleep(0.5)
         with self.lock:
             self.assertGreater(len(self.plans), 0, 'the plugin did not publish its plan: not the planner in use')

@@ -482,9 +482,32 @@ HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& 
                     rest - per_door * (1 + hr.route.to_goal_doors[s]), hopt.field_scale);
         }
       }
+      const DoorFields::Area* gar = fields_.cached(hr.goal_area);
       if (!hr.route.goal_field.empty())
-        heur->add(hr.goal_area, fields_.cached(hr.goal_area), hr.route.goal_field.data(), -per_door,
-                  hopt.field_scale);
+        heur->add(hr.goal_area, gar, hr.route.goal_field.data(), -per_door, hopt.field_scale);
+      else if (gar && gar->cells() > 0 && !gar->doors.empty())
+      {
+        // a goal area too large for a per-plan field: its doors as landmarks (ALT), |f_d(cell) - f_d(goal)| <= the
+        // cost between them for every door field f_d
+        const int gl = fields_.localOf(*gar, grid_->geometry().worldToCell(goal).x,
+                                       grid_->geometry().worldToCell(goal).y);
+        if (gl >= 0)
+        {
+          const size_t n = gar->cells();
+          std::vector<float> alt(n, 0.0f);
+          for (size_t k = 0; k < gar->doors.size(); ++k)
+          {
+            const float* f = &gar->fields[k * n];
+            const float fg = f[gl];
+            if (!std::isfinite(fg))
+              continue;
+            for (size_t i = 0; i < n; ++i)
+              if (std::isfinite(f[i]))
+                alt[i] = std::max(alt[i], std::abs(f[i] - fg));
+          }
+          heur->add(hr.goal_area, gar, alt.data(), -per_door, hopt.field_scale);
+        }
+      }
     }
     PlanOptions ropt = opt;
     ropt.heuristic_weight = opt.heuristic_weight * std::max(1.0, hopt.heuristic_weight);
