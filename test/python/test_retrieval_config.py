@@ -78,19 +78,19 @@ def test_cache_key_normalises_query_and_separates_everything_else():
 
 
 def test_response_cache_memory_and_disk(tmp_path):
-    c = ResponseCache(str(tmp_path))
-    assert c.get("k") is None
-    c.put("k", _result())
-    got = c.get("k")
+    c = ResponseCache(str(tmp_path))            # keys are hex digests (cache_key); others never reach the disk
+    assert c.get("0a1b") is None
+    c.put("0a1b", _result())
+    got = c.get("0a1b")
     assert got.nodes[0].label == "sofa" and got.backend == "offline"
     c2 = ResponseCache(str(tmp_path))           # another process
-    assert c2.get("k").to_dict() == _result().to_dict()
+    assert c2.get("0a1b").to_dict() == _result().to_dict()
     bad = _result()
     bad.fallback_used = True
-    c.put("f", bad)
-    assert c.get("f") is None                    # fallbacks are not cached
-    open(os.path.join(str(tmp_path), "responses", "x.json"), "w").write("{not json")
-    assert c.get("x") is None
+    c.put("0f", bad)
+    assert c.get("0f") is None                   # fallbacks are not cached
+    open(os.path.join(str(tmp_path), "responses", "0c.json"), "w").write("{not json")
+    assert c.get("0c") is None
     m = ResponseCache(None, max_entries=2)
     for key in "abc":
         m.put(key, _result())

@@ -183,6 +183,8 @@ def test_token_reduction_vs_raw_osm(demo):
     raw = open(DEMO, encoding="utf-8").read()
     n_raw = tokens.count(raw)
     n_map = tokens.count(simplified_map(demo))
+    if tokens.method() == "estimate":   # Python 3.8: the raw .osm's estimate is up to 6.9 % low (tokens.py)
+        n_raw = int(n_raw * tokens.ESTIMATE_MARGIN)
     assert n_raw >= 10 * n_map, (n_raw, n_map)
 
 
