@@ -11,6 +11,9 @@ cache_dir: ""               # "" = $OSMAG_CACHE_DIR, else ~/.cache/osmag_llm; "n
 response_cache: true
 fallback: true              # answer with the offline retriever when the LLM fails
 max_output_tokens: 600
+request_timeout_s: 25.0     # a request's whole time when the caller gives timeout_s = 0
+fallback_reserve_s: 2.0     # kept for the offline fallback within a request's time
+constrain_ids: true         # room / node ids as enums in the response schema (constrained decoding)
 chat:                       # any OpenAI-compatible server (recipes in docs/retrieval.md)
   base_url: https://api.openai.com/v1
   model: gpt-4o-mini
@@ -30,3 +33,10 @@ offline:                    # offline retriever weights (see osmag_llm/retrieval
   gate_low: 0.6
   gate_high: 0.95
   gate_floor: 0.25
+  described_weight: 0.5     # rooms whose description names the query's room phrase as their type
+  room_type_weight: 0.6     # times log(P(type|room) / max) for a room type named by the query (soft)
+  type_note_below: 0.35     # a named room type no room has with this probability -> a note
+  purpose_weight: 0.4       # purpose phrasings: times P(purpose types | room)
+  specificity_weight: 0.03  # viewpoints listing the object late / among many items rank lower
+  searched_penalty: 0.6     # rooms already searched (searched_room_ids)
+  level_bonus: 0.1          # rooms on the robot's level (no floor in the query)

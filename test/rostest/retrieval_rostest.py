@@ -20,9 +20,24 @@ class RetrievalServerTest(unittest.TestCase):
         rospy.init_node('retrieval_rostest')
         rospy.wait_for_service('retrieve_nodes', timeout=90.0)
 
-    def _call(self, query, mode='', max_rooms=0, max_nodes=0):
+    def _call(self, query, mode='', max_rooms=0, max_nodes=0, **kw):
         from osmag_llm.srv import RetrieveNodes
-        return rospy.ServiceProxy('retrieve_nodes', RetrieveNodes)(query, mode, max_rooms, max_nodes)
+        return rospy.ServiceProxy('retrieve_nodes', RetrieveNodes)(query=query, mode=mode, max_rooms=max_rooms,
+                                                                   max_nodes_per_room=max_nodes, **kw)
+
+    def test_request_context_notes_and_timeout(self):
+        from osmag_llm.srv import RetrieveNodesResponse
+        first = self._call('coffee machine').nodes[0]
+        r = self._call('coffee machine', exclude_node_ids=[first.node_id], robot_level='1', timeout_s=5.0)
+        self.assertEqual(r.outcome, RetrieveNodesResponse.SUCCESS, r.message)
+        self.assertNotIn(first.node_id, [n.node_id for n in r.nodes])
+        r = self._call('mug in the atrium')
+        self.assertTrue(any('atrium' in n for n in r.notes), r.notes)
+        r = self._call('sink upstairs', robot_level='1')
+        self.assertEqual(r.nodes[0].level.split(';')[0], '2')
+        r = self._call('sofa', timeout_s=-1.0)
+        self.assertEqual(r.outcome, RetrieveNodesResponse.BAD_QUERY)
+        self.assertIn('timeout_s', r.message)
 
     def test_answers_static_query(self):
         from osmag_llm.msg import ResponseNode
