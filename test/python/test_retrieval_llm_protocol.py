@@ -173,3 +173,12 @@ def test_downgrade_when_the_server_refuses_the_schema(demo, ix, tmp_path):
         r = make(demo, srv, tmp_path).retrieve("kettle")
         assert r.outcome == SUCCESS and not r.fallback_used and r.room_names() == ["kitchen"]
         assert "response_format" in srv.chat_requests[0] and "response_format" not in srv.chat_requests[-1]
+
+
+def test_floor_notes_on_the_llm_path(demo, ix, tmp_path):
+    k = room(ix, "kitchen")
+    good = json.dumps({"rooms": [{"room_id": k.sid, "nodes": []}], "reasoning": "x"})
+    with FakeOpenAIServer(lambda req: {"content": good}) as srv:
+        r = make(demo, srv, tmp_path).retrieve("kettle on floor 7", robot_level="9")
+        assert r.outcome == SUCCESS
+        assert any("level 7 holds no room" in n for n in r.notes) and any("robot level 9" in n for n in r.notes)

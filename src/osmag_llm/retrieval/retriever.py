@@ -182,10 +182,21 @@ class Retriever:
         res.invalid_ids = usage.invalid_ids
         res.prompt_tokens_estimated = usage.prompt_tokens_counted
         res.warnings = list(usage.notes)
-        res.notes = list(usage.notes)
+        res.notes = self._floor_notes(q, ctx) + list(usage.notes)
         res.outcome = SUCCESS if res.nodes else NO_MATCH
         res.message = "; ".join(usage.notes[:5])
         return res
+
+    def _floor_notes(self, q: str, ctx: "_Ctx") -> List[str]:
+        """Notes on the robot's level and the query's floor (the LLM reads the floor itself; the notes say what the
+        map has)."""
+        from .floors import resolve_floor, resolve_robot_level, room_levels
+        from .query import parse_query
+        levels = room_levels(self.ix)
+        rl, n1 = resolve_robot_level(levels, ctx.robot_level)
+        pq = parse_query(q)
+        _, n2 = resolve_floor(levels, pq.level_text, pq.level_kind, rl or "")
+        return [n for n in (n1, n2) if n]
 
     def _fallback(self, res: RetrievalResult, q: str, why: str, max_rooms: int, max_nodes: int,
                   ctx: "_Ctx") -> RetrievalResult:
