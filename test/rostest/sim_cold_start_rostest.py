@@ -2,10 +2,10 @@
 """rostest of the executive's cold start (sim_cold_start.test, docs/executive.md "Cold start"): search_executive
 alone, with ~system_wait_s 4; this node plays the rest of the system and starts it late.
 
-a. Nothing runs (no tf osmag -> base_link, no retrieve_nodes, move_base, detect_object): one SYSTEM_UNAVAILABLE after
-   the bounded wait, naming what was missing; no response node charged (no visit, no retrieval).
-b. The goal is sent first; tf, then the retrieval service and the move_base / detect_object servers come up 1.5 s
-   and 2.5 s later: the executive waits for them and the search succeeds.
+a. Nothing runs (no tf osmag -> base_link, no map server level, no retrieve_nodes, move_base, detect_object): one
+   SYSTEM_UNAVAILABLE after the bounded wait, naming what was missing; no response node charged (no visit).
+b. The goal is sent first; tf and the map server's latched osmag/current_level, then the retrieval service and the
+   move_base / detect_object servers come up 1.5 s and 2.5 s later: the executive waits and the search succeeds.
 c. A goal clicked on /move_base_simple/goal during a search ends it PREEMPTED with the message "operator goal".
 """
 import sys
@@ -33,6 +33,9 @@ class System(object):
         self.retrievals = 0
 
     def start_tf(self):
+        from std_msgs.msg import String
+        self.level = rospy.Publisher('osmag/current_level', String, queue_size=1, latch=True)  # the map server
+        self.level.publish(String(data='1'))
         self.tf = tf2_ros.StaticTransformBroadcaster()
         ts = []
         for parent, child in (('osmag', 'base_link'), ('map', 'osmag')):
@@ -112,7 +115,7 @@ class ColdStart(unittest.TestCase):
         took = time.monotonic() - t0
         self.assertEqual(r.outcome, SYSTEM_UNAVAILABLE, r.message)
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
-        for what in ('tf osmag -> base_link', 'retrieve_nodes', 'move_base', 'detect_object'):
+        for what in ('tf osmag -> base_link', 'the map', 'retrieve_nodes', 'move_base', 'detect_object'):
             self.assertIn(what, r.message)
         self.assertGreaterEqual(took, 3.5)            # the bounded wait (~system_wait_s 4) ...
         self.assertLess(took, 10.0)                   # ... and no longer
