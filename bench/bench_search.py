@@ -172,6 +172,7 @@ def shortest(world, approacher, graph, goal_ids, start, level):
     return best
 
 
+RUN_ARMS = ['search', 'first', 'sweep']
 ARMS = {
     'search': ExecutiveConfig(),
     'first': ExecutiveConfig(max_rounds=1, sweep=False, order='rank', budget_rooms=0, on_the_way=False),
@@ -208,7 +209,7 @@ def bench(d, kinds, rng, out_rows, second_rows, log):
         if l_i is None:
             skipped += 1
             continue
-        for arm, retr in (('search', local), ('first', local), ('sweep', sweep)):
+        for arm, retr in [(n, sweep if n == 'sweep' else local) for n in RUN_ARMS]:
             res, robot = run_arm(arm, retr, world, approacher, graph, q, start, level, rng)
             out_rows.append({'bench': os.path.basename(d), 'kind': q['kind'], 'arm': arm, 'query': q['query'],
                              'found': res.found, 'l': l_i, 'p': res.path_length_m, 'rooms': res.rooms_visited,
@@ -217,7 +218,7 @@ def bench(d, kinds, rng, out_rows, second_rows, log):
                 second_rows.append(second_search(d, world, approacher, graph, q, start, level, rng, res))
         log('%s %-10s %-45s %s' % (os.path.basename(d), q['kind'], q['query'][:45],
                                     ' '.join('%s:%s' % (r['arm'], 'Y' if r['found'] else '-')
-                                             for r in out_rows[-3:])))
+                                             for r in out_rows[-len(RUN_ARMS):])))
     return skipped
 
 
@@ -276,7 +277,14 @@ def main(argv=None):
     ap.add_argument('--kinds', nargs='+', default=['static', 'relocated', 'unmapped'])
     ap.add_argument('--range', type=float, default=4.0, help='detector range, m (default 4)')
     ap.add_argument('--json', help='write every episode as JSON')
+    ap.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
+                    help='executive parameter of the search arm (repeatable), e.g. --set max_rounds=2')
+    ap.add_argument('--arms', nargs='+', default=['search', 'first', 'sweep'], choices=sorted(ARMS))
     a = ap.parse_args(argv)
+    over = dict(kv.split('=', 1) for kv in a.set)
+    ARMS['search'] = ExecutiveConfig.from_dict(over)
+    global RUN_ARMS
+    RUN_ARMS = list(a.arms)
     import logging
     logging.basicConfig(level=logging.ERROR)
     rows, second = [], []
