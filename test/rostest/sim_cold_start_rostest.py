@@ -8,7 +8,6 @@ b. The goal is sent first; tf and the map server's latched osmag/current_level, 
    move_base / detect_object servers come up 1.5 s and 2.5 s later: the executive waits and the search succeeds.
 c. A goal clicked on /move_base_simple/goal during a search ends it PREEMPTED with the message "operator goal".
 """
-import sys
 import threading
 import time
 import unittest

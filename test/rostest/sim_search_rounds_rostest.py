@@ -16,7 +16,6 @@ e. "find the umbrella" (never mapped, in office 101, which no retrieval round of
 import math
 import os
 import shutil
-import sys
 import time
 import unittest
 
