@@ -6,9 +6,6 @@ import sys
 import time
 from typing import List, Optional, Tuple
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
-
 _W = {}   # the worker's Evaluator (one planner process and one retriever per worker)
 
 
@@ -17,10 +14,11 @@ class UsageError(ValueError):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from ..resources import resource_path
     ap = argparse.ArgumentParser(prog="eval_sim_search", description=__doc__.split("\n")[0])
-    ap.add_argument("--world", default=os.path.join(REPO, "config", "sim", "worlds", "demo_building.yaml"),
+    ap.add_argument("--world", default=resource_path("config/sim/worlds/demo_building.yaml", "file"),
                     help="world file (osmag_llm.sim.world format; a benchmark's world.yaml)")
-    ap.add_argument("--queries", default=os.path.join(REPO, "maps", "demo_building_queries.json"),
+    ap.add_argument("--queries", default=resource_path("maps/demo_building_queries.json", "file"),
                     help="query file (docs/evaluation.md format; goals by world-object id when given)")
     ap.add_argument("--no-query-file", action="store_true", help="only the --query entries")
     ap.add_argument("--query", action="append", default=[], help="extra query (repeatable; kind 'extra')")
