@@ -261,3 +261,16 @@ def test_eval_sim_search_missing_planner_is_one_line(tmp_path):
                         str(tmp_path / "none")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                        universal_newlines=True, timeout=60)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "osmag_plan" in r.stderr
+
+
+@pytest.mark.parametrize("args,needle", [(["--start", "1,2,9"], "--start '1,2,9': expected x,y,level with level"),
+                                         (["--start-room", "nowhere@1"], "--start-room 'nowhere@1': no area"),
+                                         (["--jobs", "0"], "--jobs must be in [1, 64]")])
+def test_eval_sim_search_start_errors_are_one_line(plan_binary, args, needle):
+    py = os.path.join(REPO, ".ws", "venv", "bin", "python")
+    if not os.path.exists(py):
+        pytest.skip("no .ws/venv")
+    r = subprocess.run([py, os.path.join(REPO, "scripts", "eval_sim_search"), "--planner-binary", plan_binary,
+                        "--limit", "1"] + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, timeout=120, env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
