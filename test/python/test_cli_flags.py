@@ -34,6 +34,13 @@ def test_python_max_mb(cmd, value):
     _one_line_error(rc, err, "--max-mb", value)
 
 
+@pytest.mark.parametrize("cmd", ["retrieve", "rooms", "eval", "enrich"])
+def test_other_subcommands_max_mb(cmd):
+    extra = {"retrieve": ["cup"], "rooms": [], "eval": ["queries.json"], "enrich": ["--instances", "x.json"]}[cmd]
+    rc, _, err = _run([sys.executable, OSMAG, cmd, DEMO_MAP] + extra + ["--max-mb", "inf"])
+    _one_line_error(rc, err, "--max-mb", "inf")
+
+
 def test_python_align_pairs_must_be_finite():
     rc, _, err = _run([sys.executable, OSMAG, "align", "--pair", "0", "0", "nan", "0", "--pair", "1", "1", "1", "1"])
     _one_line_error(rc, err, "--pair", "nan")

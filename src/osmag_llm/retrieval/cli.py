@@ -5,6 +5,7 @@ import logging
 import sys
 
 from .result import SUCCESS
+from ..cli.numbers import max_mb
 
 
 def add_parser(sub) -> None:
@@ -25,7 +26,7 @@ def add_parser(sub) -> None:
     sp.add_argument("--api-key-env", help="environment variable holding the API key (default OPENAI_API_KEY)")
     sp.add_argument("--max-rooms", type=int, default=0, help="0 = config default (3)")
     sp.add_argument("--max-nodes", type=int, default=0, help="nodes per room; 0 = config default (3)")
-    sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.add_argument("--max-mb", type=max_mb, default=200.0, help="refuse map files larger than this (default 200)")
     sp.add_argument("--robot-level", default="", help="the robot's level (its rooms first; a floor in the query wins)")
     sp.add_argument("--exclude", action="append", default=[], metavar="ID",
                     help="stable node id never to answer (repeatable)")
@@ -49,7 +50,7 @@ def add_rooms_parser(sub) -> None:
     sp.add_argument("--json", action="store_true", help="print JSON: [{room_id, name, levels, types: {type: p}}]")
     sp.add_argument("--model-dir", help="offline model directory (model.onnx + tokenizer.json)")
     sp.add_argument("--cache-dir", help="embedding cache directory ('none' = memory only)")
-    sp.add_argument("--max-mb", type=float, default=200.0, help="refuse map files larger than this (default 200)")
+    sp.add_argument("--max-mb", type=max_mb, default=200.0, help="refuse map files larger than this (default 200)")
     sp.set_defaults(fn=cmd_rooms)
 
 
