@@ -44,6 +44,22 @@ def test_deep_tree_strip_and_retrieve_do_not_raise(deep_map):
     assert max(len(x) for x in text.splitlines()) < 400   # indentation is bounded: output linear in the map
 
 
+def test_deep_tree_retriever_does_not_raise(tmp_path):
+    # before: Retriever.retrieve raised RecursionError while building the prompt's simplified map (parents first
+    # in the file, so that the old level inheritance kept every area on level 1)
+    deep_map = str(tmp_path / "deep_parents_first.osm")
+    with open(deep_map, "w") as f:
+        f.write(nested_map(DEEP, deepest_first=False))
+    from osmag_llm.retrieval.config import RetrievalConfig
+    from osmag_llm.retrieval.retriever import Retriever
+    cfg = RetrievalConfig.from_dict({"backend": "openai", "fallback": False, "response_cache": False,
+                                     "chat": {"base_url": "http://127.0.0.1:9/v1", "timeout_s": 0.5,
+                                              "max_retries": 0}})
+    for mode in ("one_stage", "two_stage"):
+        res = Retriever(load_map(deep_map), cfg).retrieve("a cup", mode=mode)
+        assert res.outcome_name == "BACKEND_ERROR" and "cannot reach" in res.message, res.message
+
+
 @needs_cpp
 def test_deep_tree_cpp_agrees(deep_map):
     t = time.monotonic()
