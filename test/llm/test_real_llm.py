@@ -31,7 +31,9 @@ def settings(**kw):
     d = dict(backend="openai", mode="one_stage", max_rooms=1, max_nodes_per_room=1, max_output_tokens=120,
              response_cache=False, request_timeout_s=300.0, fallback_reserve_s=5.0,
              chat=dict(base_url=URL, model="gemma-3-270m", api_key_env="OSMAG_LLM_NO_KEY", timeout_s=290.0,
-                       max_retries=0, temperature=0.0))
+                       max_retries=0, temperature=0.0,
+                       # the 270M base model otherwise fills the grammar's optional whitespace up to max_tokens
+                       extra_body={"frequency_penalty": 1.5, "repeat_last_n": 32}))
     d.update(kw)
     return d
 
@@ -140,3 +142,61 @@ def test_timeout_reserved_for_fallback():
                          "message": res.message}
     _write_report()
     assert res.outcome == SUCCESS and res.fallback_used and wall < 4.5, (wall, res.message)
+
+
+def test_retrieval_service_node():
+    """The retrieval_server node (ROS) with backend openai against the real server: one query through the
+    service, within the request's timeout_s."""
+    pytest.importorskip("rospy")
+    srvmod = pytest.importorskip("osmag_llm.srv", reason="generated messages not on the path (catkin devel space)")
+    import socket
+    import rospy
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_HOME=os.path.join(REPO, ".ws", "ros_home"),
+               PATH="/usr/bin:" + os.environ.get("PATH", ""))
+    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    node = None
+    try:
+        t_up = time.monotonic() + 60
+        while time.monotonic() < t_up:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+                break
+            except OSError:
+                time.sleep(0.3)
+        chat = settings()["chat"]
+        params = ["_map_file:=%s" % DEMO, "_backend:=openai", "_mode:=one_stage", "_max_rooms:=1",
+                  "_max_nodes_per_room:=1", "_max_output_tokens:=120", "_cache_dir:=none", "_response_cache:=false",
+                  "_request_timeout_s:=300.0", "_fallback_reserve_s:=5.0", "_chat:=%s" % json.dumps(chat)]
+        node = subprocess.Popen(["/usr/bin/python3", os.path.join(REPO, "scripts", "retrieval_server")] + params,
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+        os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+        rospy.init_node("test_real_llm", anonymous=True, disable_signals=True)
+        try:
+            rospy.wait_for_service("retrieve_nodes", timeout=180.0)
+        except rospy.ROSException:
+            if node.poll() is not None:
+                pytest.fail("retrieval_server exited %s: %s" % (node.returncode, node.stdout.read()[-3000:]))
+            raise
+        call = rospy.ServiceProxy("retrieve_nodes", srvmod.RetrieveNodes)
+        t0 = time.monotonic()
+        r = call(query="coffee machine", mode="", max_rooms=0, max_nodes_per_room=0, robot_level="1",
+                 exclude_node_ids=[], searched_room_ids=[], timeout_s=290.0)
+        wall = time.monotonic() - t0
+        REPORT["service"] = {"outcome": int(r.outcome), "backend": r.backend, "fallback": r.fallback_used,
+                             "tokens_in": r.tokens_in, "tokens_out": r.tokens_out, "latency_s": round(r.latency_s, 2),
+                             "wall_s": round(wall, 2), "rooms": [n.room_name for n in r.nodes], "notes": list(r.notes)}
+        _write_report()
+        assert r.outcome == 0 and not r.fallback_used and r.backend == "openai:gemma-3-270m", r.message
+        assert r.tokens_in > 0 and r.tokens_out > 0 and len(r.nodes) >= 1
+    finally:
+        for p in (node, core):
+            if p is not None and p.poll() is None:
+                p.terminate()
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
