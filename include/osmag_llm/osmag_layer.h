@@ -102,7 +102,7 @@ private:
   std::string closed_topic_;
   std::string osmag_frame_;
   std::string extent_mode_ = "level";
-  bool wait_for_map_ = true;
+  bool wait_for_map_ = false;
   double wait_timeout_ = 0.0;
   bool size_costmap_ = true;
   bool use_maximum_ = false;

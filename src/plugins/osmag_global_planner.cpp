@@ -91,6 +91,14 @@ void OsmagGlobalPlanner::setUp(const std::string& name, bool with_tf)
     opt_.heuristic_weight = 1.0;
   }
   plan_pub_ = pnh.advertise<nav_msgs::Path>("plan", 1);
+  // the costmap is usually sized by now (OsmagLayer / StaticLayer wait for their map): mirror it and label the areas
+  // here, so the first plan does not pay for it
+  if (costmap_->getSizeInCellsX() > 0 && costmap_->getSizeInCellsY() > 0)
+  {
+    std::lock_guard<std::mutex> guard(mu_);
+    sync(costmap_);
+    bind(frame_);
+  }
   initialized_ = true;
   ROS_INFO("OsmagGlobalPlanner %s: %s on the costmap '%s' (allow_unknown %s, shortcut %s, plan spacing %s)",
            name.c_str(), osmag_file_.empty() ? "plain A*" : ("hierarchical (" + osmag_file_ + ")").c_str(),
@@ -119,17 +127,7 @@ bool OsmagGlobalPlanner::makePlan(const geometry_msgs::PoseStamped& start_in,
   }
   std::lock_guard<std::mutex> guard(mu_);
   costmap_2d::Costmap2D* cm = costmap_;
-  nav::CostmapMirror::Update up;
-  {
-    boost::unique_lock<costmap_2d::Costmap2D::mutex_t> lock(*(cm->getMutex()));
-    nav::GridGeometry g;
-    g.width = static_cast<int>(cm->getSizeInCellsX());
-    g.height = static_cast<int>(cm->getSizeInCellsY());
-    g.resolution = cm->getResolution();
-    g.origin_x = cm->getOriginX();
-    g.origin_y = cm->getOriginY();
-    up = mirror_->sync(g, cm->getCharMap(), &grid_);
-  }
+  const nav::CostmapMirror::Update up = sync(cm);
   if (up.reset || level_changed_ || !bound_)
     bind(frame);
   else
@@ -174,6 +172,18 @@ bool OsmagGlobalPlanner::makePlan(const geometry_msgs::PoseStamped& start_in,
             "%zu areas computed)", r.plan.length, plan.size(), r.expanded_total, r.total_ms, r.mode.c_str(), up.ms,
             up.changed.size(), r.areas_computed);
   return true;
+}
+
+osmag::nav::CostmapMirror::Update OsmagGlobalPlanner::sync(costmap_2d::Costmap2D* cm)
+{
+  boost::unique_lock<costmap_2d::Costmap2D::mutex_t> lock(*(cm->getMutex()));
+  nav::GridGeometry g;
+  g.width = static_cast<int>(cm->getSizeInCellsX());
+  g.height = static_cast<int>(cm->getSizeInCellsY());
+  g.resolution = cm->getResolution();
+  g.origin_x = cm->getOriginX();
+  g.origin_y = cm->getOriginY();
+  return mirror_->sync(g, cm->getCharMap(), &grid_);
 }
 
 void OsmagGlobalPlanner::onLevel(const std_msgs::String::ConstPtr& msg)

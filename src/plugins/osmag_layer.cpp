@@ -52,7 +52,7 @@ void OsmagLayer::readParams(const ros::NodeHandle& nh)
               extent_mode_.c_str());
     extent_mode_ = "level";
   }
-  nh.param("wait_for_map", wait_for_map_, true);
+  nh.param("wait_for_map", wait_for_map_, false);
   nh.param("wait_for_map_timeout", wait_timeout_, 0.0);
   nh.param("size_costmap", size_costmap_, true);
   nh.param("use_maximum", use_maximum_, false);

@@ -17,6 +17,7 @@ plugins:
 osmag:
   osmag_file: ""                    # the file osmag_map_server announces
   size_costmap: true
+  wait_for_map: true                # as StaticLayer: move_base waits for the map (issue 14)
 obstacles:
   observation_sources: scan
   scan: {data_type: LaserScan, topic: /test_scan, sensor_frame: base_laser, marking: true, clearing: true,

@@ -42,6 +42,8 @@ private:
   bool toFrame(const geometry_msgs::PoseStamped& in, const std::string& frame, geometry_msgs::PoseStamped* out,
                std::string* err);
   void bind(const std::string& frame);
+  /// Mirrors the costmap under its lock (CostmapMirror::sync).
+  osmag::nav::CostmapMirror::Update sync(costmap_2d::Costmap2D* cm);
 
   costmap_2d::Costmap2D* costmap_ = nullptr;
   std::string frame_;

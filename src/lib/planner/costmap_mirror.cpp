@@ -22,13 +22,19 @@ CostmapMirror::Update CostmapMirror::sync(const GridGeometry& g, const unsigned 
     have_ = true;
     u.reset = true;
   }
-  else
+  else if (std::memcmp(costs, copy_.data(), n) != 0)  // one pass when nothing changed (the usual case)
   {
     for (int ty = 0; ty < g.height; ty += kTile)
       for (int tx = 0; tx < g.width; tx += kTile)
       {
         const int x1 = std::min(g.width, tx + kTile) - 1, y1 = std::min(g.height, ty + kTile) - 1;
         const size_t len = static_cast<size_t>(x1 - tx + 1);
+        if (tx == 0)  // a band of tile rows that did not change is skipped whole
+        {
+          const size_t a = static_cast<size_t>(g.index(0, ty)), b = static_cast<size_t>(g.index(0, y1 + 1));
+          if (std::memcmp(costs + a, &copy_[a], b - a) == 0)
+            break;
+        }
         bool diff = false;
         for (int y = ty; y <= y1 && !diff; ++y)
         {
