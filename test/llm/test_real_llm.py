@@ -13,7 +13,6 @@ import time
 
 import pytest
 
-from osmag_llm.llm.openai_chat import ChatConfig
 from osmag_llm.retrieval import RetrievalConfig, Retriever
 from osmag_llm.retrieval.result import SUCCESS
 

@@ -1,5 +1,4 @@
 """``osmag retrieve MAP "query"``: ask the retriever without a ROS master (offline by default)."""
-import argparse
 import json
 import logging
 import sys
