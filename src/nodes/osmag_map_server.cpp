@@ -23,9 +23,10 @@
 #include "osmag_llm/map/levels.h"
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/rasterizer.h"
-#include "osmag_llm/render/markers.h"
 #include "osmag_llm/render/render_map.h"
-#include "osmag_llm/render/ros_params.h"
+#include "osmag_llm/ros/map_helpers.h"
+#include "osmag_llm/ros/map_markers.h"
+#include "osmag_llm/ros/render_params.h"
 
 namespace
 {
@@ -97,16 +98,10 @@ private:
     return lv.empty() ? std::string(osmag::kDefaultLevel) : lv.front();
   }
 
-  /// The map's own spelling of `level` ("1.0" -> "1"), "" when the map has no such level.
+  /// The map's own spelling of `level` ("1.0" -> "1"), "" when the map has no such level (shared helper).
   static std::string matchLevel(const osmag::Map& m, const std::string& level)
   {
-    for (const std::string& l : m.levels())
-      if (l == level)
-        return l;
-    for (const std::string& l : m.levels())
-      if (osmag::sameLevel(l, level))
-        return l;
-    return "";
+    return osmag::ros_helpers::matchLevel(m, level);
   }
 
   static std::shared_ptr<osmag::Map> load(const std::string& path, std::string* error)

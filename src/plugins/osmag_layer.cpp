@@ -11,8 +11,8 @@
 #include <tf2_ros/buffer.h>
 
 #include "osmag_llm/render/render_map.h"
-#include "osmag_llm/render/ros_params.h"
 #include "osmag_llm/ros/map_helpers.h"
+#include "osmag_llm/ros/render_params.h"
 
 #ifdef OSMAG_HAVE_DYNAMIC_RECONFIGURE
 #include <dynamic_reconfigure/server.h>
