@@ -3,7 +3,7 @@
 //
 //   osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M] [--margin M]
 //                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--level L] [--no-full]
-//                       [--wall] MAP.osm ...
+//                       [--wall] [--shortcut] MAP.osm ...
 //
 // Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels only: the
 // door costs are computed per area when a plan first needs them). Then K distinct room pairs drawn with seed S (a
@@ -37,6 +37,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
+PlanOptions g_popt;   ///< --shortcut: line-of-sight shortcutting on (as OsmagGlobalPlanner's default)
 bool g_wall = false;  ///< --wall: wall-clock ms; default: this thread's CPU ms (robust on a shared, loaded machine)
 double nowMs()
 {
@@ -62,7 +63,7 @@ int usage()
                "usage: osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M]\n"
                "                           [--margin M] [--weight W] [--slack S] [--coarse R] [--allowance A]\n"
                "                           [--scale F] [--reopen]\n"
-               "                           [--level L] [--no-full] [--wall] MAP.osm ...\n");
+               "                           [--level L] [--no-full] [--wall] [--shortcut] MAP.osm ...\n");
   return 2;
 }
 
@@ -113,6 +114,8 @@ int main(int argc, char** argv)
       reopen = true;
     else if (a == "--wall")
       g_wall = true;
+    else if (a == "--shortcut")
+      g_popt.shortcut = true;
     else if (a == "--level" && i + 1 < argc)
       only_level = argv[++i];
     else if (a == "-h" || a == "--help" || (!a.empty() && a[0] == '-'))
@@ -236,12 +239,12 @@ int main(int argc, char** argv)
         if (k == 0)
         {
           const double tc0 = nowMs();
-          const HierarchicalResult c = hp.plan(s, g, PlanOptions(), hopt);
+          const HierarchicalResult c = hp.plan(s, g, g_popt, hopt);
           cold_ms = nowMs() - tc0;
           cold_areas = c.areas_computed;
           cold_areas_ms = c.areas_ms;
         }
-        const HierarchicalResult h = hp.plan(s, g, PlanOptions(), hopt);
+        const HierarchicalResult h = hp.plan(s, g, g_popt, hopt);
         if (!h.plan.ok())
         {
           ++dropped;
@@ -251,7 +254,7 @@ int main(int argc, char** argv)
         }
         // warm = nothing left to compute: the same pair planned again
         const double tw0 = nowMs();
-        const HierarchicalResult w = hp.plan(s, g, PlanOptions(), hopt);
+        const HierarchicalResult w = hp.plan(s, g, g_popt, hopt);
         warm.push_back(nowMs() - tw0);
         expanded.push_back(static_cast<double>(w.expanded_total));
         fallbacks += w.mode == "fallback";

@@ -492,21 +492,41 @@ std::vector<Vec2> AStar::shortcut(const std::vector<Cell>& cells, double max_len
     }
   }
   out.push_back(pts[0]);
+  auto ok = [&](size_t a, size_t j) {
+    if (max_length > 0.0 && distance(pts[a], pts[j]) > max_length)
+      return false;
+    return lineCost(pts[a], pts[j]) <= (pc[j] - pc[a]) * (1.0 + 1e-9) + 1e-9;
+  };
+  // the farthest vertex the segment from the anchor may reach: galloping (1, 2, 4, ... vertices ahead) then a
+  // binary search between the last good and the first bad one -- O(L log L) per segment instead of O(L^2) on long
+  // straight runs; every kept segment passes the same test as before (traversable, no costlier than the path)
   size_t anchor = 0;
   while (anchor + 1 < n)
   {
-    size_t best = anchor + 1;
-    for (size_t j = anchor + 2; j < n; ++j)
+    size_t good = anchor + 1, step = 1, bad = n;
+    while (good + step < n)
     {
-      if (max_length > 0.0 && distance(pts[anchor], pts[j]) > max_length)
+      if (!ok(anchor, good + step))
+      {
+        bad = good + step;
         break;
-      const double c = lineCost(pts[anchor], pts[j]);
-      if (!(c <= (pc[j] - pc[anchor]) * (1.0 + 1e-9) + 1e-9))
-        break;
-      best = j;
+      }
+      good += step;
+      step *= 2;
     }
-    out.push_back(pts[best]);
-    anchor = best;
+    if (bad == n && good + 1 < n)
+      bad = n;  // every galloped vertex passed up to the end region: search (good, n)
+    size_t lo = good, hi = bad;  // lo passes, hi fails (or is n)
+    while (hi - lo > 1)
+    {
+      const size_t mid = lo + (hi - lo) / 2;
+      if (ok(anchor, mid))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    out.push_back(pts[lo]);
+    anchor = lo;
   }
   return out;
 }
