@@ -19,13 +19,14 @@ from typing import Dict, List, Optional, Tuple
 
 from osmag_llm.map.geometry import interior_point, point_in_polygon, polygon_centroid
 from osmag_llm.map.walls import distance_to_walls, level_walls, segment_blocked
+from osmag_llm.pose import angle_diff
 
 from .interfaces import Approacher
 from .types import Pose2D, ResponseNode, StepError
 
 
 def _angdiff(a: float, b: float) -> float:
-    return abs(math.atan2(math.sin(a - b), math.cos(a - b)))
+    return abs(angle_diff(a, b))
 
 
 class MapApproacher(Approacher):

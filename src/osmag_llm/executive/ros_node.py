@@ -15,6 +15,8 @@ import time
 
 import rospy
 
+from osmag_llm.pose import quaternion_from_yaw, yaw_of
+
 from . import types as t
 from .approach import MapApproacher, NodeApproacher
 from .ros_steps import (RosDetector, RosNavigator, RosPathLengths, RosRetriever, RosSystemCheck, ServiceApproacher,
@@ -183,7 +185,7 @@ class ExecutiveNode(object):
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
         q, tr = tf.transform.rotation, tf.transform.translation
-        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        yaw = yaw_of(q)
         c, s = math.cos(yaw), math.sin(yaw)
         return (c * xyz[0] - s * xyz[1] + tr.x, s * xyz[0] + c * xyz[1] + tr.y, xyz[2] + tr.z)
 
@@ -246,7 +248,8 @@ class ExecutiveNode(object):
             if v.pose is not None:
                 m = marker('search_approach', i, Marker.ARROW, v.pose.frame_id, (v.pose.x, v.pose.y, 0.05), color,
                            (0.5, 0.08, 0.08))
-                m.pose.orientation.z, m.pose.orientation.w = math.sin(v.pose.yaw / 2), math.cos(v.pose.yaw / 2)
+                o = m.pose.orientation
+                o.x, o.y, o.z, o.w = quaternion_from_yaw(v.pose.yaw)
         det = res.detection
         if res.found and det is not None and det.position is not None:
             marker('search_found', 0, Marker.SPHERE, det.frame_id or self.map_frame, det.position, (0.1, 1.0, 0.1),

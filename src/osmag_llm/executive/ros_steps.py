@@ -10,6 +10,8 @@ import time
 
 import rospy
 
+from osmag_llm.pose import quaternion_from_yaw, wrap_angle, yaw_of
+
 from . import types as t
 from .interfaces import Approacher, Detector, Navigator, PathLengths, Retriever, SystemCheck
 
@@ -30,7 +32,7 @@ def _wait(fn_done, timeout_s, should_stop, poll=0.02):
 
 
 def _yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    return yaw_of(q)
 
 
 def node_from_msg(m):
@@ -262,7 +264,7 @@ class RosNavigator(Navigator):
         c, s = math.cos(yaw_t), math.sin(yaw_t)
         tr = tf.transform.translation
         return (self.goal_frame, c * pose.x - s * pose.y + tr.x, s * pose.x + c * pose.y + tr.y,
-                math.atan2(math.sin(pose.yaw + yaw_t), math.cos(pose.yaw + yaw_t)))
+                wrap_angle(pose.yaw + yaw_t))
 
     def navigate(self, pose, timeout_s, should_stop):
         import actionlib
@@ -280,8 +282,8 @@ class RosNavigator(Navigator):
         goal.target_pose.header.frame_id = frame
         goal.target_pose.header.stamp = rospy.Time.now()
         goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = x, y
-        goal.target_pose.pose.orientation.z = math.sin(yaw / 2.0)
-        goal.target_pose.pose.orientation.w = math.cos(yaw / 2.0)
+        q = goal.target_pose.pose.orientation
+        q.x, q.y, q.z, q.w = quaternion_from_yaw(yaw)
         self.client.send_goal(goal)
         done = (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED, actionlib.GoalStatus.REJECTED,
                 actionlib.GoalStatus.PREEMPTED, actionlib.GoalStatus.RECALLED, actionlib.GoalStatus.LOST)
@@ -437,7 +439,8 @@ class RosPathLengths(PathLengths):
             m = PoseStamped()
             m.header.frame_id = p.frame_id
             m.pose.position.x, m.pose.position.y = p.x, p.y
-            m.pose.orientation.z, m.pose.orientation.w = math.sin(p.yaw / 2.0), math.cos(p.yaw / 2.0)
+            o = m.pose.orientation
+            o.x, o.y, o.z, o.w = quaternion_from_yaw(p.yaw)
             return m
         req = PathLengthsRequest(start=ps(start), start_level=start_level or '', goals=[ps(g) for g in goals],
                                  goal_levels=[lv or '' for lv in (goal_levels or [])])

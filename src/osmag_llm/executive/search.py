@@ -17,6 +17,8 @@ import math
 import time
 from typing import Callable, List, Optional
 
+from osmag_llm.pose import angle_diff
+
 from . import types as t
 from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is imported from here by its users
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
@@ -377,7 +379,7 @@ class SearchExecutive(object):
         node, pose = visit.node, visit.pose
         for p in st.searched:
             if p.frame_id == pose.frame_id and math.hypot(p.x - pose.x, p.y - pose.y) <= cfg.revisit_radius_m \
-                    and abs(math.atan2(math.sin(p.yaw - pose.yaw), math.cos(p.yaw - pose.yaw))) <= cfg.revisit_yaw_rad:
+                    and abs(angle_diff(p.yaw, pose.yaw)) <= cfg.revisit_yaw_rad:
                 visit.status = t.SKIPPED_REVISIT
                 visit.message = 'searched from (%.2f, %.2f) already' % (p.x, p.y)
                 return
