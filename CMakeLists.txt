@@ -1,6 +1,12 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(osmag_llm)
 
+# The repository's real directory. The catkin workspace in .ws/ links the package's entries one by one
+# (tools/setup.sh), so CMAKE_CURRENT_SOURCE_DIR is the link directory there; ../shared (real maps beside the
+# repository, as in CI) is found from the real directory.
+get_filename_component(OSMAG_REPO_DIR "${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt" REALPATH)
+get_filename_component(OSMAG_REPO_DIR "${OSMAG_REPO_DIR}" DIRECTORY)
+
 # The robot runs Ubuntu 20.04 / Noetic (gcc 9): keep the code C++14.
 set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

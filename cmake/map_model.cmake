@@ -71,7 +71,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(osmag_test_map_model PRIVATE ${_osmag_map_dir})
     target_compile_definitions(osmag_test_map_model PRIVATE
       OSMAG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
-      OSMAG_SHARED_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared/maps"
+      OSMAG_SHARED_MAPS_DIR="${OSMAG_REPO_DIR}/../shared/maps"
       OSMAG_DEMO_MAP="${CMAKE_CURRENT_SOURCE_DIR}/maps/demo_building.osm")
   endif()
 endif()

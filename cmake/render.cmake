@@ -116,7 +116,7 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET osmag_test_rasterizer_maps)
     target_link_libraries(osmag_test_rasterizer_maps osmag_rasterizer)
     target_compile_definitions(osmag_test_rasterizer_maps PRIVATE
-      OSMAG_SHARED_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared/maps"
+      OSMAG_SHARED_MAPS_DIR="${OSMAG_REPO_DIR}/../shared/maps"
       OSMAG_DEMO_MAP="${CMAKE_CURRENT_SOURCE_DIR}/maps/demo_building.osm"
       OSMAG_RENDER_PNG_DIR="${CMAKE_BINARY_DIR}/test_results/osmag_llm/render_png")
   endif()
