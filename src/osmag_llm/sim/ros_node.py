@@ -192,6 +192,11 @@ class SimNode(object):
         self.srv = rospy.Service(str(_p('visible_objects_service', 'visible_objects')), VisibleObjects,
                                  self._on_visible)
         self._tf_buffer = None
+        from .ros_level_change import LevelChangeServer
+        try:
+            self.level_change = LevelChangeServer(self)     # the change_level action (ChangeLevel)
+        except ValueError as exc:
+            raise _Fatal(str(exc))
         self._publish_markers()
         self.level_pub.publish(String(data=self.sim.level))
         n_added = sum(1 for o in self.world.objects if o.source == 'added')
@@ -282,7 +287,9 @@ class SimNode(object):
         rospy.loginfo('osmag_sim: robot moved to (%.2f, %.2f, yaw %.2f) in %s', x, y, yaw, self.osmag_frame)
 
     def _on_level(self, msg):
-        lv = msg.data.strip()
+        self.apply_level(msg.data.strip())
+
+    def apply_level(self, lv):
         if not lv or lv == self.sim.level:
             return
         with self.lock:
