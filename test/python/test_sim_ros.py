@@ -13,7 +13,7 @@ def test_find_object_constants_match_the_core():
 
 
 def test_response_node_conversion():
-    from osmag_llm.executive.ros_node import node_from_msg
+    from osmag_llm.executive.ros_steps import node_from_msg
     from osmag_llm.msg import ResponseNode
     m = ResponseNode(room_id='r1', room_name='kitchen', level='1;2', node_id='o1', kind='object', label='kettle',
                      rank=3)

@@ -17,6 +17,7 @@ import rospy
 
 from osmag_llm.pose import quaternion_from_yaw, yaw_of
 
+from ..monitoring.colors import status_rgb
 from . import types as t
 from .approach import MapApproacher, NodeApproacher
 from .ros_steps import (RosDetector, RosNavigator, RosPathLengths, RosRetriever, RosSystemCheck, ServiceApproacher,
@@ -26,11 +27,7 @@ from .search import ExecutiveConfig, SearchExecutive
 NODE_NAME = 'search_executive'
 CONFIG_KEYS = [k for k in ExecutiveConfig().__dict__]
 
-STATUS_COLORS = {t.PENDING: (0.6, 0.6, 0.6), t.FOUND: (0.1, 0.9, 0.1), t.SEARCHED: (0.9, 0.15, 0.1),
-                 t.NAV_FAILED: (1.0, 0.5, 0.0), t.APPROACH_FAILED: (1.0, 0.5, 0.0), t.DETECT_FAILED: (0.8, 0.0, 0.8),
-                 t.SKIPPED_LEVEL: (0.3, 0.3, 0.8), t.SKIPPED_REVISIT: (0.5, 0.3, 0.3),
-                 t.INTERRUPTED: (0.4, 0.4, 0.4), t.SKIPPED_BUDGET: (0.45, 0.45, 0.45)}
-CURRENT_COLOR = (1.0, 0.9, 0.0)
+CURRENT_COLOR = status_rgb('current')    # node states: the one colour scheme (docs/monitoring.md)
 
 
 class _Fatal(Exception):
@@ -241,7 +238,7 @@ class ExecutiveNode(object):
 
         for i, v in enumerate(res.visits):
             n = v.node
-            color = CURRENT_COLOR if i == current else STATUS_COLORS.get(v.status, (0.6, 0.6, 0.6))
+            color = CURRENT_COLOR if i == current else status_rgb(v.status)
             marker('search_nodes', i, Marker.SPHERE, n.frame_id, (n.x, n.y, max(0.2, n.z)), color, (0.3, 0.3, 0.3))
             marker('search_labels', i, Marker.TEXT_VIEW_FACING, n.frame_id, (n.x, n.y, max(0.2, n.z) + 0.45),
                    (1.0, 1.0, 1.0), (0.0, 0.0, 0.22), '#%d %s' % (n.rank or i + 1, v.status.replace('_', ' ')))
