@@ -21,6 +21,8 @@ struct MultiLevelOptions
 {
   bool can_change_level = true;
   double level_change_cost = 10.0;  ///< m-equivalent added per level changed in a stairs / elevator area
+  /// osmAG:area_usage values (lower-case) a level change may use; empty = every stairs / elevator area.
+  std::vector<std::string> connector_usages;
 };
 
 struct LevelLeg

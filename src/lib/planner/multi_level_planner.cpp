@@ -1,6 +1,7 @@
 #include "osmag_llm/planner/multi_level_planner.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <limits>
 #include <map>
@@ -66,6 +67,13 @@ bool MultiLevelPlanner::levelRoute(const Vec2& start, const std::string& start_l
   {
     if (!G.areas[a].isLevelConnector())
       continue;
+    if (!mopt.connector_usages.empty())
+    {
+      std::string u = G.areas[a].usage;
+      std::transform(u.begin(), u.end(), u.begin(), [](unsigned char ch) { return std::tolower(ch); });
+      if (std::find(mopt.connector_usages.begin(), mopt.connector_usages.end(), u) == mopt.connector_usages.end())
+        continue;
+    }
     for (const std::string& L : G.areas[a].levels)
     {
       conn_node[std::make_pair(static_cast<int>(a), L)] = static_cast<int>(nodes.size());
