@@ -129,6 +129,9 @@ if(CATKIN_ENABLE_TESTING)
     endif()
     add_rostest(test/rostest/navigator.test DEPENDENCIES osmag_navigator ${PROJECT_NAME}_generate_messages)
     add_rostest(test/rostest/navigator_blocked.test DEPENDENCIES osmag_navigator ${PROJECT_NAME}_generate_messages)
+    # whole stack in simulation: a goal on another level through the elevator (sim ChangeLevel, map server)
+    add_rostest(test/rostest/sim_level_change.test
+      DEPENDENCIES osmag_navigator osmag_map_server ${PROJECT_NAME}_generate_messages)
     # skips (reported as skipped) when move_base or the plugin is not available
     if(TARGET osmag_global_planner)
       add_rostest(test/rostest/navigator_move_base.test

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <actionlib/client/simple_action_client.h>
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -41,12 +42,14 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "osmag_llm/ApproachPose.h"
+#include "osmag_llm/ChangeLevelAction.h"
 #include "osmag_llm/PathLengths.h"
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/map/model.h"
 #include "osmag_llm/planner/approach_pose.h"
 #include "osmag_llm/planner/hierarchical_planner.h"
+#include "osmag_llm/planner/level_hops.h"
 #include "osmag_llm/planner/map_adapter.h"
 #include "osmag_llm/planner/obstacle_overlay.h"
 #include "osmag_llm/planner/path_lengths.h"
@@ -257,6 +260,19 @@ private:
     approach_.max_distance = param<double>(pnh_, "approach_max_distance", 1.5);
     approach_.preferred_distance = param<double>(pnh_, "approach_preferred_distance", 1.0);
     approach_.target_clearance = param<double>(pnh_, "approach_target_clearance", 0.35);
+
+    // multi-level goals (frame "<frame>@<level>"): ride level connectors through the ChangeLevel action
+    change_level_action_ = param<std::string>(pnh_, "change_level_action", "change_level");
+    std::vector<std::string> usages;
+    pnh_.param("level_change_areas", usages, std::vector<std::string>{"elevator"});
+    mopt_.connector_usages = nav::normalizedUsages(usages);
+    if (mopt_.connector_usages.empty())
+      throw std::invalid_argument("~level_change_areas is empty: name the osmAG:area_usage values (elevator)");
+    mopt_.level_change_cost = param<double>(pnh_, "level_change_cost", 10.0);
+    level_change_timeout_ = param<double>(pnh_, "level_change_timeout", 300.0);
+    level_switch_timeout_ = param<double>(pnh_, "level_switch_timeout", 15.0);
+    if (!(level_change_timeout_ > 0.0) || !(level_switch_timeout_ > 0.0))
+      throw std::invalid_argument("~level_change_timeout and ~level_switch_timeout must be > 0 s");
   }
 
   // ------------------------------------------------------------------------------------------ map and level
@@ -374,6 +390,7 @@ private:
     reprojectOverlayLocked();
     bindPlanners();
     need_replan_ = true;
+    ++grid_seq_;
     ROS_INFO("osmag_navigator: grid %dx%d @ %.3f m in '%s' (level '%s'): costs + planner set-up %.1f ms",
              grid.geometry.width, grid.geometry.height, grid.geometry.resolution, grid_frame_.c_str(), level_.c_str(),
              (ros::WallTime::now() - t0).toSec() * 1e3);
@@ -870,6 +887,113 @@ private:
     as_->setAborted(move_base_msgs::MoveBaseResult(), why);
   }
 
+  /// The goal in the grid frame, and its level connectors when its frame names another level ("osmag@2").
+  bool acceptGoal(const geometry_msgs::PoseStamped& in, nav::Pose2* goal, std::string* err)
+  {
+    std::string frame, level;
+    if (!nav::splitGoalFrame(in.header.frame_id, &frame, &level, err))
+      return false;
+    geometry_msgs::PoseStamped p = in;
+    p.header.frame_id = frame;
+    if (!toGrid(p, goal, err))
+      return false;
+    nav::Pose2 robot;
+    std::unique_lock<std::mutex> lock(mu_);
+    const std::string here = level_;
+    if (level.empty() || here.empty() || nav::sameLevel(level, here))
+    {
+      mlgoal_.reset(goal->position(), goal->yaw, level.empty() ? here : level, {});
+      return true;
+    }
+    if (change_level_action_.empty())
+      return fail(err, "the goal is on level " + level + ", the robot on level " + here +
+                           " and ~change_level_action is empty (no level changes)");
+    if (!graph_)
+      return fail(err, "the goal is on level " + level + ": a level change needs the passage graph (~osmag_file)");
+    lock.unlock();
+    const bool have_pose = robotPose(&robot, err);
+    lock.lock();
+    if (!have_pose)
+      return false;
+    const nav::LevelHopPlan hp = nav::planLevelHops(*graph_, robot.position(), here, goal->position(), level, mopt_);
+    if (!hp.ok)
+      return fail(err, hp.message);
+    mlgoal_.reset(goal->position(), goal->yaw, level, hp.hops);
+    std::string via;
+    for (const nav::LevelHop& h : hp.hops)
+      via += " " + h.area_label + " (" + h.from_level + " -> " + h.to_level + ")";
+    ROS_INFO("osmag_navigator: goal on level %s, the robot on level %s: via%s", level.c_str(), here.c_str(),
+             via.c_str());
+    return true;
+  }
+
+  static bool fail(std::string* err, const std::string& why)
+  {
+    *err = why;
+    return false;
+  }
+
+  /// Rides `hop` through the ChangeLevel action and waits until the current level and its grid are in.
+  bool rideHop(const nav::LevelHop& hop, std::string* err)
+  {
+    using Client = actionlib::SimpleActionClient<osmag_llm::ChangeLevelAction>;
+    if (!level_client_)
+      level_client_.reset(new Client(nh_, change_level_action_, true));
+    if (!level_client_->waitForServer(ros::Duration(5.0)))
+      return fail(err, "no ChangeLevel action server '" + change_level_action_ + "' (to ride " + hop.area_label +
+                           " from level " + hop.from_level + " to " + hop.to_level + ")");
+    const int seq0 = grid_seq_;
+    osmag_llm::ChangeLevelGoal g;
+    g.connector_area_id = hop.area_id;
+    g.from_level = hop.from_level;
+    g.to_level = hop.to_level;
+    ROS_INFO("osmag_navigator: at %s: change_level from level %s to %s", hop.area_label.c_str(),
+             hop.from_level.c_str(), hop.to_level.c_str());
+    level_client_->sendGoal(g);
+    const ros::WallTime t0 = ros::WallTime::now();
+    while (ros::ok() && !level_client_->getState().isDone())
+    {
+      if (as_->isPreemptRequested() || (ros::WallTime::now() - t0).toSec() > level_change_timeout_)
+      {
+        level_client_->cancelGoal();
+        return fail(err, as_->isPreemptRequested() ? "preempted during the level change"
+                                                   : "change_level did not end within ~level_change_timeout");
+      }
+      ros::WallDuration(0.05).sleep();
+    }
+    const osmag_llm::ChangeLevelResultConstPtr r = level_client_->getResult();
+    if (!r || level_client_->getState() != actionlib::SimpleClientGoalState::SUCCEEDED ||
+        r->outcome != osmag_llm::ChangeLevelResult::SUCCESS)
+      return fail(err, "change_level through " + hop.area_label + " failed (" +
+                           level_client_->getState().toString() + ", outcome " +
+                           std::to_string(r ? r->outcome : 99) + "): " + (r ? r->message : std::string("no result")));
+    if (!fixed_level_.empty())
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      level_ = hop.to_level;
+      overlay_->clear();
+      if (render_self_)
+        renderLevelLocked(level_);
+    }
+    const ros::WallTime t1 = ros::WallTime::now();
+    while (ros::ok())
+    {
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (nav::sameLevel(level_, hop.to_level) && grid_ok_ && (grid_seq_ != seq0 || render_self_))
+          break;
+      }
+      if (as_->isPreemptRequested())
+        return fail(err, "preempted while waiting for level " + hop.to_level);
+      if ((ros::WallTime::now() - t1).toSec() > level_switch_timeout_)
+        return fail(err, "rode " + hop.area_label + " to level " + hop.to_level + " but no grid of that level came (" +
+                             level_topic_ + ", " + map_topic_ + ") within ~level_switch_timeout");
+      ros::WallDuration(0.05).sleep();
+    }
+    ROS_INFO("osmag_navigator: on level %s after %.1f s", hop.to_level.c_str(), (ros::WallTime::now() - t0).toSec());
+    return true;
+  }
+
   void execute(const move_base_msgs::MoveBaseGoalConstPtr& goal_msg)
   {
     nav::Pose2 goal;
@@ -881,7 +1005,7 @@ private:
     if (!grid_ok_)
       return abort("no grid: nothing received on " + (render_self_ ? std::string("~render_self") : map_topic_) +
                    " within ~map_timeout");
-    if (!toGrid(goal_msg->target_pose, &goal, &err))
+    if (!acceptGoal(goal_msg->target_pose, &goal, &err))
       return abort(err);
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -901,7 +1025,7 @@ private:
         if (as_->isNewGoalAvailable())
         {
           const move_base_msgs::MoveBaseGoalConstPtr next = as_->acceptNewGoal();
-          if (!toGrid(next->target_pose, &goal, &err))
+          if (!acceptGoal(next->target_pose, &goal, &err))
             return abort(err);
           std::lock_guard<std::mutex> lock(mu_);
           need_replan_ = true;
@@ -943,17 +1067,17 @@ private:
         if (need_replan_ && (blocked_since.isZero() || (now - last_attempt).toSec() >= 0.5))
         {
           last_attempt = now;
-          const nav::HierarchicalResult r = planner_.plan(robot.position(), goal.position(), popt_, hopt_);
+          const nav::HierarchicalResult r = planner_.plan(robot.position(), mlgoal_.target(), popt_, hopt_);
           if (r.plan.ok())
           {
-            pursuit_.setPath(r.plan.points, true, goal.yaw);
+            pursuit_.setPath(r.plan.points, true, mlgoal_.targetYaw(robot.yaw));
             need_replan_ = false;
             last_plan = now;
             if (!blocked_since.isZero())
               ROS_INFO("osmag_navigator: a path is free again after %.1f s", (now - blocked_since).toSec());
             blocked_since = ros::Time();
             ++plans_;
-            plan_pub_.publish(toPath(r.plan.points, goal.yaw));
+            plan_pub_.publish(toPath(r.plan.points, mlgoal_.targetYaw(robot.yaw)));
             ROS_DEBUG("osmag_navigator: plan %d: %.2f m, %zu cells, %.1f ms (%s)", plans_, r.plan.length,
                       r.expanded_total, r.total_ms, r.mode.c_str());
           }
@@ -992,6 +1116,26 @@ private:
           continue;
         }
         cmd = pursuit_.compute(robot);
+      }
+      if (cmd.done && mlgoal_.pendingHop())
+      {
+        stop();
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          pursuit_.clear();
+        }
+        const nav::LevelHop hop = *mlgoal_.pendingHop();
+        if (!rideHop(hop, &err))
+        {
+          if (as_->isPreemptRequested())
+            continue;  // handled at the top of the loop (a new goal or a cancel)
+          return abort(err);
+        }
+        mlgoal_.hopDone();
+        std::lock_guard<std::mutex> lock(mu_);
+        need_replan_ = true;
+        blocked_since = ros::Time();
+        continue;
       }
       if (cmd.done)
       {
@@ -1044,6 +1188,12 @@ private:
   nav::PlanOptions popt_;
   nav::HierarchicalOptions hopt_;
   nav::ApproachParams approach_;
+  nav::MultiLevelOptions mopt_;
+  std::string change_level_action_;
+  double level_change_timeout_ = 300.0, level_switch_timeout_ = 15.0;
+  std::unique_ptr<actionlib::SimpleActionClient<osmag_llm::ChangeLevelAction>> level_client_;
+  nav::MultiLevelGoal mlgoal_;
+  std::atomic<int> grid_seq_{0};
 
   // state (mu_)
   std::mutex mu_;
