@@ -22,6 +22,7 @@ add_library(osmag_planner STATIC
   ${_nav_dir}/hierarchical_planner.cpp
   ${_nav_dir}/multi_level_planner.cpp
   ${_nav_dir}/level_hops.cpp
+  ${_nav_dir}/goal_loop.cpp
   ${_nav_dir}/path_lengths.cpp
   ${_nav_dir}/approach_pose.cpp
   ${_nav_dir}/obstacle_overlay.cpp
@@ -114,7 +115,7 @@ install(FILES config/fetch/move_base_osmag.yaml DESTINATION ${CATKIN_PACKAGE_SHA
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
   foreach(_t test_planner test_planner_hierarchical test_planner_fields test_planner_costmap test_planner_approach
-             test_overlay test_level_hops)
+             test_overlay test_level_hops test_goal_loop)
     catkin_add_gtest(osmag_${_t} test/cpp/${_t}.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     if(TARGET osmag_${_t})
       target_link_libraries(osmag_${_t} osmag_planner)

@@ -48,6 +48,7 @@
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/map/model.h"
 #include "osmag_llm/planner/approach_pose.h"
+#include "osmag_llm/planner/goal_loop.h"
 #include "osmag_llm/planner/hierarchical_planner.h"
 #include "osmag_llm/planner/level_hops.h"
 #include "osmag_llm/planner/map_adapter.h"
@@ -235,10 +236,12 @@ private:
     pp.slow_down_distance = param<double>(pnh_, "slow_down_distance", 0.8);
     pp.xy_goal_tolerance = param<double>(pnh_, "xy_goal_tolerance", 0.15);
     pp.yaw_goal_tolerance = param<double>(pnh_, "yaw_goal_tolerance", 0.2);
-    pursuit_.setParams(pp);
+    loop_.pursuit().setParams(pp);
     controller_frequency_ = param<double>(pnh_, "controller_frequency", 10.0);
-    replan_period_ = param<double>(pnh_, "replan_period", 0.0);
-    blocked_timeout_ = param<double>(pnh_, "blocked_timeout", 5.0);
+    nav::GoalLoopParams gp;
+    gp.replan_period = param<double>(pnh_, "replan_period", 0.0);
+    gp.blocked_timeout = param<double>(pnh_, "blocked_timeout", 5.0);
+    loop_.setParams(gp);
     tf_timeout_ = param<double>(pnh_, "tf_timeout", 1.0);
     map_timeout_ = param<double>(pnh_, "map_timeout", 5.0);
 
@@ -389,7 +392,7 @@ private:
       overlay_window_ = nav::CellWindow();
     reprojectOverlayLocked();
     bindPlanners();
-    need_replan_ = true;
+    loop_.requestReplan();
     ++grid_seq_;
     ROS_INFO("osmag_navigator: grid %dx%d @ %.3f m in '%s' (level '%s'): costs + planner set-up %.1f ms",
              grid.geometry.width, grid.geometry.height, grid.geometry.resolution, grid_frame_.c_str(), level_.c_str(),
@@ -547,9 +550,9 @@ private:
     approach_dirty_ = true;
     if (pathBlockedLocked())
     {
-      if (!path_blocked_)
+      if (!loop_.replanRequested())
         ROS_INFO("osmag_navigator: an obstacle blocks the current path: replanning");
-      path_blocked_ = true;
+      loop_.requestReplan();
     }
   }
 
@@ -569,11 +572,12 @@ private:
   /// A cell of the current path ahead of the robot is blocked.
   bool pathBlockedLocked() const
   {
-    if (!pursuit_.hasPath())
+    const nav::PurePursuit& pursuit = loop_.pursuit();
+    if (!pursuit.hasPath())
       return false;
     const nav::GridGeometry& g = costs_.geometry();
-    const std::vector<nav::Vec2>& pts = pursuit_.densePath();
-    for (size_t i = pursuit_.progress(); i < pts.size(); ++i)
+    const std::vector<nav::Vec2>& pts = pursuit.densePath();
+    for (size_t i = pursuit.progress(); i < pts.size(); ++i)
     {
       const nav::Cell c = g.worldToCell(pts[i]);
       if (g.contains(c) && costs_.blocked(g.index(c)))
@@ -614,7 +618,7 @@ private:
     overlay_window_ = nav::CellWindow();
     obstacles_dirty_ = true;
     approach_dirty_ = true;
-    need_replan_ = true;
+    loop_.requestReplan();
     ROS_INFO("osmag_navigator: obstacles cleared");
     return true;
   }
@@ -881,7 +885,7 @@ private:
     stop();
     {
       std::lock_guard<std::mutex> lock(mu_);
-      pursuit_.clear();
+      loop_.clear();
     }
     ROS_WARN("osmag_navigator: goal aborted: %s", why.c_str());
     as_->setAborted(move_base_msgs::MoveBaseResult(), why);
@@ -902,7 +906,7 @@ private:
     const std::string here = level_;
     if (level.empty() || here.empty() || nav::sameLevel(level, here))
     {
-      mlgoal_.reset(goal->position(), goal->yaw, level.empty() ? here : level, {});
+      loop_.start(goal->position(), goal->yaw, level.empty() ? here : level, {});
       return true;
     }
     if (change_level_action_.empty())
@@ -918,7 +922,7 @@ private:
     const nav::LevelHopPlan hp = nav::planLevelHops(*graph_, robot.position(), here, goal->position(), level, mopt_);
     if (!hp.ok)
       return fail(err, hp.message);
-    mlgoal_.reset(goal->position(), goal->yaw, level, hp.hops);
+    loop_.start(goal->position(), goal->yaw, level, hp.hops);
     std::string via;
     for (const nav::LevelHop& h : hp.hops)
       via += " " + h.area_label + " (" + h.from_level + " -> " + h.to_level + ")";
@@ -1007,17 +1011,13 @@ private:
                    " within ~map_timeout");
     if (!acceptGoal(goal_msg->target_pose, &goal, &err))
       return abort(err);
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      need_replan_ = true;
-      path_blocked_ = false;
-      pursuit_.clear();
-    }
     ROS_INFO("osmag_navigator: new goal %s in '%s'", fmt("(%.2f, %.2f)", goal.x, goal.y).c_str(),
              gridFrame().c_str());
     ros::Rate rate(std::max(1.0, controller_frequency_));
-    ros::Time blocked_since, last_plan, last_attempt, tf_ok = ros::Time::now();
-    std::string blocked_reason;
+    ros::Time tf_ok = ros::Time::now();
+    const nav::GoalLoop::PlanFn plan = [this](const nav::Vec2& from, const nav::Vec2& to) {
+      return planner_.plan(from, to, popt_, hopt_);
+    };
     while (ros::ok())
     {
       if (as_->isPreemptRequested())
@@ -1027,17 +1027,13 @@ private:
           const move_base_msgs::MoveBaseGoalConstPtr next = as_->acceptNewGoal();
           if (!acceptGoal(next->target_pose, &goal, &err))
             return abort(err);
-          std::lock_guard<std::mutex> lock(mu_);
-          need_replan_ = true;
-          pursuit_.clear();
-          blocked_since = ros::Time();
           ROS_INFO("osmag_navigator: goal replaced by %s", fmt("(%.2f, %.2f)", goal.x, goal.y).c_str());
           continue;
         }
         stop();
         {
           std::lock_guard<std::mutex> lock(mu_);
-          pursuit_.clear();
+          loop_.clear();
         }
         ROS_INFO("osmag_navigator: goal preempted");
         as_->setPreempted(move_base_msgs::MoveBaseResult(), "preempted");
@@ -1053,112 +1049,67 @@ private:
         continue;
       }
       tf_ok = ros::Time::now();
-      nav::PursuitCommand cmd;
+      nav::GoalTick t;
+      nav::LevelHop hop;
       {
-        std::unique_lock<std::mutex> lock(mu_);
-        const ros::Time now = ros::Time::now();
-        if (path_blocked_)
-        {
-          need_replan_ = true;
-          path_blocked_ = false;
-        }
-        if (replan_period_ > 0.0 && !last_plan.isZero() && (now - last_plan).toSec() > replan_period_)
-          need_replan_ = true;
-        if (need_replan_ && (blocked_since.isZero() || (now - last_attempt).toSec() >= 0.5))
-        {
-          last_attempt = now;
-          const nav::HierarchicalResult r = planner_.plan(robot.position(), mlgoal_.target(), popt_, hopt_);
-          if (r.plan.ok())
-          {
-            pursuit_.setPath(r.plan.points, true, mlgoal_.targetYaw(robot.yaw));
-            need_replan_ = false;
-            last_plan = now;
-            if (!blocked_since.isZero())
-              ROS_INFO("osmag_navigator: a path is free again after %.1f s", (now - blocked_since).toSec());
-            blocked_since = ros::Time();
-            ++plans_;
-            plan_pub_.publish(toPath(r.plan.points, mlgoal_.targetYaw(robot.yaw)));
-            ROS_DEBUG("osmag_navigator: plan %d: %.2f m, %zu cells, %.1f ms (%s)", plans_, r.plan.length,
-                      r.expanded_total, r.total_ms, r.mode.c_str());
-          }
-          else
-          {
-            const size_t obstacles = costs_.overlayCount();
-            pursuit_.clear();
-            lock.unlock();
-            if (obstacles == 0 || r.plan.status == nav::PlanStatus::kNoGrid)
-              return abort("no path: " + r.plan.message);
-            stop();
-            if (blocked_since.isZero())
-            {
-              blocked_since = now;
-              ROS_WARN("osmag_navigator: no path (%s); waiting up to %.1f s for the obstacles to clear",
-                       r.plan.message.c_str(), blocked_timeout_);
-            }
-            blocked_reason = r.plan.message;
-            if ((now - blocked_since).toSec() > blocked_timeout_)
-            {
-              char buf[120];
-              std::snprintf(buf, sizeof(buf), "blocked: no path for %.1f s with %zu obstacle cells from the sensors: ",
-                            (now - blocked_since).toSec(), obstacles);
-              return abort(buf + blocked_reason);
-            }
-            rate.sleep();
-            continue;
-          }
-        }
-        if (!pursuit_.hasPath())
-        {
-          // waiting for a path (blocked, retrying every 0.5 s): stand still
-          lock.unlock();
-          stop();
-          rate.sleep();
-          continue;
-        }
-        cmd = pursuit_.compute(robot);
-      }
-      if (cmd.done && mlgoal_.pendingHop())
-      {
-        stop();
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          pursuit_.clear();
-        }
-        const nav::LevelHop hop = *mlgoal_.pendingHop();
-        if (!rideHop(hop, &err))
-        {
-          if (as_->isPreemptRequested())
-            continue;  // handled at the top of the loop (a new goal or a cancel)
-          return abort(err);
-        }
-        mlgoal_.hopDone();
         std::lock_guard<std::mutex> lock(mu_);
-        need_replan_ = true;
-        blocked_since = ros::Time();
-        continue;
+        t = loop_.tick(robot, ros::Time::now().toSec(), plan, costs_.overlayCount());
+        if (t.step == nav::GoalStep::kChangeLevel)
+          hop = *loop_.goal().pendingHop();
+        if (t.planned)
+          plan_pub_.publish(toPath(t.plan.plan.points, loop_.goal().targetYaw(robot.yaw)));
       }
-      if (cmd.done)
+      if (t.planned)
       {
-        stop();
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          pursuit_.clear();
-        }
-        ROS_INFO("osmag_navigator: goal reached");
-        as_->setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
-        return;
+        if (t.freed_after >= 0.0)
+          ROS_INFO("osmag_navigator: a path is free again after %.1f s", t.freed_after);
+        ROS_DEBUG("osmag_navigator: plan %d: %.2f m, %zu cells, %.1f ms (%s)", loop_.plans(), t.plan.plan.length,
+                  t.plan.expanded_total, t.plan.total_ms, t.plan.mode.c_str());
       }
-      geometry_msgs::Twist tw;
-      tw.linear.x = cmd.v;
-      tw.angular.z = cmd.w;
-      cmd_pub_.publish(tw);
-      move_base_msgs::MoveBaseFeedback fb;
-      fb.base_position.header.frame_id = gridFrame();
-      fb.base_position.header.stamp = ros::Time::now();
-      fb.base_position.pose.position.x = robot.x;
-      fb.base_position.pose.position.y = robot.y;
-      fb.base_position.pose.orientation = quatOf(robot.yaw);
-      as_->publishFeedback(fb);
+      if (t.blocked_started)
+        ROS_WARN("osmag_navigator: no path (%s); waiting up to %.1f s for the obstacles to clear", t.message.c_str(),
+                 loop_.params().blocked_timeout);
+      switch (t.step)
+      {
+        case nav::GoalStep::kAbort:
+          return abort(t.message);
+        case nav::GoalStep::kWait:
+          stop();
+          break;
+        case nav::GoalStep::kChangeLevel:
+          stop();
+          if (!rideHop(hop, &err))
+          {
+            if (as_->isPreemptRequested())
+              continue;  // handled at the top of the loop (a new goal or a cancel)
+            return abort(err);
+          }
+          {
+            std::lock_guard<std::mutex> lock(mu_);
+            loop_.hopDone();
+          }
+          continue;
+        case nav::GoalStep::kDone:
+          stop();
+          ROS_INFO("osmag_navigator: goal reached");
+          as_->setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
+          return;
+        case nav::GoalStep::kDrive:
+        {
+          geometry_msgs::Twist tw;
+          tw.linear.x = t.cmd.v;
+          tw.angular.z = t.cmd.w;
+          cmd_pub_.publish(tw);
+          move_base_msgs::MoveBaseFeedback fb;
+          fb.base_position.header.frame_id = gridFrame();
+          fb.base_position.header.stamp = ros::Time::now();
+          fb.base_position.pose.position.x = robot.x;
+          fb.base_position.pose.position.y = robot.y;
+          fb.base_position.pose.orientation = quatOf(robot.yaw);
+          as_->publishFeedback(fb);
+          break;
+        }
+      }
       rate.sleep();
     }
     stop();
@@ -1180,8 +1131,8 @@ private:
   std::string global_frame_, base_frame_, map_topic_, level_topic_, fixed_level_, osmag_file_, cmd_vel_topic_,
       action_name_, approach_service_, outside_, closed_passages_, path_lengths_service_, simple_goal_topic_;
   bool render_self_ = false, action_server_ = true, clear_on_max_range_ = true;
-  double resolution_ = 0.05, wall_thickness_ = 0.1, controller_frequency_ = 10.0, replan_period_ = 0.0,
-         blocked_timeout_ = 5.0, tf_timeout_ = 1.0, map_timeout_ = 5.0, sensor_rate_ = 5.0, obstacles_rate_ = 1.0;
+  double resolution_ = 0.05, wall_thickness_ = 0.1, controller_frequency_ = 10.0,
+         tf_timeout_ = 1.0, map_timeout_ = 5.0, sensor_rate_ = 5.0, obstacles_rate_ = 1.0;
   int max_points_ = 20000;
   std::vector<std::string> cloud_topics_, scan_topics_;
   nav::CostParams cost_;
@@ -1192,7 +1143,6 @@ private:
   std::string change_level_action_;
   double level_change_timeout_ = 300.0, level_switch_timeout_ = 15.0;
   std::unique_ptr<actionlib::SimpleActionClient<osmag_llm::ChangeLevelAction>> level_client_;
-  nav::MultiLevelGoal mlgoal_;
   std::atomic<int> grid_seq_{0};
 
   // state (mu_)
@@ -1206,9 +1156,8 @@ private:
   nav::ApproachPlanner approach_planner_;
   std::unique_ptr<nav::ObstacleOverlay> overlay_;
   nav::CellWindow overlay_window_;
-  nav::PurePursuit pursuit_;
-  bool need_replan_ = false, path_blocked_ = false, obstacles_dirty_ = false, approach_dirty_ = false;
-  int plans_ = 0;
+  nav::GoalLoop loop_;  // the goal loop: replan policy, blocked timeout, pursuit, level-change legs
+  bool obstacles_dirty_ = false, approach_dirty_ = false;
   std::vector<ros::Time> last_sensor_;
 };
 
