@@ -68,6 +68,22 @@ def drop_excluded(answer: Answer, exclude_node_ids: Sequence[str]) -> Answer:
     return Answer(kept, answer.ok, msg, answer.backend, answer.fallback_used)
 
 
+def first_rooms(nodes: Sequence[ResponseNode], searched_room_ids: Sequence[str], max_rooms: int
+                ) -> List[ResponseNode]:
+    """The nodes of the first ``max_rooms`` rooms of ``nodes`` (answer order), rooms already searched last.
+
+    Used when a retriever that ignores exclusions was asked for more rooms: after the searched nodes are dropped,
+    the answer is cut back to the rooms a round may hold."""
+    searched = set(searched_room_ids or ())
+    keep, rooms = [], []
+    for n in sorted(nodes, key=lambda n: n.room_id in searched):
+        if n.room_id not in rooms:
+            rooms.append(n.room_id)
+        if rooms.index(n.room_id) < max_rooms:
+            keep.append(n)
+    return keep
+
+
 class Approacher(object):
     def approach(self, node: ResponseNode, timeout_s: float) -> Pose2D:
         """Where the robot should stand to look at ``node``; raises StepError when there is no such pose."""

@@ -11,7 +11,7 @@ import logging
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from . import types as t
-from .interfaces import RetrieveRequest, Retriever, drop_excluded
+from .interfaces import RetrieveRequest, Retriever, drop_excluded, first_rooms
 
 log = logging.getLogger('osmag_llm.executive')
 CONNECTORS = ('stairs', 'elevator')     # areas the sweep never searches (level connectors)
@@ -140,15 +140,7 @@ class LocalRetriever(Retriever):
         ans = t.Answer(self._nodes(res), True, res.message, res.backend, res.fallback_used)
         ans = drop_excluded(ans, req.exclude_node_ids)
         if not (k_ex and k_se) and req.exclude_node_ids:
-            base = req.max_rooms or self.max_rooms or 3
-            keep, rooms = [], []
-            searched = set(req.searched_room_ids)
-            for n in sorted(ans.nodes, key=lambda n: n.room_id in searched):
-                if n.room_id not in rooms:
-                    rooms.append(n.room_id)
-                if rooms.index(n.room_id) < base:
-                    keep.append(n)
-            ans.nodes = keep
+            ans.nodes = first_rooms(ans.nodes, req.searched_room_ids, req.max_rooms or self.max_rooms or 3)
         return ans
 
     def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):

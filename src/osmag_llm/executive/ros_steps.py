@@ -13,7 +13,7 @@ import rospy
 from osmag_llm.pose import quaternion_from_yaw, wrap_angle, yaw_of
 
 from . import types as t
-from .interfaces import Approacher, Detector, Navigator, PathLengths, Retriever, SystemCheck
+from .interfaces import Approacher, Detector, Navigator, PathLengths, Retriever, SystemCheck, first_rooms
 
 log = logging.getLogger('osmag_llm.executive')
 
@@ -33,6 +33,27 @@ def _wait(fn_done, timeout_s, should_stop, poll=0.02):
 
 def _yaw_of(q):
     return yaw_of(q)
+
+
+def call_bounded(proxy, req, timeout_s, service, error):
+    """``proxy(req)`` in a daemon thread, waited for at most ``timeout_s``: a hung service costs the step its time,
+    never the executive. A timeout or a service error raises ``error`` naming ``service``."""
+    box = {}
+
+    def call():
+        try:
+            box['resp'] = proxy(req)
+        except Exception as exc:  # noqa: BLE001 - a failed call is the step's error
+            box['error'] = exc
+    th = threading.Thread(target=call, name='%s_call' % service.strip('/').replace('/', '_'))
+    th.daemon = True
+    th.start()
+    th.join(max(0.1, timeout_s))
+    if th.is_alive():
+        raise error('%s did not answer within %.1f s' % (service, timeout_s))
+    if 'error' in box:
+        raise error('%s failed: %s' % (service, box['error']))
+    return box['resp']
 
 
 def node_from_msg(m):
@@ -85,14 +106,7 @@ class RosRetriever(Retriever):
         if ex and any(n.node_id in ex for n in ans.nodes):
             more = min(50, base + len(set(request.searched_room_ids)) + 1)
             ans = drop_excluded(self._ask(request, more, end, should_stop), request.exclude_node_ids)
-            searched = set(request.searched_room_ids)
-            rooms, keep = [], []
-            for n in sorted(ans.nodes, key=lambda n: n.room_id in searched):
-                if n.room_id not in rooms:
-                    rooms.append(n.room_id)
-                if rooms.index(n.room_id) < base:
-                    keep.append(n)
-            ans.nodes = keep
+            ans.nodes = first_rooms(ans.nodes, request.searched_room_ids, base)
         return ans
 
     def _ask(self, request, max_rooms, end, should_stop):
@@ -182,22 +196,7 @@ class ServiceApproacher(Approacher):
         req.target.header.frame_id = node.frame_id
         req.target.point.x, req.target.point.y, req.target.point.z = node.x, node.y, node.z
         req.from_robot = self.from_robot
-        box = {}
-
-        def call():
-            try:
-                box['resp'] = self.proxy(req)
-            except Exception as exc:  # noqa: BLE001
-                box['error'] = exc
-        th = threading.Thread(target=call, name='approach_pose_call')
-        th.daemon = True
-        th.start()
-        th.join(max(0.1, timeout_s))
-        if th.is_alive():
-            raise t.StepError('%s did not answer within %.1f s' % (self.service, timeout_s))
-        if 'error' in box:
-            raise t.StepError('%s failed: %s' % (self.service, box['error']))
-        resp = box['resp']
+        resp = call_bounded(self.proxy, req, timeout_s, self.service, t.StepError)
         if not resp.success:
             raise t.StepError(resp.message or 'no approach pose')
         ps = resp.pose
@@ -444,22 +443,7 @@ class RosPathLengths(PathLengths):
             return m
         req = PathLengthsRequest(start=ps(start), start_level=start_level or '', goals=[ps(g) for g in goals],
                                  goal_levels=[lv or '' for lv in (goal_levels or [])])
-        box = {}
-
-        def call():
-            try:
-                box['resp'] = self.proxy(req)
-            except Exception as exc:  # noqa: BLE001
-                box['error'] = exc
-        th = threading.Thread(target=call, name='path_lengths_call')
-        th.daemon = True
-        th.start()
-        th.join(max(0.1, timeout_s))
-        if th.is_alive():
-            raise RuntimeError('%s did not answer within %.1f s' % (self.service, timeout_s))
-        if 'error' in box:
-            raise RuntimeError('%s failed: %s' % (self.service, box['error']))
-        resp = box['resp']
+        resp = call_bounded(self.proxy, req, timeout_s, self.service, RuntimeError)
         if not resp.success:
             raise RuntimeError('%s: %s' % (self.service, resp.message))
         return [float(v) for v in resp.lengths]
