@@ -106,6 +106,22 @@ def test_retrieval_discounts_missed_nodes_and_prefers_seen_ones(files):
     assert O.observation_term({O.MISSED_COUNT: 'x'}) == 0.0 and O.observation_term({}) == 0.0
 
 
+def test_the_llm_prompt_shows_last_seen_and_missed(files):
+    from osmag_llm.retrieval.prompt import simplified_map
+    mp, op = files
+    line = [ln for ln in simplified_map(O.load_map_with_observations(mp, op)).splitlines() if KETTLE in ln]
+    assert line and 'missed' not in line[0] and 'last seen' not in line[0]      # nothing observed yet
+    ob = O.Observations(mp, op)
+    ob.missed(KETTLE, '2026-12-11T08:00:00Z')
+    ob.missed(KETTLE, '2026-12-12T09:30:00Z')
+    assert ob.write() == ''
+    text = simplified_map(O.load_map_with_observations(mp, op))
+    line = [ln for ln in text.splitlines() if KETTLE in ln]
+    assert len(line) == 1 and line[0].endswith('(missed 2x, last 2026-12-12)'), line
+    assert O.observation_note({O.LAST_SEEN: '2026-12-10T01:02:03Z'}) == 'last seen 2026-12-10'
+    assert O.observation_note({O.MISSED_COUNT: 'x'}) == '' and O.observation_note({}) == ''
+
+
 def test_a_file_changed_underneath_is_not_overwritten(files):
     mp, op = files
     ob = O.Observations(mp, op)

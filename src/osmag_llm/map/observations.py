@@ -146,6 +146,21 @@ def observation_term(tags: Dict[str, str]) -> float:
     return SEEN_BONUS if tags.get(LAST_SEEN) else 0.0
 
 
+def observation_note(tags: Dict[str, str]) -> str:
+    """What the LLM sees of a node's observations (docs/executive.md, "Observations"): ``last seen 2026-12-12``,
+    ``missed 2x, last 2026-12-12``, both, or '' for a node no search has observed. Dates only (UTC)."""
+    parts = []
+    if tags.get(LAST_SEEN):
+        parts.append('last seen %s' % tags[LAST_SEEN][:10])
+    try:
+        missed = max(0, int(tags.get(MISSED_COUNT, '0') or 0))
+    except ValueError:
+        missed = 0
+    if missed:
+        parts.append('missed %dx, last %s' % (missed, (tags.get(LAST_MISSED) or '?')[:10]))
+    return '; '.join(parts)
+
+
 def _words(s: str) -> List[str]:
     out = []
     for w in re.findall(r'[a-z0-9]+', s.lower()):

@@ -29,6 +29,7 @@ from typing import Dict, Iterable, List, Optional, Set
 
 from ..map.levels import level_sort_key, same_level
 from ..map.model import OBJECT, Area, OsmagMap
+from ..map.observations import observation_note
 from ..resources import find_root, source_root
 from .mapindex import MapIndex, node_text, room_type_text
 
@@ -187,9 +188,11 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                     if not same_level(ix.node_level(s), lv):
                         continue
                     if s.kind == OBJECT:
-                        lines.append(pad + "  %s %s" % (s.sid, _safe(s.label)))
+                        line = pad + "  %s %s" % (s.sid, _safe(s.label))
                     else:
-                        lines.append(pad + "  %s view: %s" % (s.sid, _q(node_text(s))))
+                        line = pad + "  %s view: %s" % (s.sid, _q(node_text(s)))
+                    note = observation_note(s.tags)   # searches' sightings and misses (the observations file)
+                    lines.append(line + (" (%s)" % _safe(note) if note else ""))
 
     for lv in m.levels():
         tops = [a for a in m.areas.values() if (a.parent is None or a.parent not in m.areas) and on_level(a, lv)
