@@ -56,7 +56,8 @@ if(TARGET osmag_map)
   target_compile_options(osmag_plan PRIVATE -Wall -Wextra)
 
   # ---------------------------------------------------------------- node
-  add_executable(osmag_navigator src/nodes/osmag_navigator.cpp)
+  add_executable(osmag_navigator src/nodes/osmag_navigator.cpp src/nodes/navigator_grid.cpp
+    src/nodes/navigator_goals.cpp)
   add_dependencies(osmag_navigator ${OSMAG_MSG_DEPS})
   target_link_libraries(osmag_navigator osmag_planner_map ${catkin_LIBRARIES})
   target_compile_options(osmag_navigator PRIVATE -Wall -Wextra)

@@ -23,7 +23,6 @@ SKIP_DIRS = {"__pycache__", ".git", "node_modules"}
 OVER_600_ALLOWED = {
     "src/lib/map/loader.cpp": 13,            # split in resolve.cpp / semantic_nodes.cpp after the hardening issue
     "src/lib/map/xml_io.cpp": 13,            # xml_prescan.cpp after the hardening issue
-    "src/nodes/osmag_navigator.cpp": 14,     # split in the navigation issue
 }
 LONG_LINES_ALLOWED = {
     "include/osmag_llm/map/stable_id.h": 13,
