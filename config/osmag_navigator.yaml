@@ -69,3 +69,10 @@ approach_min_distance: 0.6
 approach_max_distance: 1.5
 approach_preferred_distance: 1.0
 approach_target_clearance: 0.35
+
+# ---- multi-level goals (frame "<frame>@<level>", docs/navigation.md)
+change_level_action: change_level   # osmag_llm/ChangeLevel ("" = goals on another level abort)
+level_change_areas: [elevator]      # osmAG:area_usage values a level change may use (never stairs for a wheeled base)
+level_change_cost: 10.0             # m-equivalent per level changed
+level_change_timeout: 300.0         # s for one change_level goal
+level_switch_timeout: 15.0          # s to see the new level and its grid after the ride

@@ -10,6 +10,11 @@ camera_frame: head_camera_rgb_optical_frame
 publish_map_to_osmag: true        # false when osmag_map_server publishes map -> osmag
 follow_level: true                # follow osmag/current_level (the map server owns the level)
 follow_doors: true                # closed passages of osmag/closed_passages are walls
+level_change_areas: [elevator]    # osmAG:area_usage of the connectors change_level may ride (never stairs)
+level_change:
+  ride_s: 2.0                     # s of a ride
+  set_level_service: osmag/set_level   # the map server follows ('' = the simulator switches alone)
+  action: change_level
 cmd_vel_topic: cmd_vel
 odom_topic: odom
 joint_states_topic: /joint_states

@@ -20,7 +20,6 @@ class LevelChangeServer(object):
         if not self.ride_s >= 0.0:
             raise ValueError('~level_change/ride_s must be >= 0, not %r' % self.ride_s)
         self.set_level_service = str(rospy.get_param('~level_change/set_level_service', 'osmag/set_level'))
-        self.level_timeout_s = float(rospy.get_param('~level_change/level_timeout_s', 10.0))
         name = str(rospy.get_param('~level_change/action', 'change_level'))
         self.server = actionlib.SimpleActionServer(name, ChangeLevelAction, execute_cb=self._execute,
                                                    auto_start=False)
