@@ -108,6 +108,7 @@ endif()
 
 catkin_install_python(PROGRAMS scripts/osmag_kinematic_base
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/level_change_operator DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES launch/osmag_navigator.launch launch/fetch_nav.launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
 install(FILES config/osmag_navigator.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
@@ -134,6 +135,7 @@ if(CATKIN_ENABLE_TESTING)
     # whole stack in simulation: a goal on another level through the elevator (sim ChangeLevel, map server)
     add_rostest(test/rostest/sim_level_change.test
       DEPENDENCIES osmag_navigator osmag_map_server ${PROJECT_NAME}_generate_messages)
+    add_rostest(test/rostest/level_change_operator.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
     # skips (reported as skipped) when move_base or the plugin is not available
     if(TARGET osmag_global_planner)
       add_rostest(test/rostest/navigator_move_base.test
