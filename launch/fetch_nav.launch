@@ -24,6 +24,8 @@
   <arg name="map_file" default=""/>              <!-- AMCL's map (map_server yaml), amcl:=true only -->
   <arg name="cloud_topic" default="/head_camera/depth_downsample/points"/>
   <arg name="scan_topic" default="/base_scan"/>
+  <arg name="level_change_operator" default="true"/>   <!-- the operator's change_level action server -->
+  <arg name="operator_timeout_s" default="600.0"/>
 
   <group if="$(arg amcl)">
     <node pkg="map_server" type="map_server" name="map_server" args="$(arg map_file)"/>
@@ -71,5 +73,16 @@
     <!-- with move_base the navigator only answers services: no need to integrate the sensors -->
     <rosparam if="$(arg use_move_base)" param="cloud_topics">[]</rosparam>
     <rosparam if="$(arg use_move_base)" param="scan_topics">[]</rosparam>
+  </node>
+
+  <!-- the change_level action of multi-level goals (osmag_navigator, use_move_base:=false): the robot stops at the
+       elevator and asks an operator (osmag/level_change_request, osmag/confirm_level_change; docs/navigation.md) -->
+  <node if="$(arg level_change_operator)" pkg="osmag_llm" type="level_change_operator" name="level_change_operator"
+        output="screen">
+    <param name="map_file" value="$(arg osmag_file)"/>
+    <param name="operator_timeout_s" value="$(arg operator_timeout_s)"/>
+    <rosparam subst_value="true" param="map_to_osmag">
+      {x: $(arg map_to_osmag_x), y: $(arg map_to_osmag_y), yaw: $(arg map_to_osmag_yaw)}
+    </rosparam>
   </node>
 </launch>
