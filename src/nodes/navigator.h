@@ -150,6 +150,8 @@ private:
   bool onApproachPose(osmag_llm::ApproachPose::Request& req, osmag_llm::ApproachPose::Response& res);
   // ------------------------------------------------------------------------------------------ the action
   void stop();
+  /// The goal ended (reached, aborted, preempted): stop, forget its path, clear ~plan (an empty path, issue 16).
+  void endGoal();
   void abort(const std::string& why);
   /// The goal in the grid frame, and its level connectors when its frame names another level ("osmag@2").
   bool acceptGoal(const geometry_msgs::PoseStamped& in, nav::Pose2* goal, std::string* err);

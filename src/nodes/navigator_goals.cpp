@@ -263,13 +263,22 @@ void Navigator::stop()
   cmd_pub_.publish(geometry_msgs::Twist());
 }
 
-void Navigator::abort(const std::string& why)
+void Navigator::endGoal()
 {
   stop();
+  nav_msgs::Path empty;  // latched: rviz (and a late subscriber) draws no plan once the goal is over
+  empty.header.stamp = ros::Time::now();
   {
     std::lock_guard<std::mutex> lock(mu_);
     loop_.clear();
+    empty.header.frame_id = grid_frame_.empty() ? global_frame_ : grid_frame_;
   }
+  plan_pub_.publish(empty);
+}
+
+void Navigator::abort(const std::string& why)
+{
+  endGoal();
   ROS_WARN("osmag_navigator: goal aborted: %s", why.c_str());
   as_->setAborted(move_base_msgs::MoveBaseResult(), why);
 }
@@ -413,11 +422,7 @@ void Navigator::execute(const move_base_msgs::MoveBaseGoalConstPtr& goal_msg)
         ROS_INFO("osmag_navigator: goal replaced by %s", fmt("(%.2f, %.2f)", goal.x, goal.y).c_str());
         continue;
       }
-      stop();
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        loop_.clear();
-      }
+      endGoal();
       ROS_INFO("osmag_navigator: goal preempted");
       as_->setPreempted(move_base_msgs::MoveBaseResult(), "preempted");
       return;
@@ -473,7 +478,7 @@ void Navigator::execute(const move_base_msgs::MoveBaseGoalConstPtr& goal_msg)
         }
         continue;
       case nav::GoalStep::kDone:
-        stop();
+        endGoal();
         ROS_INFO("osmag_navigator: goal reached");
         as_->setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
         return;

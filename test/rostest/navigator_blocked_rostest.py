@@ -100,6 +100,7 @@ class NavigatorBlockedTest(unittest.TestCase):
         self.assertIn('blocked', text)
         self.assertIn('no path', text)
         self.assertLess((rospy.Time.now() - t0).to_sec(), 10.0)
+        self.assertTrue(r.plan_cleared(), 'the plan stays drawn after the blocked timeout')
         rospy.sleep(0.7)
         a = r.pose()
         rospy.sleep(0.5)

@@ -40,7 +40,8 @@ class Robot:
         self.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
         self.lock = threading.Lock()
         self.trajectory = []   # (x, y) in osmag, from tf at every odom message
-        self.plans = 0
+        self.plans = 0          # non-empty plans received on osmag_navigator/plan
+        self.last_plan = None   # the number of poses of the last message on it
         self.twist = (0.0, 0.0)
         rospy.Subscriber('odom', Odometry, self._on_odom, queue_size=50)
         rospy.Subscriber('osmag_navigator/plan', Path, self._on_plan, queue_size=10)
@@ -61,7 +62,20 @@ class Robot:
 
     def _on_plan(self, msg):
         with self.lock:
-            self.plans += 1
+            self.last_plan = len(msg.poses)
+            if msg.poses:
+                self.plans += 1
+
+    def plan_cleared(self, timeout=2.0):
+        """Whether the last plan message (ours, and the latched one a new subscriber such as rviz gets) is an
+        empty path in the grid frame within `timeout` s: the navigator clears ~plan when a goal ends (issue 16)."""
+        deadline = rospy.Time.now() + rospy.Duration(timeout)
+        while rospy.Time.now() < deadline and self.last_plan != 0:
+            rospy.sleep(0.05)
+        if self.last_plan != 0:
+            return False
+        latched = rospy.wait_for_message('osmag_navigator/plan', Path, timeout)
+        return len(latched.poses) == 0 and latched.header.frame_id == 'osmag'
 
     def pose(self):
         try:

@@ -46,6 +46,7 @@ class NavigatorTest(unittest.TestCase):
         self.assertTrue(r.visited(11.0, 9.1, 17.0, 10.9), 'did not drive along the corridor')
         self.assertTrue(r.passed_near(15.45, 11.0, 0.45), 'did not enter the kitchen through D1-04')
         self.assertGreaterEqual(r.plans, 1)
+        self.assertTrue(r.plan_cleared(), 'the plan stays drawn after the goal was reached')
 
     def test_2_make_plan_and_approach_pose(self):
         rospy.wait_for_service('osmag_navigator/make_plan', 10.0)
@@ -108,9 +109,11 @@ class NavigatorTest(unittest.TestCase):
         rospy.sleep(1.5)
         moving = r.pose()
         self.assertGreater(abs(r.twist[0]) + abs(r.twist[1]), 0.05, 'not moving before the cancel')
+        self.assertGreater(r.last_plan, 0, 'no plan drawn while driving')
         r.client.cancel_goal()
         state, text = r.wait(5.0)
         self.assertEqual(GoalStatus.PREEMPTED, state, text)
+        self.assertTrue(r.plan_cleared(), 'the plan stays drawn after the cancel')
         rospy.sleep(0.7)  # the base's cmd_timeout is 0.5 s: a stop command or silence both stop it
         a = r.pose()
         rospy.sleep(1.0)
