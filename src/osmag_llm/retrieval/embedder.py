@@ -90,8 +90,14 @@ class Embedder:
             self._tok = Tokenizer.from_file(tpath)
         except Exception as e:  # noqa: BLE001 (tokenizers raises its own exception types)
             raise ModelDirError("cannot read tokenizer %s: %s" % (tpath, " ".join(str(e).split())[:160]))
-        self._tok.no_padding()
-        self._tok.enable_truncation(max_length)
+        try:
+            self._tok.no_padding()
+            self._tok.enable_truncation(max_length)
+        except AttributeError:      # tokenizers >= 1.0 changed this API: one clear line, not a traceback
+            import tokenizers
+            raise ModelDirError("the installed tokenizers %s is not supported (needs < 1.0, the pin in "
+                                "tools/python_requirements.txt): pip install 'tokenizers<1'"
+                                % getattr(tokenizers, "__version__", "?"))
         so = ort.SessionOptions()
         # One thread by default: queries are a few tokens, and on a busy robot computer (or CI) onnxruntime's
         # spinning worker threads cost more than they bring.  $OSMAG_EMBED_THREADS raises it (map embedding).
