@@ -50,6 +50,8 @@
 #include "osmag_llm/planner/obstacle_overlay.h"
 #include "osmag_llm/planner/path_lengths.h"
 #include "osmag_llm/planner/pure_pursuit.h"
+#include "osmag_llm/ros/level_param.h"
+#include "osmag_llm/ros/map_helpers.h"
 
 namespace osmag_navigator
 {
@@ -83,30 +85,6 @@ inline T param(ros::NodeHandle& pnh, const std::string& name, const T& def)
   return v;
 }
 
-/// A string parameter that may have been given as a number (roslaunch turns level="1" into an int).
-inline std::string stringParam(ros::NodeHandle& pnh, const std::string& name, const std::string& def)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(name, v))
-    return def;
-  switch (v.getType())
-  {
-    case XmlRpc::XmlRpcValue::TypeString:
-      return static_cast<std::string>(v);
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return std::to_string(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble:
-    {
-      char buf[32];
-      std::snprintf(buf, sizeof(buf), "%g", static_cast<double>(v));
-      return buf;
-    }
-    default:
-      ROS_WARN("osmag_navigator: ~%s should be a string: using '%s'", name.c_str(), def.c_str());
-      return def;
-  }
-}
-
 class Navigator
 {
 public:
@@ -135,6 +113,7 @@ private:
   void integrate(const nav::Point3& origin, const std::vector<nav::Point3>& pts,
                  const std::vector<nav::Point3>& clear);
   void reprojectOverlayLocked();
+  void clearObstaclesLocked();  // the overlay and its projection in the costs (~clear_obstacles, a level change)
   /// A cell of the current path ahead of the robot is blocked.
   bool pathBlockedLocked() const;
   void onObstacleTimer(const ros::TimerEvent&);
@@ -189,10 +168,11 @@ private:
   double level_change_timeout_ = 300.0, level_switch_timeout_ = 15.0;
   std::unique_ptr<actionlib::SimpleActionClient<osmag_llm::ChangeLevelAction>> level_client_;
   std::atomic<int> grid_seq_{0};
+  std::atomic<double> sensors_since_s_{0.0};  // sensor data stamped before the last level change: dropped
 
   // state (mu_)
   std::mutex mu_;
-  std::unique_ptr<osmag::Map> map_;
+  std::shared_ptr<osmag::Map> map_;
   std::unique_ptr<nav::RouteGraph> graph_;
   std::string level_, grid_frame_;
   std::atomic<bool> grid_ok_{false};

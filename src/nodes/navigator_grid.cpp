@@ -13,16 +13,23 @@ namespace osmag_navigator
 // ------------------------------------------------------------------------------------------ map and level
 void Navigator::loadMapFile()
 {
+  std::string error;
+  map_ = osmag::ros_helpers::loadMapFile(osmag_file_, &error);
+  if (!map_)
+  {
+    ROS_ERROR("osmag_navigator: cannot load ~osmag_file: %s (planning without the passage graph)", error.c_str());
+    graph_.reset();
+    return;
+  }
   try
   {
-    map_.reset(new osmag::Map(osmag::loadMap(osmag_file_)));
     graph_.reset(new nav::RouteGraph(nav::routeGraphFromMap(*map_)));
     ROS_INFO("osmag_navigator: %s: %zu areas, %zu doors, %zu semantic nodes", osmag_file_.c_str(),
              graph_->areas.size(), graph_->doors.size(), graph_->targets.size());
   }
   catch (const std::exception& e)
   {
-    ROS_ERROR("osmag_navigator: cannot load ~osmag_file: %s (planning without the passage graph)", e.what());
+    ROS_ERROR("osmag_navigator: %s: no passage graph: %s (planning without it)", osmag_file_.c_str(), e.what());
     map_.reset();
     graph_.reset();
   }
@@ -37,7 +44,12 @@ void Navigator::onLevel(const std_msgs::String::ConstPtr& msg)
   const bool changed = !nav::sameLevel(msg->data, level_);
   level_ = msg->data;
   if (changed)
-    overlay_->clear();
+  {
+    // the obstacles seen on the old level, also those already projected onto a new grid that came first, and the
+    // scans still in flight from there
+    clearObstaclesLocked();
+    sensors_since_s_ = ros::Time::now().toSec();
+  }
   if (render_self_)
     renderLevelLocked(level_);
   else if (grid_ok_)
@@ -191,6 +203,8 @@ bool Navigator::sensorTransform(const std::string& frame, const ros::Time& stamp
 
 bool Navigator::rateOk(size_t idx, const ros::Time& stamp)
 {
+  if (!stamp.isZero() && stamp.toSec() < sensors_since_s_)
+    return false;  // taken before the level change
   if (sensor_rate_ <= 0.0)
     return true;
   const ros::Time now = stamp.isZero() ? ros::Time::now() : stamp;
@@ -339,9 +353,8 @@ void Navigator::onObstacleTimer(const ros::TimerEvent&)
   obstacles_pub_.publish(m);
 }
 
-bool Navigator::onClearObstacles(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
+void Navigator::clearObstaclesLocked()
 {
-  std::lock_guard<std::mutex> lock(mu_);
   overlay_->clear();
   if (grid_ok_)
     costs_.clearOverlay();
@@ -349,6 +362,12 @@ bool Navigator::onClearObstacles(std_srvs::Empty::Request&, std_srvs::Empty::Res
   obstacles_dirty_ = true;
   approach_dirty_ = true;
   loop_.requestReplan();
+}
+
+bool Navigator::onClearObstacles(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
+{
+  std::lock_guard<std::mutex> lock(mu_);
+  clearObstaclesLocked();
   ROS_INFO("osmag_navigator: obstacles cleared");
   return true;
 }
