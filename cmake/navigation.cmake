@@ -135,6 +135,9 @@ if(CATKIN_ENABLE_TESTING)
     # whole stack in simulation: a goal on another level through the elevator (sim ChangeLevel, map server)
     add_rostest(test/rostest/sim_level_change.test
       DEPENDENCIES osmag_navigator osmag_map_server ${PROJECT_NAME}_generate_messages)
+    # whole stack in simulation: a search that changes level (executive ChangeLevel client, elevator, level 2)
+    add_rostest(test/rostest/sim_search_levels.test
+      DEPENDENCIES osmag_navigator osmag_map_server ${PROJECT_NAME}_generate_messages)
     add_rostest(test/rostest/level_change_operator.test DEPENDENCIES ${PROJECT_NAME}_generate_messages)
     # skips (reported as skipped) when move_base or the plugin is not available
     if(TARGET osmag_global_planner)

@@ -32,6 +32,11 @@ detection_timeout_s: 60.0         # per response node
 total_timeout_s: 0.0              # whole search (0 = none; the goal's timeout_s overrides)
 max_nodes: 0                      # search at most this many response nodes (0 = all)
 skip_other_levels: true           # skip nodes on other levels (the robot does not change level)
+# level changes when skip_other_levels is false (docs/executive.md, "Levels"): the ChangeLevel action (the sim's
+# ride, or level_change_operator on the robot); '' = none (other-level nodes are then skipped, named)
+change_level_action: change_level
+level_change_areas: [elevator]    # osmAG:area_usage of the connectors the robot may ride (never stairs on wheels)
+level_switch_timeout_s: 10.0      # after SUCCESS: wait this long for osmag/current_level to report the new level
 revisit_radius_m: 0.3             # skip a node whose approach pose is this close to a searched one
 revisit_yaw_rad: 0.8
 viewpoint_hint_distance_m: 1.5    # look hint of a viewpoint: this far ahead of its pose

@@ -15,6 +15,8 @@
   <arg name="level" default="1"/>
   <arg name="nav_max_vel" default="0.8"/>          <!-- m/s, osmag_navigator max_vel_x (its default: 0.5) -->
   <arg name="retrieval_backend" default="offline"/>
+  <!-- search_executive ~skip_other_levels: false = other-level nodes through the elevator (change_level) -->
+  <arg name="skip_other_levels" default="false"/>
   <arg name="retrieval_cache_dir" default=""/>     <!-- '' = ~/.cache/osmag_llm; none = memory only -->
   <arg name="output" default="screen"/>
   <arg name="monitor_labels" default="current_room"/>  <!-- search_monitor ~labels: current_room | all | none -->
@@ -69,6 +71,7 @@
     <rosparam command="load" file="$(find osmag_llm)/config/executive.yaml"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="observations_file" value="$(arg observations_file)"/>
+    <param name="skip_other_levels" value="$(arg skip_other_levels)"/>
     <!-- without the map server nothing publishes osmag/current_level: the executive is told the level -->
     <param unless="$(arg map_server)" name="level" value="$(arg level)"/>
   </node>

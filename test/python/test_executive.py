@@ -264,11 +264,14 @@ def test_other_levels_are_skipped():
     ex, _, stop, _ = make([node(1, level='2'), node(2, level='2')])
     res = ex.run('cup', should_stop=stop.is_set)
     assert res.outcome == t.OTHER_LEVEL and ex.navigator.goals == []
-    # unknown current level, or skipping off: every node is tried
+    # unknown current level: every node is tried; skipping off, but a navigator that cannot change level:
+    # skipped, named (never driven to on this level's grid)
     ex, _, stop, _ = make([node(1, level='2')], level='', found_at=[1])
     assert ex.run('cup', should_stop=stop.is_set).found
     ex, _, stop, _ = make([node(1, level='2')], cfg=ExecutiveConfig(skip_other_levels=False), found_at=[1])
-    assert ex.run('cup', should_stop=stop.is_set).found
+    res = ex.run('cup', should_stop=stop.is_set)
+    assert res.outcome == t.OTHER_LEVEL and ex.navigator.goals == []
+    assert 'cannot change level' in res.visits[0].message
 
 
 def test_revisits_are_skipped_and_max_nodes():

@@ -16,6 +16,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
+from osmag_llm.map.levels import same_level
+
 from .types import Answer, DetectResult, NavResult, Pose2D, ResponseNode
 
 StopFn = Callable[[], bool]
@@ -131,7 +133,7 @@ class EuclideanPathLengths(PathLengths):
         for i, g in enumerate(goals):
             d = math.hypot(g.x - start.x, g.y - start.y)
             gl = goal_levels[i] if goal_levels and i < len(goal_levels) else ''
-            if gl and start_level and gl != start_level:
+            if gl and start_level and not same_level(gl, start_level):
                 d += self.level_change_m
             out.append(d)
         return out

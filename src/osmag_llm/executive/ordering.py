@@ -5,7 +5,9 @@ a node's within its room ``rank_decay ** (j - 1)``.  Searching candidate i costs
 from the robot, plus ``room_search_cost_m`` for a room, a quarter of it for a node); for independent candidates the
 order of decreasing ``p_i / cost_i`` minimises the expected cost of the search, and picking the next room greedily
 from where the robot stands keeps the travel short.  A room is finished before the next is chosen.  One
-:class:`~.interfaces.PathLengths` call per choice (all remaining candidates' approach poses at once).
+:class:`~.interfaces.PathLengths` call per choice (all remaining candidates' approach poses at once).  A candidate on
+another level than the robot's is not asked of the planner (it plans on the current level's grid only and would
+answer unreachable): its length is the straight line plus ``level_change_cost_m``.
 """
 import logging
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -59,6 +61,15 @@ class CostOrder(object):
         self.calls = 0
 
     def _lengths(self, start: t.Pose2D, items: List[Candidate], level: str) -> None:
+        other = [c for c in items if not c.visit.node.on_level(level)]
+        if other:       # another level: straight line + level_change_cost_m (the planner plans this level only)
+            for c, d in zip(other, self.fallback.lengths(start, [c.pose for c in other], level,
+                                                         [_level_of(c.visit.node, level) for c in other])):
+                c.length = float(d)
+            items = [c for c in items if c not in other]
+            if not items:
+                self.calls += 1
+                return
         goals = [c.pose for c in items]
         levels = [_level_of(c.visit.node, level) for c in items]
         out = None
@@ -109,8 +120,6 @@ class CostOrder(object):
 
 
 def _level_of(node: t.ResponseNode, robot_level: str) -> str:
-    lv = node.levels()
-    if not lv or robot_level in lv:
-        return ''
-    return lv[0]
+    """'' when the node is on the robot's level, else its (first) level."""
+    return '' if node.on_level(robot_level) else node.levels()[0]
 

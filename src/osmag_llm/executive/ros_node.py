@@ -129,6 +129,7 @@ class ExecutiveNode(object):
         if not self.level_param:
             rospy.Subscriber(str(rospy.get_param('~level_topic', 'osmag/current_level')), String, self._on_level,
                              queue_size=1)
+        self._make_level_changer(osm_map, osmag_frame)
         self.marker_pub = rospy.Publisher('~markers', MarkerArray, queue_size=2, latch=True)
         self.state_pub = rospy.Publisher('~state', String, queue_size=5, latch=True)
         self._goal_start = 0.0
@@ -140,6 +141,28 @@ class ExecutiveNode(object):
                       rospy.resolve_name(self.retriever.service), rospy.resolve_name(self.approacher.service),
                       type(fallback).__name__, rospy.resolve_name(self.navigator.action),
                       rospy.resolve_name(self.detector.action))
+
+    def _make_level_changer(self, osm_map, osmag_frame):
+        """The navigator's level changes (``~change_level_action``; '' = none): only where other-level nodes are
+        searched (``~skip_other_levels`` false).  A level given by ``~level`` follows the ride's result."""
+        if self.cfg.skip_other_levels:
+            return
+        from .ros_level_steps import level_changer_from_params
+        try:
+            ch = level_changer_from_params(osm_map, lambda: self.level, self.path_lengths, osmag_frame,
+                                           on_level=self._set_level if self.level_param else None)
+        except ValueError as exc:
+            raise _Fatal(str(exc))
+        self.navigator.level_changer = ch
+        if ch is None:
+            rospy.loginfo('search_executive: ~change_level_action is empty: other-level nodes are not searched')
+        else:
+            why = ch.unavailable()
+            rospy.loginfo('search_executive: level changes through %s%s', ch.client.name,
+                          ' (not yet: %s)' % why if why else '')
+
+    def _set_level(self, level):
+        self.level = level
 
     def _on_level(self, msg):
         self.level = msg.data.strip()

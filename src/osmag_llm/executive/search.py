@@ -24,35 +24,10 @@ from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
                          RetrieveRequest, Retriever, SystemCheck)
 from .ordering import CostOrder, group_rooms
+from .search_state import SearchState, Stop, last_message
 
 log = logging.getLogger('osmag_llm.executive')
-
-
-class _Budget(Exception):
-    """The room or distance budget is spent."""
-
-
-class _Stop(object):
-    """Preemption, the goal's deadline and the distance budget of one search."""
-
-    def __init__(self, clock, deadline, requested, odo, budget_m):
-        self.clock, self.deadline, self.requested, self.odo, self.budget_m = clock, deadline, requested, odo, budget_m
-        self.odo0 = odo()
-
-    def expired(self):
-        return self.clock() >= self.deadline
-
-    def __call__(self):
-        return bool(self.requested()) or self.expired()
-
-    def driven(self):
-        return max(0.0, self.odo() - self.odo0)
-
-    def over_distance(self):
-        return self.budget_m > 0 and self.driven() >= self.budget_m
-
-    def remaining(self, cap):
-        return max(0.01, min(cap, self.deadline - self.clock()))
+OTHER_LEVEL_POSE = 'other level'   # Pose2D.source of a node's position, before the robot is on its level
 
 
 def object_of_query(query: str, room_names=()) -> str:
@@ -89,7 +64,6 @@ def look_hint(node: t.ResponseNode, pose: t.Pose2D, cfg: ExecutiveConfig) -> Loo
     return None
 
 
-
 def check_budget(budget_rooms, budget_distance_m, timeout_s=0.0) -> str:
     """'' when the goal's budget fields are usable, else why not (BAD_GOAL)."""
     for name, v in (('budget_rooms', budget_rooms), ('budget_distance_m', budget_distance_m),
@@ -110,8 +84,9 @@ class SearchExecutive(object):
                  current_level: Optional[Callable[[], str]] = None, clock: Callable[[], float] = time.monotonic,
                  on_progress: Optional[Callable[[str, int, t.SearchResult], None]] = None,
                  path_lengths: Optional[PathLengths] = None, observations: Optional[ObservationSink] = None,
-                 system_check: Optional[SystemCheck] = None):
+                 system_check: Optional[SystemCheck] = None, sleep: Callable[[float], None] = time.sleep):
         self.retriever = retriever
+        self.sleep = sleep
         self.approacher = approacher
         self.navigator = navigator
         self.detector = detector
@@ -154,7 +129,7 @@ class SearchExecutive(object):
         rooms = int(budget_rooms) or self.cfg.budget_rooms
         dist = float(budget_distance_m) or self.cfg.budget_distance_m
         deadline = start + total if total > 0 else float('inf')
-        stop = _Stop(self.clock, deadline, should_stop or (lambda: False), self._odo, dist)
+        stop = Stop(self.clock, deadline, should_stop or (lambda: False), self._odo, dist)
         self._total = total
         try:
             self._run(query, mode, object_name, res, stop, rooms)
@@ -222,7 +197,7 @@ class SearchExecutive(object):
                 raise t.SystemUnavailable(missing)
         self.order = CostOrder(self.path_lengths, cfg.order, cfg.room_search_cost_m, cfg.level_change_cost_m,
                                min(5.0, cfg.retrieve_timeout_s))
-        st = _State(budget_rooms)
+        st = SearchState(budget_rooms)
         for rnd in range(1, max(1, cfg.max_rounds) + 1):
             self._progress(t.RETRIEVING, -1, res)
             self._check(stop, 'retrieval round %d' % rnd)
@@ -298,27 +273,30 @@ class SearchExecutive(object):
         # levels, then approach poses of this round's nodes
         todo = []
         for i, v in enumerate(visits):
-            lv = v.node.levels()
-            if level and lv and level not in lv and cfg.skip_other_levels:
+            if not v.node.on_level(level) and cfg.skip_other_levels:
                 v.status = t.SKIPPED_LEVEL
                 v.message = 'on level %s, the robot is on level %s' % (v.node.level, level)
                 st.other_level.append(v)
                 st.other_level_rooms.add(v.node.room_id)    # never asked for again (rooms the robot cannot reach)
                 continue
+            if not v.node.on_level(level):
+                # the approach services know this level's grid only: the node's own position orders it (straight
+                # line + level_change_cost_m); its approach pose comes once the robot is on its level (_visit)
+                v.pose = t.Pose2D(v.node.x, v.node.y, 0.0, v.node.frame_id, OTHER_LEVEL_POSE)
+                todo.append(v)
+                continue
             self._progress(t.APPROACHING, first + i, res)
             self._check(stop, 'the approach pose of %s' % v.node.node_id)
-            try:
-                v.pose = self.approacher.approach(v.node, stop.remaining(cfg.approach_timeout_s))
-            except t.StepError as exc:
-                v.status, v.message = t.APPROACH_FAILED, 'no approach pose: %s' % exc
+            if not self._approach(v, stop):
                 continue
             todo.append(v)
-        here = [v for v in todo if not level or not v.node.levels() or level in v.node.levels()]
+        # this level's nodes first, then the other levels' (after a level change, the level the robot is on)
+        here = [v for v in todo if v.node.on_level(level)]
         there = [v for v in todo if v not in here]
         for part in (here, there):
             groups = group_rooms(part, cfg.rank_decay, room_p)
             while groups:
-                g, unreachable = self.order.next_room(groups, self._robot_pose(st), level)
+                g, unreachable = self.order.next_room(groups, self._robot_pose(st), self.current_level())
                 for c in g.items:
                     v = c.visit
                     if unreachable:
@@ -377,23 +355,27 @@ class SearchExecutive(object):
     def _visit(self, i, visit, res, st, stop):
         cfg = self.cfg
         node, pose = visit.node, visit.pose
-        for p in st.searched:
-            if p.frame_id == pose.frame_id and math.hypot(p.x - pose.x, p.y - pose.y) <= cfg.revisit_radius_m \
-                    and abs(angle_diff(p.yaw, pose.yaw)) <= cfg.revisit_yaw_rad:
-                visit.status = t.SKIPPED_REVISIT
-                visit.message = 'searched from (%.2f, %.2f) already' % (p.x, p.y)
+        if pose.source != OTHER_LEVEL_POSE and self._revisit(visit, st):
+            return
+        changed = False
+        if not node.on_level(self.current_level()):
+            if not self.navigator.can_change_level():
+                visit.status = t.SKIPPED_LEVEL
+                visit.message = 'on level %s, the robot is on level %s and cannot change level' % (
+                    node.level, self.current_level())
+                st.other_level.append(visit)
                 return
-        level = self.current_level()
-        if level and node.levels() and level not in node.levels() and self.navigator.can_change_level():
-            self._progress(t.CHANGING_LEVEL, i, res)
-            self._check(stop, 'changing level to %s' % node.levels()[0])
-            ch = self.navigator.change_level(node.levels()[0], stop.remaining(cfg.navigation_timeout_s), stop)
-            if stop():
-                raise t.Preempted('while changing level to %s' % node.levels()[0])
-            if not ch.ok:
-                visit.status, visit.message = t.NAV_FAILED, 'level change to %s failed: %s' % (
-                    node.levels()[0], ch.message)
+            if not self._change_level(i, visit, res, stop):
                 return
+            changed = True
+        if pose.source == OTHER_LEVEL_POSE:     # on the node's level now: its approach pose on this level's grid
+            self._progress(t.APPROACHING, i, res)
+            self._check(stop, 'the approach pose of %s' % node.node_id)
+            # right after a ride the navigator's grid may lag the level: asked again for up to approach_timeout_s
+            if not self._approach(visit, stop, cfg.approach_timeout_s if changed else 0.0) or \
+                    self._revisit(visit, st):
+                return
+        pose = visit.pose
         # ---- navigate, watching on the way
         self._progress(t.NAVIGATING, i, res)
         self._check(stop, 'navigating to %s' % node.node_id)
@@ -426,8 +408,49 @@ class SearchExecutive(object):
             visit.message = '%s: %s' % (det.outcome_name or 'error', det.message)
             return
         visit.status, visit.message = t.SEARCHED, det.message
-        st.searched.append(pose)
+        st.searched.append((pose, self.current_level()))
         self._record_miss(node, res.object_name)
+
+    def _revisit(self, visit, st):
+        """True (SKIPPED_REVISIT) when a detection ran near the visit's pose already, on the node's level."""
+        pose, cfg = visit.pose, self.cfg
+        for p, lv in st.searched:      # (pose, level): the same x, y on another level is another place
+            if p.frame_id == pose.frame_id and math.hypot(p.x - pose.x, p.y - pose.y) <= cfg.revisit_radius_m \
+                    and abs(angle_diff(p.yaw, pose.yaw)) <= cfg.revisit_yaw_rad and visit.node.on_level(lv):
+                visit.status = t.SKIPPED_REVISIT
+                visit.message = 'searched from (%.2f, %.2f) already' % (p.x, p.y)
+                return True
+        return False
+
+    def _approach(self, visit, stop, retry_s=0.0):
+        """The visit's approach pose (True), or APPROACH_FAILED (False); a failure is asked again every 0.5 s for
+        ``retry_s``."""
+        end = self.clock() + retry_s
+        while True:
+            try:
+                visit.pose = self.approacher.approach(visit.node, stop.remaining(self.cfg.approach_timeout_s))
+                return True
+            except t.StepError as exc:
+                if self.clock() + 0.5 > end or stop():
+                    visit.status, visit.message = t.APPROACH_FAILED, 'no approach pose: %s' % exc
+                    return False
+                log.info('executive: approach pose of %s: %s (asked again)', visit.node.node_id, exc)
+            self.sleep(0.5)
+
+    def _change_level(self, i, visit, res, stop):
+        """Take the robot to the node's level (CHANGING_LEVEL); False when the change failed (the visit is
+        NAV_FAILED, the message says why)."""
+        to = visit.node.levels()[0]
+        self._progress(t.CHANGING_LEVEL, i, res)
+        self._check(stop, 'changing level to %s' % to)
+        ch = self.navigator.change_level(to, stop.remaining(self.cfg.navigation_timeout_s), stop)
+        if stop():
+            raise t.Preempted('while changing level to %s' % to)
+        if not ch.ok:
+            visit.status, visit.message = t.NAV_FAILED, 'level change to %s failed: %s' % (to, ch.message)
+            return False
+        log.info('executive: on level %s: %s', to, ch.message)
+        return True
 
     def _navigate_watching(self, visit, res, st, stop):
         """Drive to the visit's pose; True when a hit on the way was confirmed (the visit is FOUND), else the
@@ -518,10 +541,10 @@ class SearchExecutive(object):
                 res.object_name, statuses.count(t.SEARCHED), len(statuses), len(res.rounds))
         elif t.DETECT_FAILED in statuses:
             res.outcome = t.DETECTION_FAILED
-            res.message = 'detection failed at every reached node: %s' % _last_message(res.visits, t.DETECT_FAILED)
+            res.message = 'detection failed at every reached node: %s' % last_message(res.visits, t.DETECT_FAILED)
         elif t.NAV_FAILED in statuses or t.APPROACH_FAILED in statuses:
             res.outcome = t.NAVIGATION_FAILED
-            res.message = 'no response node could be reached: %s' % _last_message(
+            res.message = 'no response node could be reached: %s' % last_message(
                 res.visits, t.NAV_FAILED, t.APPROACH_FAILED)
         elif statuses and all(s == t.SKIPPED_LEVEL for s in statuses):
             res.outcome = t.OTHER_LEVEL
@@ -536,30 +559,3 @@ class SearchExecutive(object):
         if st.other_level and res.outcome != t.OTHER_LEVEL:
             res.message += '; not searched on other levels: %s' % ', '.join(
                 '%s (%s, level %s)' % (v.node.node_id, v.node.room_name, v.node.level) for v in st.other_level[:6])
-
-
-class _State(object):
-    """What one search has done so far."""
-
-    def __init__(self, budget_rooms):
-        self.budget_rooms = budget_rooms
-        self.tried = set()          # node ids answered in a round (never asked for again)
-        self.rooms_searched = []    # room ids where a detection ran
-        self.rooms_started = set()  # rooms the robot was sent to (the room budget)
-        self.rooms_arrived = set()  # rooms where it arrived at a node
-        self.searched = []          # poses where a detection ran to the end
-        self.other_level = []       # visits skipped: another level
-        self.other_level_rooms = set()  # their rooms (excluded from later rounds)
-        self.last_pose = None
-
-    def budget_spent(self, cfg, room_id=None, stop=None):
-        if stop is not None and stop.over_distance():
-            return True
-        if self.budget_rooms > 0 and len(self.rooms_started) >= self.budget_rooms:
-            return room_id is None or room_id not in self.rooms_started
-        return False
-
-
-def _last_message(visits: List[t.Visit], *statuses) -> str:
-    msgs = [v.message for v in visits if v.status in statuses and v.message]
-    return msgs[-1] if msgs else '-'

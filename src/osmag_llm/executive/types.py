@@ -5,6 +5,8 @@ Outcome constants equal those of ``action/FindObject.action`` (a test checks it)
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
+from osmag_llm.map.levels import same_level
+
 # ---- outcomes (FindObject.action) -------------------------------------------------------------------------------
 SUCCESS = 0             # found; result.node / result.position say where
 NOT_FOUND = 1           # every usable response node was searched; the object was not seen
@@ -99,6 +101,11 @@ class ResponseNode:
 
     def levels(self) -> List[str]:
         return [lv.strip() for lv in self.level.split(';') if lv.strip()]
+
+    def on_level(self, level: str) -> bool:
+        """True when the node is on ``level`` ("2" = "2.0"), or either level is unknown ('')."""
+        lv = self.levels()
+        return not level or not lv or any(same_level(x, level) for x in lv)
 
 
 @dataclass
