@@ -120,6 +120,7 @@ if(CATKIN_ENABLE_TESTING)
       OSMAG_DEMO_MAP="${CMAKE_CURRENT_SOURCE_DIR}/maps/demo_building.osm"
       OSMAG_RENDER_PNG_DIR="${CMAKE_BINARY_DIR}/test_results/osmag_llm/render_png")
   endif()
+  catkin_add_gtest(osmag_test_layer_readiness test/cpp/test_layer_readiness.cpp)  # OsmagLayer's isCurrent() rule
   add_rostest(test/rostest/map_server.test DEPENDENCIES osmag_map_server)
   add_rostest(test/rostest/map_server_levels.test DEPENDENCIES osmag_map_server)
   # starts move_base itself when move_base and the plugin are available, skips otherwise

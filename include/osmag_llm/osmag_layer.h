@@ -30,6 +30,7 @@
 #include "osmag_llm/ClosedPassages.h"
 #include "osmag_llm/map/model.h"
 #include "osmag_llm/rasterizer.h"
+#include "osmag_llm/render/layer_readiness.h"
 #include "osmag_llm/render/transform2d.h"
 
 namespace osmag_llm
@@ -131,7 +132,7 @@ private:
   bool frame_ok_ = false;
   bool need_render_ = true;
   bool grow_bounds_ = false;
-  bool rendered_ = false;
+  osmag::LayerReadiness readiness_;  // what current_ (isCurrent()) reports: the grid is in (layer_readiness.h)
   bool track_unknown_ = true;
   double last_origin_x_ = 0.0, last_origin_y_ = 0.0;
   std::size_t render_count_ = 0;

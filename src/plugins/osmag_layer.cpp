@@ -70,7 +70,7 @@ void OsmagLayer::readParams(const ros::NodeHandle& nh)
 void OsmagLayer::onInitialize()
 {
   ros::NodeHandle nh("~/" + name_), g_nh;
-  current_ = false;
+  current_ = readiness_.restart();
   try
   {
     readParams(nh);
@@ -175,7 +175,7 @@ void OsmagLayer::waitForMap()
       return;
     }
     if ((ros::WallTime::now() - last_note).toSec() > 5.0 && (last_note = ros::WallTime::now(), true))
-      ROS_INFO("OsmagLayer %s: waiting for %s", name_.c_str(), map_ ? "the transform to the osmag frame" : "the map");
+      ROS_INFO("OsmagLayer %s: waiting for %s", name_.c_str(), readiness_.waitingFor(map_ != nullptr, frame_ok_));
     ros::spinOnce();
     applyPending();
     if (map_ && !frame_ok_ && resolveFrame(0.1))
@@ -514,7 +514,7 @@ void OsmagLayer::applyPending()
 void OsmagLayer::render()
 {
   if (!(resolution_ > 0.0) || size_x_ == 0 || size_y_ == 0)
-    return;  // the master has no size yet
+    return readiness_.rendered(false);  // the master has no size yet
   osmag::GridSpec spec;
   spec.origin_x = origin_x_;
   spec.origin_y = origin_y_;
@@ -528,7 +528,7 @@ void OsmagLayer::render()
   catch (const std::exception& e)
   {
     ROS_ERROR_THROTTLE(5.0, "OsmagLayer %s: %s", name_.c_str(), e.what());
-    return;
+    return readiness_.rendered(false);
   }
   const unsigned char unknown = track_unknown_ ? costmap_2d::NO_INFORMATION : costmap_2d::FREE_SPACE;
   const std::size_t n = grid_.data.size();
@@ -541,7 +541,7 @@ void OsmagLayer::render()
   }
   last_origin_x_ = origin_x_;
   last_origin_y_ = origin_y_;
-  rendered_ = true;
+  readiness_.rendered(true);
   ++render_count_;
 }
 
@@ -573,10 +573,10 @@ void OsmagLayer::updateBounds(double, double, double, double* min_x, double* min
     render();
     need_render_ = false;
     grow_bounds_ = true;
-    current_ = rendered_;
+    current_ = readiness_.current();
   }
   useExtraBounds(min_x, min_y, max_x, max_y);
-  if (!grow_bounds_ || !rendered_)
+  if (!grow_bounds_ || !readiness_.hasGrid())
     return;
   *min_x = std::min(*min_x, origin_x_);
   *min_y = std::min(*min_y, origin_y_);
@@ -587,7 +587,7 @@ void OsmagLayer::updateBounds(double, double, double, double* min_x, double* min
 
 void OsmagLayer::updateCosts(costmap_2d::Costmap2D& master_grid, int min_i, int min_j, int max_i, int max_j)
 {
-  if (!enabled_ || !rendered_)
+  if (!enabled_ || !readiness_.hasGrid())
     return;
   if (master_grid.getSizeInCellsX() != size_x_ || master_grid.getSizeInCellsY() != size_y_)
     return;  // matchSize() has not run yet
