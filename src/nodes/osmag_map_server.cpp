@@ -58,7 +58,7 @@ public:
       throw std::runtime_error(pnh_.resolveName("osmag_file") + " is not set");
 
     std::string error;
-    std::shared_ptr<osmag::Map> m = load(osmag_file_, &error);
+    std::shared_ptr<osmag::Map> m = osmag::ros_helpers::loadMapFile(osmag_file_, &error);
     if (!m)
       throw std::runtime_error(error);
     map_ = m;
@@ -102,23 +102,6 @@ private:
   static std::string matchLevel(const osmag::Map& m, const std::string& level)
   {
     return osmag::ros_helpers::matchLevel(m, level);
-  }
-
-  static std::shared_ptr<osmag::Map> load(const std::string& path, std::string* error)
-  {
-    try
-    {
-      return std::make_shared<osmag::Map>(osmag::loadMap(path));
-    }
-    catch (const osmag::MapError& e)
-    {
-      *error = e.what();
-    }
-    catch (const std::exception& e)
-    {
-      *error = path + ": " + e.what();
-    }
-    return nullptr;
   }
 
   void addTaggedClosed()
@@ -321,7 +304,7 @@ private:
     std::string path = osmag_file_;
     pnh_.getParam("osmag_file", path);  // the parameter may have been changed to another file
     std::string error;
-    std::shared_ptr<osmag::Map> m = load(path, &error);
+    std::shared_ptr<osmag::Map> m = osmag::ros_helpers::loadMapFile(path, &error);
     if (!m)
     {
       res.success = false;

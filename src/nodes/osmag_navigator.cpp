@@ -87,7 +87,14 @@ void Navigator::readParams()
   base_frame_ = param<std::string>(pnh_, "robot_base_frame", "base_link");
   map_topic_ = param<std::string>(pnh_, "map_topic", "osmag/map");
   level_topic_ = param<std::string>(pnh_, "level_topic", "osmag/current_level");
-  fixed_level_ = stringParam(pnh_, "level", "");
+  try
+  {
+    fixed_level_ = osmag::ros_params::readLevel(pnh_, "level");
+  }
+  catch (const std::exception& e)
+  {
+    ROS_WARN("osmag_navigator: %s: following %s instead", e.what(), level_topic_.c_str());
+  }
   osmag_file_ = param<std::string>(pnh_, "osmag_file", "");
   render_self_ = param<bool>(pnh_, "render_self", false);
   resolution_ = param<double>(pnh_, "resolution", 0.05);

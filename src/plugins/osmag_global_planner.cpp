@@ -9,6 +9,7 @@
 #include "osmag_llm/ros/osmag_global_planner.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <nav_msgs/Path.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -17,6 +18,8 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include "osmag_llm/map/loader.h"
+#include "osmag_llm/ros/level_param.h"
+#include "osmag_llm/ros/map_helpers.h"
 #include "osmag_llm/planner/map_adapter.h"
 
 namespace osmag_llm
@@ -62,7 +65,14 @@ void OsmagGlobalPlanner::setUp(const std::string& name, bool with_tf)
   pnh.param("heuristic_weight", hopt_.heuristic_weight, hopt_.enabled && !osmag_file_.empty() ? 1.03 : 1.0);
   pnh.param("coarse_resolution", coarse_resolution_, 0.2);
   std::string level_topic;
-  pnh.param("level", level_, std::string());
+  try
+  {
+    level_ = osmag::ros_params::readLevel(pnh, "level");
+  }
+  catch (const std::exception& e)
+  {
+    ROS_WARN("OsmagGlobalPlanner %s: %s: following the level topic instead", name.c_str(), e.what());
+  }
   pnh.param("level_topic", level_topic, std::string("osmag/current_level"));
   if (with_tf)
   {
@@ -73,7 +83,11 @@ void OsmagGlobalPlanner::setUp(const std::string& name, bool with_tf)
   {
     try
     {
-      const osmag::Map map = osmag::loadMap(osmag_file_);
+      std::string error;
+      const std::shared_ptr<osmag::Map> loaded = osmag::ros_helpers::loadMapFile(osmag_file_, &error);
+      if (!loaded)
+        throw std::runtime_error(error);
+      const osmag::Map& map = *loaded;
       graph_osmag_ = nav::routeGraphFromMap(map);
       if (level_.empty() && !level_topic.empty())
         level_sub_ = nh.subscribe(level_topic, 1, &OsmagGlobalPlanner::onLevel, this);

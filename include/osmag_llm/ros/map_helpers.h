@@ -1,5 +1,6 @@
-// Map helpers shared by the ROS-side parts (OsmagLayer, osmag_map_server, the navigator): load a map with one clear
-// error, the map's own spelling of a level, closed passages by id / name / tag. Header-only, ROS-free.
+// Map helpers shared by the ROS-side parts (OsmagLayer, osmag_map_server, osmag_navigator, OsmagGlobalPlanner):
+// load a map with one clear error, the map's own spelling of a level, closed passages by id / name / tag.
+// Header-only, ROS-free.
 #ifndef OSMAG_LLM_ROS_MAP_HELPERS_H
 #define OSMAG_LLM_ROS_MAP_HELPERS_H
 
@@ -19,7 +20,7 @@ namespace ros_helpers
 {
 
 /// The map of `path`, or nullptr with `*error` = one line naming the file and what is wrong.
-inline std::shared_ptr<const osmag::Map> loadMapFile(const std::string& path, std::string* error)
+inline std::shared_ptr<osmag::Map> loadMapFile(const std::string& path, std::string* error)
 {
   try
   {

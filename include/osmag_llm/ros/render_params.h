@@ -12,6 +12,7 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include "osmag_llm/rasterizer.h"
+#include "osmag_llm/ros/level_param.h"  // readLevel
 #include "osmag_llm/render/render_map.h"
 #include "osmag_llm/render/transform2d.h"
 
@@ -92,29 +93,6 @@ inline std::vector<std::string> readStringList(const ros::NodeHandle& nh, const 
   if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
     return {std::to_string(static_cast<int>(v))};
   throw std::runtime_error(nh.resolveName(name) + " must be a list of strings or a comma separated string");
-}
-
-/// A level given as a string or a number (YAML `level: 1` is an int).  Returns "" when absent.
-inline std::string readLevel(const ros::NodeHandle& nh, const std::string& name)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!nh.getParam(name, v))
-    return "";
-  switch (v.getType())
-  {
-    case XmlRpc::XmlRpcValue::TypeString:
-      return static_cast<std::string>(v);
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return std::to_string(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble:
-    {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "%g", static_cast<double>(v));
-      return buf;
-    }
-    default:
-      throw std::runtime_error(nh.resolveName(name) + " must be a string or a number");
-  }
 }
 
 /// The render options every renderer of the project reads under `nh`: wall_thickness, passage_margin,
