@@ -1,9 +1,10 @@
-// osmag_bench_render_layer: OsmagLayer in a LayeredCostmap (no move_base), per map given (and level 1 or its
-// first level): time of the first render (initialize + first updateMap), of updateBounds + updateCosts of a 4 x 4 m
+// osmag_bench_render_layer: OsmagLayer in a LayeredCostmap (no move_base), per map given (on --level, default the
+// map's first level; a map without that level is reported and skipped, exit status 1): time of the first render
+// (initialize + first updateMap), of updateBounds + updateCosts of a 4 x 4 m
 // window and of the full grid (median of --repeat cycles), and the layer's buffers (its costmap_2d grid + the render
 // grid, 2 bytes per cell).  Needs a ROS master (bench/bench_render_layer.sh starts one).
 //
-//   osmag_bench_render_layer [--repeat 200] MAP...
+//   osmag_bench_render_layer [--repeat 200] [--level L] MAP...
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/osmag_layer.h"
 #include "osmag_llm/render/render_map.h"
+#include "osmag_llm/ros/map_helpers.h"
 
 namespace
 {
@@ -51,15 +53,25 @@ int main(int argc, char** argv)
 {
   ros::init(argc, argv, "osmag_bench_render_layer", ros::init_options::AnonymousName);
   int repeat = 200;
+  std::string want_level;  // "" = each map's first level
   std::vector<std::string> maps;
   for (int k = 1; k < argc; ++k)
   {
     const std::string a = argv[k];
     if (a == "--repeat" && k + 1 < argc)
       repeat = std::max(1, std::atoi(argv[++k]));
+    else if (a == "--level" && k + 1 < argc)
+      want_level = argv[++k];
+    else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-'))
+    {
+      std::fprintf(a == "--help" || a == "-h" ? stdout : stderr,
+                   "usage: osmag_bench_render_layer [--repeat N] [--level L] MAP...\n");
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
     else
       maps.push_back(a);
   }
+  int skipped = 0;
   tf2_ros::Buffer tf(ros::Duration(10.0));
   std::printf("| map | level | costmap (cells) | res m | first render ms | "
               "4x4 m window: updateBounds + updateCosts ms | full grid updateCosts ms | layer buffers MB |\n"
@@ -68,7 +80,20 @@ int main(int argc, char** argv)
   for (const std::string& path : maps)
   {
     const osmag::Map m = osmag::loadMap(path);
-    const std::string level = m.levels().front();
+    const std::vector<std::string> levels = m.levels();
+    const std::string level = !want_level.empty() ? osmag::ros_helpers::matchLevel(m, want_level)
+                              : levels.empty()      ? std::string()
+                                                    : levels.front();
+    if (level.empty())
+    {
+      std::string have;
+      for (const std::string& l : levels)
+        have += (have.empty() ? "" : ", ") + l;
+      std::fprintf(stderr, "osmag_bench_render_layer: %s: no level %s (levels: %s): skipped\n", path.c_str(),
+                   want_level.empty() ? "at all" : want_level.c_str(), have.empty() ? "none" : have.c_str());
+      ++skipped;
+      continue;
+    }
     const osmag::Extent e = osmag::mapExtent(m);
     double r = 0.05;
     while ((e.width() + 1.0) * (e.height() + 1.0) / (r * r) > 3e7)
@@ -117,5 +142,5 @@ int main(int argc, char** argv)
   }
   std::printf("\nlayer buffers: its own costmap_2d grid (1 byte per cell) + the render grid it reuses (1 byte per "
               "cell); peak RSS of this process %.1f MB\n", rssMb());
-  return 0;
+  return skipped ? 1 : 0;
 }
