@@ -32,9 +32,12 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/model.cpp
   ${_osmag_map_dir}/observations.cpp
   ${_osmag_map_dir}/pycompat.cpp
+  ${_osmag_map_dir}/resolve.cpp
+  ${_osmag_map_dir}/semantic_nodes.cpp
   ${_osmag_map_dir}/stable_id.cpp
   ${_osmag_map_dir}/warnings.cpp
-  ${_osmag_map_dir}/xml_io.cpp)
+  ${_osmag_map_dir}/xml_io.cpp
+  ${_osmag_map_dir}/xml_prescan.cpp)
 
 # Static and position independent: links into executables and into plugin shared libraries alike.
 add_library(osmag_map STATIC ${OSMAG_MAP_SOURCES})

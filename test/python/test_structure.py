@@ -20,15 +20,10 @@ CODE_EXT = (".py", ".cpp", ".h", ".hpp", ".c", ".cc", ".sh", ".cmake")
 SKIP_DIRS = {"__pycache__", ".git", "node_modules"}
 
 # Known offenders: path -> the issue that splits / rewraps it.
-OVER_600_ALLOWED = {
-    "src/lib/map/loader.cpp": 13,            # split in resolve.cpp / semantic_nodes.cpp after the hardening issue
-    "src/lib/map/xml_io.cpp": 13,            # xml_prescan.cpp after the hardening issue
-}
+OVER_600_ALLOWED = {}
 LONG_LINES_ALLOWED = {
     "include/osmag_llm/map/stable_id.h": 13,
     "src/lib/map/geo.cpp": 13,
-    "src/lib/map/loader.cpp": 13,
-    "src/lib/map/xml_io.cpp": 13,
     "src/osmag_llm/map/__init__.py": 13,
     "tools/setup.sh": 13,
 }
