@@ -51,6 +51,7 @@
     <param unless="$(arg map_server)" name="level" type="str" value="$(arg level)"/>
     <param name="max_vel_x" value="$(arg nav_max_vel)"/>
     <param name="max_rot_vel" value="1.2"/>
+    <param name="observations_file" value="$(arg observations_file)"/>   <!-- follows osmag/map_version -->
     <rosparam param="cloud_topics">[]</rosparam>      <!-- the simulator has the laser (base_scan), no cloud -->
   </node>
 

@@ -42,6 +42,7 @@
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/map/model.h"
+#include "osmag_llm/map/observations.h"
 #include "osmag_llm/planner/approach_pose.h"
 #include "osmag_llm/planner/goal_loop.h"
 #include "osmag_llm/planner/hierarchical_planner.h"
@@ -96,6 +97,9 @@ private:
   // ------------------------------------------------------------------------------------------ map and level
   void loadMapFile();
   void onLevel(const std_msgs::String::ConstPtr& msg);
+  void onMapVersion(const std_msgs::String::ConstPtr& msg);  // osmag/map_version: reload map + observations
+  /// The map file merged with ~observations_file (when it exists), or nullptr with `*error` set.
+  std::shared_ptr<osmag::Map> readMap(std::string* error) const;
   void renderLevel(const std::string& level);
   void renderLevelLocked(const std::string& level);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
@@ -174,6 +178,9 @@ private:
   std::mutex mu_;
   std::shared_ptr<osmag::Map> map_;
   std::unique_ptr<nav::RouteGraph> graph_;
+  std::unique_ptr<nav::RouteGraph> retired_graph_;  // the graph before a reload, until the planners are rebound
+  std::string observations_file_, map_version_topic_, map_version_;  // the lifelong map (~observations_file)
+  ros::Subscriber version_sub_;
   std::string level_, grid_frame_;
   std::atomic<bool> grid_ok_{false};
   nav::CostGrid costs_;

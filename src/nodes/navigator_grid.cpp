@@ -2,6 +2,8 @@
 // (clouds, scans -> the OctoMap overlay) and ~clear_obstacles. See navigator.h.
 #include "navigator.h"
 
+#include <unistd.h>
+
 #ifdef OSMAG_HAVE_RASTERIZER
 #include "osmag_llm/rasterizer.h"
 #include "osmag_llm/render/render_map.h"
@@ -11,10 +13,25 @@ namespace osmag_navigator
 {
 
 // ------------------------------------------------------------------------------------------ map and level
+std::shared_ptr<osmag::Map> Navigator::readMap(std::string* error) const
+{
+  if (observations_file_.empty() || access(observations_file_.c_str(), F_OK) != 0)
+    return osmag::ros_helpers::loadMapFile(osmag_file_, error);
+  try
+  {
+    return std::make_shared<osmag::Map>(osmag::loadMapWithObservations(osmag_file_, observations_file_));
+  }
+  catch (const std::exception& e)
+  {
+    *error = e.what();
+  }
+  return nullptr;
+}
+
 void Navigator::loadMapFile()
 {
   std::string error;
-  map_ = osmag::ros_helpers::loadMapFile(osmag_file_, &error);
+  map_ = readMap(&error);
   if (!map_)
   {
     ROS_ERROR("osmag_navigator: cannot load ~osmag_file: %s (planning without the passage graph)", error.c_str());
@@ -33,6 +50,42 @@ void Navigator::loadMapFile()
     map_.reset();
     graph_.reset();
   }
+}
+
+void Navigator::onMapVersion(const std_msgs::String::ConstPtr& msg)
+{
+  if (msg->data == map_version_)
+    return;
+  std::string error;
+  const std::shared_ptr<osmag::Map> m = readMap(&error);  // outside the lock: goals go on meanwhile
+  std::unique_ptr<nav::RouteGraph> g;
+  if (m)
+  {
+    try
+    {
+      g.reset(new nav::RouteGraph(nav::routeGraphFromMap(*m)));
+    }
+    catch (const std::exception& e)
+    {
+      error = osmag_file_ + ": " + e.what();
+    }
+  }
+  if (!g)
+  {
+    ROS_ERROR("osmag_navigator: map version %s: %s (the previous map stays)", msg->data.substr(0, 12).c_str(),
+              error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  map_version_ = msg->data;
+  map_ = m;
+  retired_graph_ = std::move(graph_);
+  graph_ = std::move(g);
+  if (grid_ok_)
+    bindPlanners();  // the approach planner and the route use the moved nodes from now on
+  retired_graph_.reset();
+  ROS_INFO("osmag_navigator: map version %s (%s): %zu semantic nodes", map_version_.substr(0, 12).c_str(),
+           observations_file_.c_str(), graph_->targets.size());
 }
 
 void Navigator::onLevel(const std_msgs::String::ConstPtr& msg)

@@ -26,6 +26,8 @@ Navigator::Navigator(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
 
   if (!osmag_file_.empty())
     loadMapFile();
+  if (!osmag_file_.empty() && !observations_file_.empty())
+    version_sub_ = nh_.subscribe(map_version_topic_, 1, &Navigator::onMapVersion, this);
   if (!fixed_level_.empty())
     level_ = fixed_level_;
   else
@@ -96,6 +98,8 @@ void Navigator::readParams()
     ROS_WARN("osmag_navigator: %s: following %s instead", e.what(), level_topic_.c_str());
   }
   osmag_file_ = param<std::string>(pnh_, "osmag_file", "");
+  observations_file_ = osmag::ros_helpers::resolveObservationsPath(param<std::string>(pnh_, "observations_file", ""));
+  map_version_topic_ = param<std::string>(pnh_, "map_version_topic", "osmag/map_version");
   render_self_ = param<bool>(pnh_, "render_self", false);
   resolution_ = param<double>(pnh_, "resolution", 0.05);
   wall_thickness_ = param<double>(pnh_, "wall_thickness", 0.10);

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """rostest of osmag_navigator (navigator.test): a goal two rooms away is reached through the passages, ~make_plan
-and osmag/approach_pose answer, preemption stops the robot."""
+and osmag/approach_pose answer, preemption stops the robot, a node moved by the observations file is approached at its
+new place once osmag/map_version names the new map."""
 import math
 import os
 import sys
+import time
 import unittest
 
 import rospy
@@ -11,6 +13,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.srv import GetPlan, GetPlanRequest
+from std_msgs.msg import String
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from navigator_common import Robot, demo_map, node_sid  # noqa: E402
@@ -185,6 +188,41 @@ class NavigatorTest(unittest.TestCase):
         sub.unregister()
         self.assertTrue(reached, 'the goal from move_base_simple/goal was not driven to')
         self.assertTrue(any(s.status == GoalStatus.SUCCEEDED for m in statuses for s in m.status_list))
+
+    def test_6_a_moved_node_is_followed(self):
+        from osmag_llm.map.observations import Observations, map_version, resolve_path
+        path = resolve_path(rospy.get_param('~observations_file'))
+        map_file = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'maps', 'demo_building.osm')
+        self.addCleanup(lambda: os.path.exists(path) and os.remove(path))
+        fridge = node_sid(demo_map(), 'kitchen', 'fridge')
+        rospy.wait_for_service('osmag/approach_pose', 10.0)
+        approach = rospy.ServiceProxy('osmag/approach_pose', ApproachPose)
+        res = approach(ApproachPoseRequest(node_id=fridge.sid))
+        self.assertTrue(res.success and res.area_name == 'kitchen', res)
+        # the fridge is seen in the lounge (x 19..23, y 11..18): the observations file moves its node (same id)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        obs = Observations(map_file, path)
+        obs.seen('fridge', 21.0, 14.5, '1', 0.9, 'navigator_rostest', move_sid=fridge.sid, z=0.9)
+        self.assertEqual('', obs.write())
+        pub = rospy.Publisher('osmag/map_version', String, queue_size=1, latch=True)
+        pub.publish(String(data=map_version(map_file, path)))
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end:
+            res = approach(ApproachPoseRequest(node_id=fridge.sid))
+            if res.success and res.area_name == 'lounge':
+                break
+            time.sleep(0.2)
+        self.assertTrue(res.success, res.message)
+        self.assertEqual('lounge', res.area_name, 'the navigator still approaches the fridge in the kitchen')
+        p = res.pose.pose.position
+        self.assertLessEqual(math.hypot(p.x - 21.0, p.y - 14.5), 1.5 + 1e-6)
+        # a broken observations file: the navigator keeps the last good map and says so
+        with open(path, 'w') as f:
+            f.write('<osm><way id="1"/></osm>')
+        pub.publish(String(data='broken'))
+        time.sleep(1.0)
+        res = approach(ApproachPoseRequest(node_id=fridge.sid))
+        self.assertTrue(res.success and res.area_name == 'lounge', res)
 
 
 if __name__ == '__main__':

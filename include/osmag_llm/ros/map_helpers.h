@@ -4,6 +4,7 @@
 #ifndef OSMAG_LLM_ROS_MAP_HELPERS_H
 #define OSMAG_LLM_ROS_MAP_HELPERS_H
 
+#include <cstdlib>
 #include <memory>
 #include <set>
 #include <string>
@@ -35,6 +36,22 @@ inline std::shared_ptr<osmag::Map> loadMapFile(const std::string& path, std::str
     *error = path + ": " + e.what();
   }
   return nullptr;
+}
+
+/// An observations path as every node takes it (Python: osmag_llm.map.observations.resolve_path): "" stays "",
+/// `~/` is $HOME, a relative path is under $ROS_HOME (default ~/.ros), so nothing is written beside the maps.
+inline std::string resolveObservationsPath(const std::string& path)
+{
+  if (path.empty())
+    return path;
+  const char* home_env = std::getenv("HOME");
+  const std::string home = home_env ? home_env : "";
+  if (path == "~" || path.compare(0, 2, "~/") == 0)
+    return home + path.substr(1);
+  if (path[0] == '/')
+    return path;
+  const char* ros_home = std::getenv("ROS_HOME");
+  return (ros_home && *ros_home ? std::string(ros_home) : home + "/.ros") + "/" + path;
 }
 
 /// The map's own spelling of `level` ("1.0" -> "1"), "" when the map has no such level.
