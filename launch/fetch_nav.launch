@@ -79,7 +79,7 @@
        elevator and asks an operator (osmag/level_change_request, osmag/confirm_level_change; docs/navigation.md) -->
   <node if="$(arg level_change_operator)" pkg="osmag_llm" type="level_change_operator" name="level_change_operator"
         output="screen">
-    <param name="map_file" value="$(arg osmag_file)"/>
+    <param name="osmag_file" value="$(arg osmag_file)"/>
     <param name="operator_timeout_s" value="$(arg operator_timeout_s)"/>
     <rosparam subst_value="true" param="map_to_osmag">
       {x: $(arg map_to_osmag_x), y: $(arg map_to_osmag_y), yaw: $(arg map_to_osmag_yaw)}

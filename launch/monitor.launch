@@ -11,7 +11,7 @@
   <arg name="output" default="screen"/>
 
   <node pkg="osmag_llm" type="search_monitor" name="search_monitor" output="$(arg output)">
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="labels" value="$(arg labels)"/>
     <param name="robot_body" value="false"/>        <!-- the Fetch has its model (robot_description) -->
   </node>

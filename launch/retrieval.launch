@@ -20,7 +20,7 @@
 
   <node pkg="osmag_llm" type="retrieval_server" name="retrieval_server" output="$(arg output)" required="true">
     <rosparam command="load" file="$(arg config_file)"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="backend" value="$(arg backend)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="model_dir" value="$(arg model_dir)"/>

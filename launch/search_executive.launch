@@ -11,6 +11,6 @@
 
   <node pkg="osmag_llm" type="search_executive" name="search_executive" output="$(arg output)" required="true">
     <rosparam command="load" file="$(arg config_file)"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
   </node>
 </launch>

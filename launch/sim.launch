@@ -15,7 +15,7 @@
   <node pkg="osmag_llm" type="osmag_sim" name="osmag_sim" output="$(arg output)" required="true">
     <rosparam command="load" file="$(arg config_file)"/>
     <param name="world_file" value="$(arg world_file)"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="publish_map_to_osmag" value="$(arg publish_map_to_osmag)"/>
     <param name="camera/rate" value="$(arg camera_rate)"/>
   </node>

@@ -27,7 +27,7 @@
   <node pkg="osmag_llm" type="osmag_sim" name="osmag_sim" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find osmag_llm)/config/sim/sim.yaml"/>
     <param name="world_file" value="$(arg world_file)"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="level" value="$(arg level)"/>
     <param name="camera/rate" value="$(arg camera_rate)"/>
     <!-- map -> osmag: the map server publishes it when it runs (identity here: the sim's map frame is osmag's) -->
@@ -57,7 +57,7 @@
 
   <node pkg="osmag_llm" type="retrieval_server" name="retrieval_server" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find osmag_llm)/config/retrieval.yaml"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="backend" value="$(arg retrieval_backend)"/>
     <param name="cache_dir" value="$(arg retrieval_cache_dir)"/>
     <param name="observations_file" value="$(arg observations_file)"/>
@@ -70,7 +70,7 @@
 
   <node pkg="osmag_llm" type="search_executive" name="search_executive" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find osmag_llm)/config/executive.yaml"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="observations_file" value="$(arg observations_file)"/>
     <param name="skip_other_levels" value="$(arg skip_other_levels)"/>
     <!-- without the map server nothing publishes osmag/current_level: the executive is told the level -->
@@ -79,7 +79,7 @@
 
   <!-- text markers of the search (query, answer, reasoning, step, labels) and the robot's body (docs/monitoring.md) -->
   <node pkg="osmag_llm" type="search_monitor" name="search_monitor" output="$(arg output)">
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="osmag_file" value="$(arg map_file)"/>
     <param name="labels" value="$(arg monitor_labels)"/>
     <param name="robot_body" value="true"/>
     <param name="robot_radius" value="0.25"/>   <!-- config/sim/sim.yaml base/radius -->

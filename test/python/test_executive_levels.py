@@ -143,7 +143,7 @@ def test_unavailable_and_refused_changes_are_named(demo):
     robot, clock = Robot(), Clock()
     assert 'no level connector in the map (level_change_areas: escalator)' == changer(
         demo, robot, FakeClient(robot), clock, usages=('escalator',)).unavailable()
-    assert 'no ~map_file' in LevelChanger(FakeClient(robot), None).unavailable()
+    assert 'no ~osmag_file' in LevelChanger(FakeClient(robot), None).unavailable()
     assert 'no /change_level action server' in changer(demo, robot, FakeClient(robot, server=False),
                                                        clock).unavailable()
     nav = Nav(robot)

@@ -325,7 +325,7 @@ def test_docs_list_every_parameter():
     with open(os.path.join(REPO, 'config', 'sim', 'sim.yaml')) as f:
         y = yaml.safe_load(f)
     doc = open(os.path.join(REPO, 'docs', 'simulator.md')).read()
-    names = ['world_file', 'map_file', 'level', 'start', 'map_to_osmag', 'level_topic', 'closed_passages_topic']
+    names = ['world_file', 'osmag_file', 'level', 'start', 'map_to_osmag', 'level_topic', 'closed_passages_topic']
     for k, v in y.items():
         names.extend(['%s/%s' % (k, kk) for kk in v] if isinstance(v, dict) else [k])
     assert [n for n in names if '`~%s`' % n not in doc] == []

@@ -98,15 +98,19 @@ class RetrievalServerTest(unittest.TestCase):
 
     def test_bad_map_exits_with_one_clear_line(self):
         script = os.path.join(rospkg.RosPack().get_path(PKG), 'scripts', 'retrieval_server')
-        p = subprocess.run([sys.executable, script, '__name:=bad_retrieval_server',
-                            '_map_file:=/nonexistent/missing_map.osm', '_cache_dir:=none'],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=60, universal_newlines=True)
-        self.assertNotEqual(p.returncode, 0)
-        out = p.stdout + p.stderr
-        self.assertNotIn('Traceback', out)
-        lines = [ln for ln in out.splitlines() if 'FATAL' in ln or 'ERROR' in ln]
-        self.assertEqual(len(lines), 1, out)
-        self.assertIn('missing_map.osm', lines[0])
+        # ~osmag_file, and ~map_file: its deprecated alias (read, with a warning)
+        for param in ('osmag_file', 'map_file'):
+            p = subprocess.run([sys.executable, script, '__name:=bad_retrieval_server_' + param,
+                                '_%s:=/nonexistent/missing_map.osm' % param, '_cache_dir:=none'],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=60, universal_newlines=True)
+            self.assertNotEqual(p.returncode, 0)
+            out = p.stdout + p.stderr
+            self.assertNotIn('Traceback', out)
+            lines = [ln for ln in out.splitlines() if 'FATAL' in ln or 'ERROR' in ln]
+            self.assertEqual(len(lines), 1, out)
+            self.assertIn('missing_map.osm', lines[0])
+            self.assertIn('~osmag_file', lines[0])
+            self.assertEqual(param == 'map_file', '~map_file is deprecated' in out, out)
 
 
 if __name__ == '__main__':

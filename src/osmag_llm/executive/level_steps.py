@@ -91,7 +91,7 @@ class LevelChanger(object):
     def unavailable(self) -> str:
         """'' when level changes can be tried, else why not (no connector, no server)."""
         if self.map is None:
-            return 'no ~map_file: the level connectors are unknown'
+            return 'no ~osmag_file: the level connectors are unknown'
         if not self.connectors:
             return 'no level connector in the map (level_change_areas: %s)' % ', '.join(self.usages)
         return self._server_missing()

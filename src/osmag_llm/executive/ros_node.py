@@ -2,7 +2,7 @@
 :class:`osmag_llm.executive.SearchExecutive` (topics, actions and parameters: docs/executive.md).
 
 Steps: ``retrieve_nodes`` (osmag_llm/RetrieveNodes) -> approach pose (``osmag/approach_pose`` when that service
-runs, else :class:`~osmag_llm.executive.approach.MapApproacher` on ``~map_file``) -> ``move_base``
+runs, else :class:`~osmag_llm.executive.approach.MapApproacher` on ``~osmag_file``) -> ``move_base``
 (move_base_msgs/MoveBaseAction, goal transformed to ``~goal_frame``) -> ``detect_object`` (osmag_llm/DetectObject,
 look hint = the node).  actionlib states: SUCCESS -> SUCCEEDED; PREEMPTED -> PREEMPTED; every other outcome ->
 ABORTED (``result.outcome`` + ``result.message`` say why).
@@ -85,7 +85,8 @@ class ExecutiveNode(object):
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
 
-        map_file = str(rospy.get_param('~map_file', '') or '')
+        from osmag_llm.ros_params import osmag_file
+        map_file = osmag_file()
         osmag_frame = str(rospy.get_param('~osmag_frame', 'osmag'))
         self.osmag_frame = osmag_frame
         osm_map = None
@@ -94,7 +95,7 @@ class ExecutiveNode(object):
             try:
                 osm_map = load_map(map_file)
             except (MapError, OSError) as exc:
-                raise _Fatal('cannot load ~map_file: %s' % exc)
+                raise _Fatal('cannot load ~osmag_file: %s' % exc)
             a = rospy.get_param('~approach', {}) or {}
             fallback = MapApproacher(osm_map, float(a.get('distance', 1.0)), float(a.get('min_distance', 0.6)),
                                      float(a.get('max_distance', 1.5)), float(a.get('clearance', 0.4)),
@@ -181,7 +182,7 @@ class ExecutiveNode(object):
         if not path:
             return
         if not map_file:
-            raise _Fatal('~observations_file needs ~map_file')
+            raise _Fatal('~observations_file needs ~osmag_file')
         from .observe import ObservationRecorder
         try:
             self.observations = ObservationRecorder(map_file, path, float(rospy.get_param(

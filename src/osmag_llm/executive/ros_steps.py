@@ -1,5 +1,5 @@
 """The step adapters of ``search_executive`` (rospy): ``retrieve_nodes`` (rounds with exclusions), the sweep
-(room-type probabilities of ``~map_file``), ``osmag/approach_pose``, ``move_base`` (+ the robot's pose from tf and
+(room-type probabilities of ``~osmag_file``), ``osmag/approach_pose``, ``move_base`` (+ the robot's pose from tf and
 ``change_level``), ``detect_object`` (LOOK at a node, WATCH on the way), ``osmag/path_lengths``, the cold-start
 check and the tf odometer.  docs/executive.md describes the topics, services and parameters.
 """
@@ -73,14 +73,14 @@ class RosRetriever(Retriever):
         self.max_rooms, self.max_nodes_per_room = int(max_rooms), int(max_nodes_per_room)
         self.proxy = rospy.ServiceProxy(service, RetrieveNodes)
         self.map, self.sweep, self.model_dir = osm_map, bool(sweep), model_dir
-        self._sweep_error = '' if osm_map is not None else 'no ~map_file'
+        self._sweep_error = '' if osm_map is not None else 'no ~osmag_file'
 
     def retrieve(self, query, mode, timeout_s, should_stop):
         from .interfaces import RetrieveRequest
         return self.retrieve_round(RetrieveRequest(query, mode, timeout_s), should_stop)
 
     def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
-        """The sweep's rooms from the room-type probabilities of ``~map_file`` (the offline model, in-process)."""
+        """The sweep's rooms from the room-type probabilities of ``~osmag_file`` (the offline model, in-process)."""
         if not self.sweep or self._sweep_error:
             if self.sweep and self._sweep_error:
                 rospy.logwarn_once('search_executive: no sweep: %s' % self._sweep_error)

@@ -39,13 +39,14 @@ class OperatorNode(object):
         from osmag_llm.srv import ConfirmLevelChange
         from std_msgs.msg import String
         from osmag_llm.map import load_map
-        map_file = str(_p('map_file', '') or '')
+        from osmag_llm.ros_params import osmag_file
+        map_file = osmag_file()
         if not map_file:
-            raise _Fatal('~map_file is empty: the osmAG map of the connectors is needed')
+            raise _Fatal('~osmag_file is empty: the osmAG map of the connectors is needed')
         try:
             self.map = load_map(map_file)
         except Exception as exc:  # noqa: BLE001 - MapError and friends: one line
-            raise _Fatal('cannot load ~map_file %s: %s' % (map_file, exc))
+            raise _Fatal('cannot load ~osmag_file %s: %s' % (map_file, exc))
         try:
             self.usages = lc.parse_usages(_p('level_change_areas', list(lc.DEFAULT_LEVEL_CHANGE_AREAS)))
             self.levels_tf = parse_level_transforms(_p('map_to_osmag_levels', {}),

@@ -103,15 +103,16 @@ class SearchMonitor(object):
         def p(name, default):
             return rospy.get_param('~' + name, default)
 
-        map_file = str(p('map_file', '') or '')
+        from osmag_llm.ros_params import osmag_file
+        map_file = osmag_file()
         if not map_file:
-            raise _Fatal('parameter ~map_file is not set (the semantic-osmAG map the search runs on)')
+            raise _Fatal('parameter ~osmag_file is not set (the semantic-osmAG map the search runs on)')
         try:
             info = MapInfo.from_map(load_map(map_file))
         except MapError as e:
-            raise _Fatal('cannot load ~map_file: %s' % e)
+            raise _Fatal('cannot load ~osmag_file: %s' % e)
         except (OSError, ValueError) as e:
-            raise _Fatal('cannot load ~map_file %s: %s' % (map_file, e))
+            raise _Fatal('cannot load ~osmag_file %s: %s' % (map_file, e))
         try:
             xy = p('panel_xy', [])
             if xy not in (None, '', []) and (not isinstance(xy, (list, tuple)) or len(xy) != 2):

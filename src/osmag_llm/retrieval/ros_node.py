@@ -96,9 +96,10 @@ class RetrievalServer:
         from osmag_llm.retrieval.embedder import ModelDirError
         self.frame_id = str(rospy.get_param("~frame_id", "osmag"))
         self.marker_scale = float(rospy.get_param("~marker_scale", 0.4))
-        map_file = str(rospy.get_param("~map_file", "") or "")
+        from osmag_llm.ros_params import osmag_file
+        map_file = osmag_file()
         if not map_file:
-            raise _Fatal("parameter ~map_file is not set (the semantic-osmAG .osm file to search)")
+            raise _Fatal("parameter ~osmag_file is not set (the semantic-osmAG .osm file to search)")
         try:
             d = {}
             cfg_file = str(rospy.get_param("~config_file", "") or "")
@@ -118,9 +119,9 @@ class RetrievalServer:
         try:
             m = load_map(map_file, max_bytes=int(float(rospy.get_param("~max_map_mb", 200.0)) * 1024 * 1024))
         except MapError as e:
-            raise _Fatal("cannot load ~map_file: %s" % e)
+            raise _Fatal("cannot load ~osmag_file: %s" % e)
         except (OSError, ValueError) as e:
-            raise _Fatal("cannot load ~map_file %s: %s" % (map_file, e))
+            raise _Fatal("cannot load ~osmag_file %s: %s" % (map_file, e))
         try:
             self.retriever = Retriever(m, cfg)
         except (ConfigError, PromptError) as e:

@@ -112,7 +112,8 @@ class SimNode(object):
         from osmag_llm.srv import VisibleObjects
 
         world_file = str(_p('world_file', '') or '')
-        map_file = str(_p('map_file', '') or '')
+        from osmag_llm.ros_params import osmag_file
+        map_file = osmag_file()
         try:
             self.world = load_world(world_file, map_file)
         except WorldError as exc:

@@ -3,7 +3,7 @@ and where the robot starts.
 
 A world file (YAML, e.g. ``config/sim/worlds/demo_building.yaml``)::
 
-    map: ../../../maps/demo_building.osm   # relative to the world file; the node's ~map_file overrides it
+    map: ../../../maps/demo_building.osm   # relative to the world file; the node's ~osmag_file overrides it
     robot: {x: 8.0, y: 10.0, yaw: 0.0, level: "1"}   # start pose in the osmag frame
     map_objects: true                       # every object node of the map, at its position (default true)
     remove:                                 # mapped objects that are gone
@@ -306,7 +306,7 @@ def load_world(path: str = '', map_path: str = '') -> World:
             raise WorldError('%s: a world file is a mapping (map, robot, add, move, remove, obstacles)' % path)
     if not map_path:
         if not spec.get('map'):
-            raise WorldError('%s: no map: give the world file a `map:` entry or the node a ~map_file'
+            raise WorldError('%s: no map: give the world file a `map:` entry or the node a ~osmag_file'
                              % (path or '<world>'))
         map_path = str(spec['map'])
         if not os.path.isabs(map_path):
