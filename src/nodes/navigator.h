@@ -123,7 +123,7 @@ private:
   void onObstacleTimer(const ros::TimerEvent&);
   bool onClearObstacles(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   // ------------------------------------------------------------------------------------------ poses
-  bool robotPose(nav::Pose2* out, std::string* err);
+  bool robotPose(nav::Pose2* out, std::string* err, double wait_s = 0.0);  // wait_s: for tf first
   bool toGrid(const geometry_msgs::PoseStamped& in, nav::Pose2* out, std::string* err);
   nav_msgs::Path toPath(const std::vector<nav::Vec2>& pts, double goal_yaw) const;
   // ------------------------------------------------------------------------------------------ services

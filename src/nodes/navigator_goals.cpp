@@ -7,9 +7,11 @@ namespace osmag_navigator
 {
 
 // ------------------------------------------------------------------------------------------ poses
-bool Navigator::robotPose(nav::Pose2* out, std::string* err)
+bool Navigator::robotPose(nav::Pose2* out, std::string* err, double wait_s)
 {
   const std::string target = gridFrame();
+  if (wait_s > 0.0)  // a goal that arrives with the first transforms: as move_base, wait for them a moment
+    tf_.canTransform(target, base_frame_, ros::Time(0), ros::Duration(wait_s));
   try
   {
     const geometry_msgs::TransformStamped t = tf_.lookupTransform(target, base_frame_, ros::Time(0));
@@ -307,7 +309,7 @@ bool Navigator::acceptGoal(const geometry_msgs::PoseStamped& in, nav::Pose2* goa
   if (!graph_)
     return fail(err, "the goal is on level " + level + ": a level change needs the passage graph (~osmag_file)");
   lock.unlock();
-  const bool have_pose = robotPose(&robot, err);
+  const bool have_pose = robotPose(&robot, err, tf_timeout_);
   lock.lock();
   if (!have_pose)
     return false;

@@ -52,6 +52,8 @@ class Robot:
         deadline = rospy.Time.now() + rospy.Duration(timeout)
         while rospy.Time.now() < deadline and self.pose() is None:
             rospy.sleep(0.1)
+        if self.pose() is None:
+            raise RuntimeError('no tf osmag <- base_link within %.0f s' % timeout)
 
     def _on_odom(self, msg):
         p = self.pose()
