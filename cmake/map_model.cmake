@@ -27,11 +27,9 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/errors.cpp
   ${_osmag_map_dir}/geo.cpp
   ${_osmag_map_dir}/geometry.cpp
-  ${_osmag_map_dir}/levels.cpp
   ${_osmag_map_dir}/loader.cpp
   ${_osmag_map_dir}/model.cpp
   ${_osmag_map_dir}/observations.cpp
-  ${_osmag_map_dir}/pycompat.cpp
   ${_osmag_map_dir}/resolve.cpp
   ${_osmag_map_dir}/semantic_nodes.cpp
   ${_osmag_map_dir}/stable_id.cpp
@@ -39,12 +37,21 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/xml_io.cpp
   ${_osmag_map_dir}/xml_prescan.cpp)
 
+# osmag_core: what the map model and the planner share without the planner linking the map model: level
+# matching (levels.cpp) on Python's float() rules (pycompat.cpp). The polygon formulas are header-only
+# (include/osmag_llm/map/polygon_ops.h).
+set(OSMAG_CORE_SOURCES ${_osmag_map_dir}/levels.cpp ${_osmag_map_dir}/pycompat.cpp)
+add_library(osmag_core STATIC ${OSMAG_CORE_SOURCES})
+set_target_properties(osmag_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(osmag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(osmag_core PRIVATE -Wall -Wextra)
+
 # Static and position independent: links into executables and into plugin shared libraries alike.
 add_library(osmag_map STATIC ${OSMAG_MAP_SOURCES})
 set_target_properties(osmag_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(osmag_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(osmag_map SYSTEM PUBLIC ${OSMAG_TINYXML2_INCLUDE_DIRS} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
-target_link_libraries(osmag_map PUBLIC ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES})
+target_link_libraries(osmag_map PUBLIC osmag_core ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES})
 target_compile_options(osmag_map PRIVATE -Wall -Wextra)
 
 add_executable(osmag_dump src/tools/osmag_dump.cpp)
@@ -53,7 +60,7 @@ target_link_libraries(osmag_dump osmag_map)
 add_executable(osmag_bench_map_parse bench/bench_map_parse.cpp)
 target_link_libraries(osmag_bench_map_parse osmag_map)
 
-install(TARGETS osmag_map
+install(TARGETS osmag_core osmag_map
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS osmag_dump osmag_bench_map_parse
@@ -101,9 +108,9 @@ if(OSMAG_FUZZ)
   add_custom_command(OUTPUT ${_osmag_fuzz_out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
     COMMAND ${OSMAG_FUZZ_CLANG} -std=c++14 -g -O1 -fsanitize=fuzzer,address,undefined
-            -fno-sanitize-recover=undefined ${_osmag_fuzz_inc} ${_osmag_fuzz_src} ${OSMAG_MAP_SOURCES}
+            -fno-sanitize-recover=undefined ${_osmag_fuzz_inc} ${_osmag_fuzz_src} ${OSMAG_CORE_SOURCES} ${OSMAG_MAP_SOURCES}
             ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES} -o ${_osmag_fuzz_out}
-    DEPENDS ${_osmag_fuzz_src} ${OSMAG_MAP_SOURCES}
+    DEPENDS ${_osmag_fuzz_src} ${OSMAG_CORE_SOURCES} ${OSMAG_MAP_SOURCES}
     COMMENT "clang libFuzzer target osmag_fuzz_parser"
     VERBATIM)
   add_custom_target(osmag_fuzz_parser ALL DEPENDS ${_osmag_fuzz_out})

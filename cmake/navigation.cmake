@@ -30,7 +30,7 @@ add_library(osmag_planner STATIC
 set_target_properties(osmag_planner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(osmag_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(osmag_planner SYSTEM PUBLIC ${OSMAG_OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(osmag_planner PUBLIC ${OSMAG_OCTOMAP_LIBRARIES})
+target_link_libraries(osmag_planner PUBLIC osmag_core ${OSMAG_OCTOMAP_LIBRARIES})
 target_compile_options(osmag_planner PRIVATE -Wall -Wextra)
 install(TARGETS osmag_planner
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

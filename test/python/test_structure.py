@@ -318,8 +318,9 @@ CPP_HOMES = {
     "polygonCentroid": "src/lib/map/geometry.cpp",
     "pointSegmentDistance": "src/lib/map/geometry.cpp",
 }
-# the planner keeps its own copies on its own Vec2 (osmag_planner does not link osmag_map): the navigation issue
-CPP_DEFS_ALLOWED = {"src/lib/planner/route_graph.cpp": 14}
+# the polygon formulas themselves are header-only templates (include/osmag_llm/map/polygon_ops.h) that the map's
+# functions above and the planner (on its Vec2) both call; level matching is in osmag_core, linked by both
+CPP_DEFS_ALLOWED = {}  # type: dict
 CPP_DEF = re.compile(r"^[A-Za-z][\w:<>,&* ]*\b(%s)\([^;]*$" % "|".join(CPP_HOMES), re.M)
 
 

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "osmag_llm/map/levels.h"
+#include "osmag_llm/map/polygon_ops.h"
 #include "osmag_llm/planner/nav_grid.h"
 
 namespace osmag
@@ -18,14 +20,15 @@ namespace osmag
 namespace nav
 {
 
-/// True when two level strings name the same level ("1" == "1.0").
-bool sameLevel(const std::string& a, const std::string& b);
+/// True when two level strings name the same level ("1" == "1.0"): the map model's (map/levels.h, library
+/// osmag_core, which the planner links; it does not link the map model).
+using osmag::sameLevel;
 bool onLevel(const std::vector<std::string>& levels, const std::string& level);
 
-double polygonArea(const std::vector<Vec2>& poly);
-Vec2 polygonCentroid(const std::vector<Vec2>& poly);
-bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly);
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b);
+using geom::polygonArea;  // the polygon formulas: map/polygon_ops.h
+using geom::polygonCentroid;
+using geom::pointInPolygon;
+using geom::pointSegmentDistance;
 
 struct RouteArea
 {

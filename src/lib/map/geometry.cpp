@@ -1,5 +1,7 @@
 #include "osmag_llm/map/geometry.h"
 
+#include "osmag_llm/map/polygon_ops.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,63 +47,17 @@ BBox BBox::of(const Polygon& poly)
 
 double polygonArea(const Polygon& poly)
 {
-  double s = 0.0;
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i)
-  {
-    const Point& p1 = poly[i];
-    const Point& p2 = poly[(i + 1) % n];
-    s += p1.x * p2.y - p2.x * p1.y;
-  }
-  return std::abs(s) * 0.5;
+  return geom::polygonArea(poly);
 }
 
 Point polygonCentroid(const Polygon& poly)
 {
-  double a = 0.0, cx = 0.0, cy = 0.0;
-  const size_t n = poly.size();
-  if (n == 0)
-    return Point();
-  for (size_t i = 0; i < n; ++i)
-  {
-    const Point& p1 = poly[i];
-    const Point& p2 = poly[(i + 1) % n];
-    const double c = p1.x * p2.y - p2.x * p1.y;
-    a += c;
-    cx += (p1.x + p2.x) * c;
-    cy += (p1.y + p2.y) * c;
-  }
-  if (std::abs(a) < 1e-12)
-  {
-    double sx = 0.0, sy = 0.0;
-    for (const Point& p : poly)
-      sx += p.x;
-    for (const Point& p : poly)
-      sy += p.y;
-    return Point(sx / static_cast<double>(n), sy / static_cast<double>(n));
-  }
-  return Point(cx / (3.0 * a), cy / (3.0 * a));
+  return geom::polygonCentroid(poly);
 }
 
 bool pointInPolygon(const Point& p, const Polygon& poly)
 {
-  bool inside = false;
-  const size_t n = poly.size();
-  if (n == 0)
-    return false;
-  size_t j = n - 1;
-  for (size_t i = 0; i < n; ++i)
-  {
-    const double xi = poly[i].x, yi = poly[i].y, xj = poly[j].x, yj = poly[j].y;
-    if ((yi > p.y) != (yj > p.y))
-    {
-      const double xc = xi + (p.y - yi) * (xj - xi) / (yj - yi);
-      if (p.x < xc)
-        inside = !inside;
-    }
-    j = i;
-  }
-  return inside;
+  return geom::pointInPolygon(p, poly);
 }
 
 bool pointInPolygon(const Point& p, const Polygon& poly, const BBox& box)
@@ -113,10 +69,7 @@ bool pointInPolygon(const Point& p, const Polygon& poly, const BBox& box)
 
 double pointSegmentDistance(const Point& p, const Point& a, const Point& b)
 {
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  const double L2 = dx * dx + dy * dy;
-  const double t = L2 <= 0.0 ? 0.0 : std::max(0.0, std::min(1.0, ((p.x - a.x) * dx + (p.y - a.y) * dy) / L2));
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+  return geom::pointSegmentDistance(p, a, b);
 }
 
 double boundaryDistance(const Point& p, const Polygon& poly)

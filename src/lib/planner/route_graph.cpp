@@ -13,18 +13,6 @@ namespace nav
 
 namespace
 {
-bool parseNumber(const std::string& s, double* out)
-{
-  if (s.empty())
-    return false;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !std::isfinite(v))
-    return false;
-  *out = v;
-  return true;
-}
-
 std::string lower(const std::string& s)
 {
   std::string o(s);
@@ -34,80 +22,12 @@ std::string lower(const std::string& s)
 }
 }  // namespace
 
-bool sameLevel(const std::string& a, const std::string& b)
-{
-  if (a == b)
-    return true;
-  double x, y;
-  return parseNumber(a, &x) && parseNumber(b, &y) && x == y;
-}
-
 bool onLevel(const std::vector<std::string>& levels, const std::string& level)
 {
   for (const std::string& l : levels)
     if (sameLevel(l, level))
       return true;
   return false;
-}
-
-double polygonArea(const std::vector<Vec2>& poly)
-{
-  double s = 0.0;
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i)
-  {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % n];
-    s += p.x * q.y - q.x * p.y;
-  }
-  return std::abs(0.5 * s);
-}
-
-Vec2 polygonCentroid(const std::vector<Vec2>& poly)
-{
-  double a = 0.0, cx = 0.0, cy = 0.0;
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i)
-  {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % n];
-    const double c = p.x * q.y - q.x * p.y;
-    a += c;
-    cx += (p.x + q.x) * c;
-    cy += (p.y + q.y) * c;
-  }
-  if (std::abs(a) < 1e-12)
-  {
-    Vec2 m;
-    for (const Vec2& p : poly)
-      m = m + p;
-    return n ? m * (1.0 / static_cast<double>(n)) : m;
-  }
-  return Vec2(cx / (3.0 * a), cy / (3.0 * a));
-}
-
-bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly)
-{
-  bool in = false;
-  const size_t n = poly.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++)
-  {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x)
-      in = !in;
-  }
-  return in;
-}
-
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b)
-{
-  const Vec2 ab = b - a, ap = p - a;
-  const double l2 = ab.x * ab.x + ab.y * ab.y;
-  if (l2 <= 0.0)
-    return distance(p, a);
-  const double t = std::max(0.0, std::min(1.0, (ab.x * ap.x + ab.y * ap.y) / l2));
-  return distance(p, a + ab * t);
 }
 
 bool RouteArea::isLevelConnector() const
