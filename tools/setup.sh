@@ -72,7 +72,9 @@ step_deps() {
     fi
     return
   fi
-  command -v dpkg-query >/dev/null || die "neither /opt/ros/noetic nor dpkg found: install the packages of tools/debian_packages.txt by hand (see docs/building.md)"
+  command -v dpkg-query >/dev/null \
+    || die "neither /opt/ros/noetic nor dpkg found: install the packages of tools/debian_packages.txt by hand" \
+           "(see docs/building.md)"
   local pkgs missing=()
   mapfile -t pkgs < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$ROOT/tools/debian_packages.txt" | grep -v '^$')
   local status
@@ -114,7 +116,8 @@ make_venv() {
   log "venv ${dir#$ROOT/}: pip install -r ${req#$ROOT/}"
   "$dir/bin/python" -m pip install -q --disable-pip-version-check -r "$req" \
     >"$WS/logs/pip-$(basename "$dir").log" 2>&1 \
-    || { tail -n 30 "$WS/logs/pip-$(basename "$dir").log"; die "pip install failed for ${dir#$ROOT/} (log: .ws/logs/pip-$(basename "$dir").log)"; }
+    || { tail -n 30 "$WS/logs/pip-$(basename "$dir").log"
+         die "pip install failed for ${dir#$ROOT/} (log: .ws/logs/pip-$(basename "$dir").log)"; }
   echo "$want" >"$dir/.osmag_requirements_stamp"
 }
 

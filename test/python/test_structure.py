@@ -21,12 +21,7 @@ SKIP_DIRS = {"__pycache__", ".git", "node_modules"}
 
 # Known offenders: path -> the issue that splits / rewraps it.
 OVER_600_ALLOWED = {}
-LONG_LINES_ALLOWED = {
-    "include/osmag_llm/map/stable_id.h": 13,
-    "src/lib/map/geo.cpp": 13,
-    "src/osmag_llm/map/__init__.py": 13,
-    "tools/setup.sh": 13,
-}
+LONG_LINES_ALLOWED = {}  # type: dict
 
 
 def _is_code(path):

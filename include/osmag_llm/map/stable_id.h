@@ -5,7 +5,8 @@
 //     object/viewpoint:  "<kind>|<label>|<level as written, stripped>|<lat %.7f>,<lon %.7f>"
 //     area:              "area|<name>|<level raw>|<mean lat %.7f>,<mean lon %.7f> of its distinct ring nodes"
 //   Six digits; distinct keys sharing their leading digits all get more digits until they differ; elements with
-//   the very same key share the base id and get "-2", "-3", ... in element id order.  An explicit `semantic_osmAG:id` tag overrides the derived id (done by the loader).
+//   the very same key share the base id and get "-2", "-3", ... in element id order.  An explicit
+//   `semantic_osmAG:id` tag overrides the derived id (done by the loader).
 #ifndef OSMAG_LLM_MAP_STABLE_ID_H
 #define OSMAG_LLM_MAP_STABLE_ID_H
 

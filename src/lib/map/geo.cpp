@@ -12,7 +12,9 @@ namespace osmag
 GeoFrame::GeoFrame() : GeoFrame(0.0, 0.0) {}
 
 GeoFrame::GeoFrame(double lat0, double lon0)
-  : lat0_(lat0), lon0_(lon0), lc_(new GeographicLib::LocalCartesian(lat0, lon0, 0.0, GeographicLib::Geocentric::WGS84()))
+  : lat0_(lat0),
+    lon0_(lon0),
+    lc_(new GeographicLib::LocalCartesian(lat0, lon0, 0.0, GeographicLib::Geocentric::WGS84()))
 {
 }
 

@@ -6,8 +6,8 @@
 """
 from .errors import MapError, MapWarning
 from .loader import build_map, load_map, load_map_bytes
-from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node, OsmagMap,
-                    Passage, RefStats, SemanticNode)
+from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node,
+                    OsmagMap, Passage, RefStats, SemanticNode)
 from .geo import LocalTangentPlane
 
 __all__ = ["MapError", "MapWarning", "load_map", "load_map_bytes", "build_map", "OsmagMap", "Area", "Passage",
