@@ -37,7 +37,7 @@ def test_bad_goals_name_the_field(args, needle):
 def test_server_checks_before_the_head_moves():
     import os
     from conftest import REPO
-    with open(os.path.join(REPO, "src", "osmag_llm", "detection_ros", "server.py")) as f:
+    with open(os.path.join(REPO, "src", "osmag_llm", "detection", "ros_node.py")) as f:
         src = f.read()
     body = src[src.index("def _execute(self, goal):"):]
     assert body.index("_refuse_bad_goal(goal)") < body.index("begin_goal") < body.index("self.search.run")

@@ -1,4 +1,4 @@
-"""ROS side of the detection (osmag_llm.detection_ros) without a master: message conversions,
+"""ROS side of the detection (osmag_llm.detection.ros_*) without a master: message conversions,
 result messages, the action's outcome constants, image_geometry deprojection."""
 import math
 
@@ -39,7 +39,7 @@ def test_outcome_constants_equal_the_action_result():
 
 
 def test_rgb_of_converts_common_encodings():
-    from osmag_llm.detection_ros.conversions import rgb_of
+    from osmag_llm.detection.ros_conversions import rgb_of
     rgb = np.zeros((6, 8, 3), np.uint8)
     rgb[:, :, 0] = 200
     assert rgb_of(image_msg(rgb, 'rgb8'))[0, 0].tolist() == [200, 0, 0]
@@ -48,7 +48,7 @@ def test_rgb_of_converts_common_encodings():
 
 
 def test_depth_of_both_encodings_and_bad_ones():
-    from osmag_llm.detection_ros.conversions import depth_of
+    from osmag_llm.detection.ros_conversions import depth_of
     mm = np.full((6, 8), 1234, np.uint16)
     mm[0, 0] = 0
     d = depth_of(image_msg(mm, '16UC1'))
@@ -62,7 +62,7 @@ def test_depth_of_both_encodings_and_bad_ones():
 
 
 def test_capture_of_checks_camera_info():
-    from osmag_llm.detection_ros.conversions import capture_of
+    from osmag_llm.detection.ros_conversions import capture_of
     rgb = image_msg(np.zeros((6, 8, 3), np.uint8), 'rgb8')
     rgb.header.frame_id = 'cam'
     rgb.header.stamp = rospy.Time(12, 500000000)
@@ -79,7 +79,7 @@ def test_capture_of_checks_camera_info():
 
 
 def test_result_msg():
-    from osmag_llm.detection_ros.conversions import result_msg
+    from osmag_llm.detection.ros_conversions import result_msg
     r = DetectionResult(oc.SUCCESS, 'found cup', True, 'cup', 0.8, Box(1, 2, 3, 4), np.zeros((4, 5, 3), np.uint8),
                         (1.0, 2.0, 0.5), 'map', (0.1, 0.0, 1.0), 'cam', 3.25, 'yes', 3, 3, 3, 1.4)
     m = result_msg(r)
@@ -95,7 +95,7 @@ def test_result_msg():
 def test_deproject_undistorts_with_image_geometry():
     pytest.importorskip('image_geometry')
     from osmag_llm.detection.interfaces import Capture
-    from osmag_llm.detection_ros.camera import SyncedCamera
+    from osmag_llm.detection.ros_camera import SyncedCamera
     cam = object.__new__(SyncedCamera)          # no subscribers: only the math
     plain = Capture(np.zeros((6, 8, 3), np.uint8), None, camera_info().K, 'cam', 0.0, D=[0.0] * 5,
                     raw=(None, None, camera_info()))
@@ -109,8 +109,8 @@ def test_deproject_undistorts_with_image_geometry():
 
 
 def test_failing_parts_report_their_error():
-    from osmag_llm.detection_ros.head import FailingHead
-    from osmag_llm.detection_ros.server import FailingDetector, FailingVerifier
+    from osmag_llm.detection.ros_head import FailingHead
+    from osmag_llm.detection.ros_node import FailingDetector, FailingVerifier
     with pytest.raises(oc.HeadError, match='control_msgs'):
         FailingHead('needs control_msgs').move_to(None, 1.0, lambda: False)
     with pytest.raises(oc.DetectorError, match='torch'):

@@ -5,7 +5,7 @@ captures synchronized RGB + depth (:class:`.interfaces.Camera`), an open-vocabul
 proposes boxes (:mod:`.detector`, backends in :mod:`.backends`), a VLM verifies each crop
 (:mod:`.verifier`), and the confirmed box is localized from depth (:mod:`.depth3d`) in the map
 frame (:class:`.interfaces.Transformer`).  :class:`.search.DetectionSearch` runs one goal;
-:mod:`osmag_llm.detection_ros` binds it to ROS (action ``detect_object``).  docs/detection.md.
+its ``ros_*.py`` modules (:mod:`.ros_node`, the node) bind it to ROS (action ``detect_object``).  docs/detection.md.
 """
 from . import outcome
 from .boxes import Box, Detection

@@ -1,5 +1,5 @@
 """What the search loop (:mod:`.search`) needs from the robot, as small interfaces the ROS
-layer (:mod:`osmag_llm.detection_ros`) implements and the unit tests fake.
+layer (its ``ros_*.py`` modules (:mod:`.ros_node`)) implements and the unit tests fake.
 
 Times are float seconds on the clock the camera stamps its images with (ROS time on a robot).
 ``should_stop`` is a callable returning True when the goal was preempted / the node shuts down;

@@ -30,7 +30,7 @@ from osmag_llm.detection.schedule import View, clamp
 from osmag_llm.detection.settle import SettleDetector
 from osmag_llm.pose import wrap_angle as _wrap, yaw_of
 
-from .tf_bridge import lookup, transform_point
+from .ros_tf import lookup, transform_point
 
 
 class JointStates(object):

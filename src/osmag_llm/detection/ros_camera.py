@@ -8,7 +8,7 @@ import rospy
 from osmag_llm.detection import outcome as oc
 from osmag_llm.detection.interfaces import Camera
 
-from .conversions import capture_of
+from .ros_conversions import capture_of
 
 
 class SyncedCamera(Camera):

@@ -7,7 +7,7 @@ import rospy
 
 from osmag_llm.detection.boxes import Box, Detection
 
-from .tf_bridge import lookup, pose_of
+from .ros_tf import lookup, pose_of
 
 
 class VisibleObjectsClient(object):

@@ -19,11 +19,11 @@ from osmag_llm.detection.search import DetectionSearch
 from osmag_llm.detection.verifier import Verifier, create_verifier
 from osmag_llm.resources import find_resource
 
-from .camera import SyncedCamera
-from .conversions import image_msg, result_msg
-from .ground_truth_client import VisibleObjectsClient
-from .head import FailingHead, make_head
-from .tf_bridge import Tf2Transformer
+from .ros_camera import SyncedCamera
+from .ros_conversions import image_msg, result_msg
+from .ros_ground_truth import VisibleObjectsClient
+from .ros_head import FailingHead, make_head
+from .ros_tf import Tf2Transformer
 
 
 class RosLogHandler(logging.Handler):
