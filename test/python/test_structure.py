@@ -219,8 +219,8 @@ ROS_FREE_HEADER_DIRS = ("include/osmag_llm/map", "include/osmag_llm/render", "in
 ROS_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](ros/|xmlrpcpp/|tf2_ros/|tf2/|costmap_2d/|nav_core/|pluginlib/|'
                          r'actionlib/|\w+_msgs/|\w+_srvs/|osmag_llm/[A-Z]\w*\.h|osmag_llm/ros/)', re.M)
 # [A-Z]: generated message headers; osmag_llm/ros/: the ROS-side helper headers
-# forwarding headers of the roscpp helpers now in include/osmag_llm/ros/ (gone when the nodes include the new paths)
-ROS_HEADER_ALLOWED = {"include/osmag_llm/render/ros_params.h": 14, "include/osmag_llm/render/markers.h": 14}
+# ROS-free headers that may still include ROS (none: the roscpp helpers are in include/osmag_llm/ros/)
+ROS_HEADER_ALLOWED = {}  # type: dict
 
 
 def test_ros_free_headers_include_no_ros():
@@ -294,7 +294,7 @@ def test_one_definition(concept, py_sources):
 
 
 # package paths from __file__ inside the package: only the resource locator (scripts and tools may find the checkout)
-FILE_PATHS_ALLOWED = {"src/osmag_llm/evaluation/sim_search_cli.py": 10}
+FILE_PATHS_ALLOWED = {}  # type: dict
 
 
 def test_package_paths_only_from_the_locator(py_sources):
