@@ -51,6 +51,7 @@
 #include "osmag_llm/planner/obstacle_overlay.h"
 #include "osmag_llm/planner/path_lengths.h"
 #include "osmag_llm/planner/pure_pursuit.h"
+#include "osmag_llm/ros/grid_msg.h"
 #include "osmag_llm/ros/level_param.h"
 #include "osmag_llm/ros/map_helpers.h"
 

@@ -210,14 +210,8 @@ void Navigator::bindPlanners()
 nav_msgs::OccupancyGrid Navigator::toMsg(const nav::NavGrid& g)
 {
   nav_msgs::OccupancyGrid m;
-  m.header.frame_id = g.frame_id;
-  m.header.stamp = ros::Time::now();
-  m.info.resolution = static_cast<float>(g.geometry.resolution);
-  m.info.width = static_cast<uint32_t>(g.geometry.width);
-  m.info.height = static_cast<uint32_t>(g.geometry.height);
-  m.info.origin.position.x = g.geometry.origin_x;
-  m.info.origin.position.y = g.geometry.origin_y;
-  m.info.origin.orientation.w = 1.0;
+  osmag::ros_helpers::setGridHeader(&m, g.frame_id, ros::Time::now(), g.geometry.resolution, g.geometry.width,
+                                    g.geometry.height, g.geometry.origin_x, g.geometry.origin_y);
   m.data = g.data;
   return m;
 }
@@ -391,14 +385,8 @@ void Navigator::onObstacleTimer(const ros::TimerEvent&)
   obstacles_dirty_ = false;
   nav_msgs::OccupancyGrid m;
   const nav::GridGeometry& g = costs_.geometry();
-  m.header.frame_id = grid_frame_;
-  m.header.stamp = ros::Time::now();
-  m.info.resolution = static_cast<float>(g.resolution);
-  m.info.width = static_cast<uint32_t>(g.width);
-  m.info.height = static_cast<uint32_t>(g.height);
-  m.info.origin.position.x = g.origin_x;
-  m.info.origin.position.y = g.origin_y;
-  m.info.origin.orientation.w = 1.0;
+  osmag::ros_helpers::setGridHeader(&m, grid_frame_, ros::Time::now(), g.resolution, g.width, g.height, g.origin_x,
+                                    g.origin_y);
   m.data.assign(g.size(), 0);
   for (size_t i = 0; i < g.size(); ++i)
     if (costs_.overlay(static_cast<int>(i)))

@@ -24,6 +24,7 @@
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/rasterizer.h"
 #include "osmag_llm/render/render_map.h"
+#include "osmag_llm/ros/grid_msg.h"
 #include "osmag_llm/ros/map_helpers.h"
 #include "osmag_llm/ros/map_markers.h"
 #include "osmag_llm/ros/render_params.h"
@@ -135,18 +136,8 @@ private:
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const ros::Time now = ros::Time::now();
-    grid_msg_.header.frame_id = frame_id_;
-    grid_msg_.header.stamp = now;
-    grid_msg_.info.map_load_time = now;
-    grid_msg_.info.resolution = static_cast<float>(grid_.spec.resolution);
-    grid_msg_.info.width = static_cast<uint32_t>(grid_.spec.width);
-    grid_msg_.info.height = static_cast<uint32_t>(grid_.spec.height);
-    grid_msg_.info.origin.position.x = grid_.spec.origin_x;
-    grid_msg_.info.origin.position.y = grid_.spec.origin_y;
-    grid_msg_.info.origin.position.z = 0.0;
-    grid_msg_.info.origin.orientation.x = grid_msg_.info.origin.orientation.y = 0.0;
-    grid_msg_.info.origin.orientation.z = 0.0;
-    grid_msg_.info.origin.orientation.w = 1.0;
+    osmag::ros_helpers::setGridHeader(&grid_msg_, frame_id_, now, grid_.spec.resolution, grid_.spec.width,
+                                      grid_.spec.height, grid_.spec.origin_x, grid_.spec.origin_y);
     grid_msg_.data.assign(grid_.data.begin(), grid_.data.end());
     map_pub_.publish(grid_msg_);
     meta_pub_.publish(grid_msg_.info);
