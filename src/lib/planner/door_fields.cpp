@@ -1,8 +1,8 @@
 // Door costs and door distance fields per area, computed the first time a plan needs the area (the algorithm and
 // why it is lazy: the comment block of door_fields.h; docs/navigation.md, "Hierarchical"). Per area: the coarse
-// grid of its cells (k x k fine cells, the least step factor, so costs stay under the fine ones: the heuristic
-// stays admissible up to heuristic_weight), one Dijkstra per door over it (the door's field), and the door-to-door
-// matrix read off the fields. invalidate() drops the areas a changed window touches.
+// grid of its cells (k x k fine cells, their least step factor, so coarse costs are about, and mostly under, the
+// fine ones), one Dijkstra per door over it (the door's field), and the door-to-door matrix read off the fields.
+// invalidate() drops the areas a changed window touches.
 #include "osmag_llm/planner/door_fields.h"
 
 #include <algorithm>
