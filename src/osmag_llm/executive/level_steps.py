@@ -18,7 +18,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from osmag_llm.level_change.connectors import (DEFAULT_LEVEL_CHANGE_AREAS, OUTCOME_NAMES, SUCCESS, arrival_point,
                                                connector_areas)
-from osmag_llm.map.levels import same_level
+from osmag_llm.map.levels import on_level, same_level
 
 from . import types as t
 from .interfaces import PathLengths, StopFn
@@ -50,10 +50,6 @@ class ChangeLevelClient(object):
 
 class _Fail(Exception):
     """The change cannot be done: the message is the NavResult's."""
-
-
-def _on(levels: Sequence[str], level: str) -> bool:
-    return any(same_level(lv, level) for lv in levels)
 
 
 class LevelChanger(object):
@@ -102,7 +98,7 @@ class LevelChanger(object):
 
     # ------------------------------------------------------------------ the connector
     def between(self, from_level: str, to_level: str) -> List:
-        return [a for a in self.connectors if _on(a.levels, from_level) and _on(a.levels, to_level)]
+        return [a for a in self.connectors if on_level(a.levels, from_level) and on_level(a.levels, to_level)]
 
     def choose(self, start: Optional[t.Pose2D], from_level: str, to_level: str, timeout_s: float = 5.0):
         """(area, pose inside it, length) of the nearest connector between the levels; raises ``_Fail``."""

@@ -5,7 +5,7 @@ Outcome constants equal those of ``action/FindObject.action`` (a test checks it)
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
-from osmag_llm.map.levels import same_level
+from osmag_llm.map.levels import on_level
 
 # ---- outcomes (FindObject.action) -------------------------------------------------------------------------------
 SUCCESS = 0             # found; result.node / result.position say where
@@ -105,7 +105,7 @@ class ResponseNode:
     def on_level(self, level: str) -> bool:
         """True when the node is on ``level`` ("2" = "2.0"), or either level is unknown ('')."""
         lv = self.levels()
-        return not level or not lv or any(same_level(x, level) for x in lv)
+        return not level or not lv or on_level(lv, level)
 
 
 @dataclass

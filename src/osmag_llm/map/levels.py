@@ -45,3 +45,8 @@ def same_level(a: str, b: str) -> bool:
         return True
     ka, kb = level_sort_key(a), level_sort_key(b)
     return ka[0] == 0 and kb[0] == 0 and ka[1] == kb[1] and ka[2][:1] != "\uffff" and kb[2][:1] != "\uffff"
+
+
+def on_level(levels: Iterable[str], level: str) -> bool:
+    """True when one of ``levels`` is ``level`` ("2.0" is "2")."""
+    return any(same_level(lv, level) for lv in levels)

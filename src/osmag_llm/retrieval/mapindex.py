@@ -6,7 +6,7 @@ sent to.  Structures (building, floors) only give the hierarchy.
 from typing import Dict, List, Optional, Tuple
 
 from ..map.geometry import interior_point
-from ..map.levels import level_sort_key, same_level
+from ..map.levels import level_sort_key, on_level, same_level
 from ..map.model import VIEWPOINT, Area, OsmagMap, SemanticNode
 
 
@@ -75,7 +75,7 @@ class MapIndex:
         return a.levels[0] if a.levels else s.level
 
     def room_on(self, a: Area, level: str) -> bool:
-        return any(same_level(lv, level) for lv in a.levels)
+        return on_level(a.levels, level)
 
     def rooms_sorted(self) -> List[Area]:
         return sorted(self.rooms, key=lambda a: (level_sort_key(a.levels[0] if a.levels else "0"), a.name, a.sid))

@@ -27,7 +27,7 @@ import os
 import string
 from typing import Dict, Iterable, List, Optional, Set
 
-from ..map.levels import level_sort_key, same_level
+from ..map.levels import level_sort_key, on_level, same_level
 from ..map.model import OBJECT, Area, OsmagMap
 from ..map.observations import observation_note
 from ..resources import find_root, source_root
@@ -163,8 +163,8 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
     def order(a: Area):
         return (not a.is_structure, level_sort_key(a.levels[0]) if a.levels else (0, 0.0, ""), a.name, a.sid)
 
-    def on_level(a: Area, lv: str) -> bool:
-        return any(same_level(x, lv) for x in a.levels)
+    def area_on(a: Area, lv: str) -> bool:
+        return on_level(a.levels, lv)
 
     def walk(top: Area, lv: str, top_depth: int, seen: Set[str]) -> None:
         stack = [(top, top_depth)]  # iterative depth-first walk: maps nest areas deeper than Python's recursion
@@ -174,7 +174,7 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                 seen.add(a.id)
                 visit(a, lv, depth)
                 kids = [c for c in sorted(children.get(a.id, []), key=order)
-                        if on_level(c, lv) and (keep is None or c.id in keep)]
+                        if area_on(c, lv) and (keep is None or c.id in keep)]
                 stack.extend((c, depth + 1) for c in reversed(kids))
 
     def visit(a: Area, lv: str, depth: int) -> None:
@@ -195,7 +195,7 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                     lines.append(line + (" (%s)" % _safe(note) if note else ""))
 
     for lv in m.levels():
-        tops = [a for a in m.areas.values() if (a.parent is None or a.parent not in m.areas) and on_level(a, lv)
+        tops = [a for a in m.areas.values() if (a.parent is None or a.parent not in m.areas) and area_on(a, lv)
                 and (keep is None or a.id in keep)]
         if not tops:
             continue
