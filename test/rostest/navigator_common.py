@@ -3,6 +3,7 @@ import math
 import os
 import sys
 import threading
+import time
 
 import actionlib
 import rospkg
@@ -13,9 +14,33 @@ from geometry_msgs.msg import Quaternion
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry, Path
 from sensor_msgs import point_cloud2
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 
 STATE = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
+
+
+# demo map, levels 1;2 (osmag frame): the elevator (way -5005) and the stairs (way -5004, never ridden with
+# ~level_change_areas [elevator])
+ELEVATOR = (5.0, 11.0, 7.5, 13.5)
+STAIRS = (2.0, 11.0, 5.0, 18.0)
+
+
+class Latest(object):
+    """The last std_msgs/String on a topic (osmag/current_level, osmag_sim/level)."""
+
+    def __init__(self, topic):
+        self.value = None
+        rospy.Subscriber(topic, String, self._cb, queue_size=5)
+
+    def _cb(self, msg):
+        self.value = msg.data
+
+    def wait_for(self, want, timeout):
+        """The value once it is ``want``, or whatever it is after ``timeout`` s."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and self.value != want and not rospy.is_shutdown():
+            time.sleep(0.1)
+        return self.value
 
 
 def demo_map():

@@ -10,29 +10,11 @@ import unittest
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from std_msgs.msg import String
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from navigator_common import Robot  # noqa: E402
+from navigator_common import ELEVATOR, STAIRS, Latest, Robot  # noqa: E402
 
-ELEVATOR = (5.0, 11.0, 7.5, 13.5)       # way -5005, levels 1;2 (osmag frame)
-STAIRS = (2.0, 11.0, 5.0, 18.0)         # way -5004, levels 1;2: never used with ~level_change_areas [elevator]
 OFFICE_201 = (12.5, 13.0, 0.0)          # level 2, x 11..14, y 11..15
-
-
-class Latest(object):
-    def __init__(self, topic):
-        self.value = None
-        rospy.Subscriber(topic, String, self._cb, queue_size=5)
-
-    def _cb(self, msg):
-        self.value = msg.data
-
-    def wait_for(self, want, timeout):
-        end = rospy.Time.now() + rospy.Duration(timeout)
-        while rospy.Time.now() < end and self.value != want:
-            rospy.sleep(0.1)
-        return self.value
 
 
 class SimLevelChangeTest(unittest.TestCase):

@@ -9,6 +9,8 @@ b. "find the lectern": this level's response nodes first, then CHANGING_LEVEL: t
    is found in the seminar room on level 2.
 """
 import math
+import os
+import sys
 import threading
 import time
 import unittest
@@ -18,27 +20,12 @@ import rospy
 import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from std_msgs.msg import String
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from navigator_common import ELEVATOR, STAIRS, Latest  # noqa: E402
 
 NAME = 'sim_search_levels_rostest'
 SUCCESS, PREEMPTED = 0, 5          # FindObject.action
-ELEVATOR = (5.0, 11.0, 7.5, 13.5)       # way -5005, levels 1;2 (osmag frame)
-STAIRS = (2.0, 11.0, 5.0, 18.0)         # way -5004: never used with ~level_change_areas [elevator]
-
-
-class Latest(object):
-    def __init__(self, topic):
-        self.value = None
-        rospy.Subscriber(topic, String, self._cb, queue_size=5)
-
-    def _cb(self, msg):
-        self.value = msg.data
-
-    def wait_for(self, want, timeout):
-        end = time.monotonic() + timeout
-        while time.monotonic() < end and self.value != want and not rospy.is_shutdown():
-            time.sleep(0.1)
-        return self.value
 
 
 class SimSearchLevels(unittest.TestCase):
@@ -63,7 +50,6 @@ class SimSearchLevels(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        import os
         for p in (cls.obs_file, cls.obs_file + '.history'):
             if os.path.exists(p) and not os.path.isdir(p):
                 os.remove(p)
