@@ -99,8 +99,9 @@ private:
   void loadMapFile();
   void onLevel(const std_msgs::String::ConstPtr& msg);
   void onMapVersion(const std_msgs::String::ConstPtr& msg);  // osmag/map_version: reload map + observations
-  /// The map file merged with ~observations_file (when it exists), or nullptr with `*error` set.
-  std::shared_ptr<osmag::Map> readMap(std::string* error) const;
+  /// The map file merged with ~observations_file (when it exists) and its passage graph; false with `*error` set.
+  bool readMap(std::shared_ptr<osmag::Map>* map, std::unique_ptr<nav::RouteGraph>* graph, std::string* error) const;
+  std::string inputStamp() const;  // mtime and size of the map file and the observations file
   void renderLevel(const std::string& level);
   void renderLevelLocked(const std::string& level);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
@@ -179,8 +180,8 @@ private:
   std::mutex mu_;
   std::shared_ptr<osmag::Map> map_;
   std::unique_ptr<nav::RouteGraph> graph_;
-  std::unique_ptr<nav::RouteGraph> retired_graph_;  // the graph before a reload, until the planners are rebound
   std::string observations_file_, map_version_topic_, map_version_;  // the lifelong map (~observations_file)
+  std::string loaded_stamp_;  // inputStamp() of the files map_ was read from: a version of the same files is no reload
   ros::Subscriber version_sub_;
   std::string level_, grid_frame_;
   std::atomic<bool> grid_ok_{false};

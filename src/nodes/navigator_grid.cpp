@@ -2,6 +2,7 @@
 // (clouds, scans -> the OctoMap overlay) and ~clear_obstacles. See navigator.h.
 #include "navigator.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #ifdef OSMAG_HAVE_RASTERIZER
@@ -13,64 +14,68 @@ namespace osmag_navigator
 {
 
 // ------------------------------------------------------------------------------------------ map and level
-std::shared_ptr<osmag::Map> Navigator::readMap(std::string* error) const
+bool Navigator::readMap(std::shared_ptr<osmag::Map>* map, std::unique_ptr<nav::RouteGraph>* graph,
+                        std::string* error) const
 {
-  if (observations_file_.empty() || access(observations_file_.c_str(), F_OK) != 0)
-    return osmag::ros_helpers::loadMapFile(osmag_file_, error);
   try
   {
-    return std::make_shared<osmag::Map>(osmag::loadMapWithObservations(osmag_file_, observations_file_));
+    if (observations_file_.empty() || access(observations_file_.c_str(), F_OK) != 0)
+      *map = osmag::ros_helpers::loadMapFile(osmag_file_, error);
+    else
+      *map = std::make_shared<osmag::Map>(osmag::loadMapWithObservations(osmag_file_, observations_file_));
+    if (*map)
+      graph->reset(new nav::RouteGraph(nav::routeGraphFromMap(**map)));
   }
   catch (const std::exception& e)
   {
     *error = e.what();
+    map->reset();
   }
-  return nullptr;
+  return *map != nullptr;
+}
+
+std::string Navigator::inputStamp() const
+{
+  std::string out;
+  for (const std::string& path : {osmag_file_, observations_file_})
+  {
+    struct stat st;
+    out += path.empty() || stat(path.c_str(), &st) != 0
+               ? std::string("-;")
+               : std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + ":" +
+                     std::to_string(st.st_size) + ";";
+  }
+  return out;
 }
 
 void Navigator::loadMapFile()
 {
   std::string error;
-  map_ = readMap(&error);
-  if (!map_)
+  loaded_stamp_ = inputStamp();
+  if (!readMap(&map_, &graph_, &error))
   {
     ROS_ERROR("osmag_navigator: cannot load ~osmag_file: %s (planning without the passage graph)", error.c_str());
     graph_.reset();
     return;
   }
-  try
-  {
-    graph_.reset(new nav::RouteGraph(nav::routeGraphFromMap(*map_)));
-    ROS_INFO("osmag_navigator: %s: %zu areas, %zu doors, %zu semantic nodes", osmag_file_.c_str(),
-             graph_->areas.size(), graph_->doors.size(), graph_->targets.size());
-  }
-  catch (const std::exception& e)
-  {
-    ROS_ERROR("osmag_navigator: %s: no passage graph: %s (planning without it)", osmag_file_.c_str(), e.what());
-    map_.reset();
-    graph_.reset();
-  }
+  ROS_INFO("osmag_navigator: %s: %zu areas, %zu doors, %zu semantic nodes", osmag_file_.c_str(),
+           graph_->areas.size(), graph_->doors.size(), graph_->targets.size());
 }
 
 void Navigator::onMapVersion(const std_msgs::String::ConstPtr& msg)
 {
   if (msg->data == map_version_)
     return;
-  std::string error;
-  const std::shared_ptr<osmag::Map> m = readMap(&error);  // outside the lock: goals go on meanwhile
-  std::unique_ptr<nav::RouteGraph> g;
-  if (m)
+  const std::string stamp = inputStamp();
+  if (stamp == loaded_stamp_)
   {
-    try
-    {
-      g.reset(new nav::RouteGraph(nav::routeGraphFromMap(*m)));
-    }
-    catch (const std::exception& e)
-    {
-      error = osmag_file_ + ": " + e.what();
-    }
+    map_version_ = msg->data;  // the files this map was loaded from (the first version after start-up)
+    return;
   }
-  if (!g)
+  std::string error;
+  std::shared_ptr<osmag::Map> m;
+  std::unique_ptr<nav::RouteGraph> g;
+  if (!readMap(&m, &g, &error))  // outside the lock: goals go on meanwhile
   {
     ROS_ERROR("osmag_navigator: map version %s: %s (the previous map stays)", msg->data.substr(0, 12).c_str(),
               error.c_str());
@@ -78,12 +83,11 @@ void Navigator::onMapVersion(const std_msgs::String::ConstPtr& msg)
   }
   std::lock_guard<std::mutex> lock(mu_);
   map_version_ = msg->data;
+  loaded_stamp_ = stamp;
   map_ = m;
-  retired_graph_ = std::move(graph_);
-  graph_ = std::move(g);
+  g.swap(graph_);  // the old graph lives on in g until the planners are rebound
   if (grid_ok_)
     bindPlanners();  // the approach planner and the route use the moved nodes from now on
-  retired_graph_.reset();
   ROS_INFO("osmag_navigator: map version %s (%s): %zu semantic nodes", map_version_.substr(0, 12).c_str(),
            observations_file_.c_str(), graph_->targets.size());
 }
