@@ -61,15 +61,16 @@ class CostOrder(object):
         self.calls = 0
 
     def _lengths(self, start: t.Pose2D, items: List[Candidate], level: str) -> None:
+        here = [c for c in items if c.visit.node.on_level(level)]
         other = [c for c in items if not c.visit.node.on_level(level)]
         if other:       # another level: straight line + level_change_cost_m (the planner plans this level only)
             for c, d in zip(other, self.fallback.lengths(start, [c.pose for c in other], level,
                                                          [_level_of(c.visit.node, level) for c in other])):
                 c.length = float(d)
-            items = [c for c in items if c not in other]
-            if not items:
+            if not here:
                 self.calls += 1
                 return
+        items = here
         goals = [c.pose for c in items]
         levels = [_level_of(c.visit.node, level) for c in items]
         out = None
