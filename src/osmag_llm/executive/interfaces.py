@@ -12,15 +12,17 @@ Only ``Retriever.retrieve``, ``Approacher.approach``, ``Navigator.navigate`` and
 implemented; every other method has a working default, so an implementation written for the first executive
 (one answer, rank order) still runs unchanged.
 """
+import logging
 import math
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
 from osmag_llm.map.levels import same_level
 
-from .types import Answer, DetectResult, NavResult, Pose2D, ResponseNode
+from .types import Answer, DetectResult, NavResult, Pose2D, Preempted, ResponseNode
 
 StopFn = Callable[[], bool]
+log = logging.getLogger('osmag_llm.executive')
 LookHint = Optional[Tuple[str, Tuple[float, float, float]]]     # (frame_id, (x, y, z)) or None
 UNREACHABLE = -1.0
 
@@ -137,6 +139,29 @@ class EuclideanPathLengths(PathLengths):
                 d += self.level_change_m
             out.append(d)
         return out
+
+
+def lengths_or_straight(primary: Optional[PathLengths], fallback: PathLengths, start: Pose2D,
+                        goals: Sequence[Pose2D], start_level: str = '', goal_levels: Optional[Sequence[str]] = None,
+                        timeout_s: float = 5.0, what: str = 'the cost order') -> List[float]:
+    """The planner's (``primary``) lengths, or ``fallback``'s when there is none or it fails; the failure is said
+    once per ``primary`` object (its ``fallback_logged``).  Preempted passes through."""
+    if primary is not None:
+        try:
+            out = [float(d) for d in primary.lengths(start, goals, start_level, goal_levels, timeout_s)]
+            if len(out) != len(goals):
+                raise ValueError('%d lengths for %d goals' % (len(out), len(goals)))
+            return out
+        except Preempted:
+            raise
+        except Exception as exc:  # noqa: BLE001 - any failure of the service: straight lines, logged once
+            if not getattr(primary, 'fallback_logged', False):
+                log.warning('executive: path lengths unavailable (%s): Euclidean distances for %s', exc, what)
+                try:
+                    primary.fallback_logged = True
+                except AttributeError:
+                    pass
+    return [float(d) for d in fallback.lengths(start, goals, start_level, goal_levels)]
 
 
 class Detector(object):

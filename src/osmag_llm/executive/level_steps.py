@@ -21,7 +21,7 @@ from osmag_llm.level_change.connectors import (DEFAULT_LEVEL_CHANGE_AREAS, OUTCO
 from osmag_llm.map.levels import on_level, same_level
 
 from . import types as t
-from .interfaces import PathLengths, StopFn
+from .interfaces import EuclideanPathLengths, PathLengths, StopFn, lengths_or_straight
 
 log = logging.getLogger('osmag_llm.executive')
 NO_RESULT = -1      # the action ended without a result (rejected, lost): the message has its state
@@ -74,7 +74,6 @@ class LevelChanger(object):
         self.level_wait_s, self.server_wait_s, self.recheck_s = float(level_wait_s), server_wait_s, recheck_s
         self.frame_id, self.clock, self.sleep, self.poll_s, self.on_level = frame_id, clock, sleep, poll_s, on_level
         self._server = None     # (checked at, reachable)
-        self._fallback_logged = False
 
     # ------------------------------------------------------------------ availability
     def _server_missing(self, fresh: bool = False) -> str:
@@ -111,22 +110,8 @@ class LevelChanger(object):
                           'connector', a.label()) for a, (x, y) in zip(cands, points)]
         if start is None:
             return cands[0], poses[0], 0.0
-        lengths = None
-        if self.path_lengths is not None:
-            try:
-                lengths = [float(d) for d in self.path_lengths.lengths(start, poses, '', None, timeout_s)]
-                if len(lengths) != len(poses):
-                    raise ValueError('%d lengths for %d goals' % (len(lengths), len(poses)))
-            except t.Preempted:
-                raise
-            except Exception as exc:  # noqa: BLE001 - no planner answer: straight lines, logged once
-                if not self._fallback_logged:
-                    log.warning('executive: path lengths to the level connectors unavailable (%s): straight lines',
-                                exc)
-                    self._fallback_logged = True
-                lengths = None
-        if lengths is None:
-            lengths = [math.hypot(p.x - start.x, p.y - start.y) for p in poses]
+        lengths = lengths_or_straight(self.path_lengths, EuclideanPathLengths(), start, poses, timeout_s=timeout_s,
+                                      what='the level connectors')
         ok = [(d, i) for i, d in enumerate(lengths) if d >= 0]
         if not ok:
             raise _Fail('no planned path to a level connector (%s)' % ', '.join(a.label() for a in cands))

@@ -9,13 +9,11 @@ from where the robot stands keeps the travel short.  A room is finished before t
 another level than the robot's is not asked of the planner (it plans on the current level's grid only and would
 answer unreachable): its length is the straight line plus ``level_change_cost_m``.
 """
-import logging
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from . import types as t
-from .interfaces import EuclideanPathLengths, PathLengths
+from .interfaces import EuclideanPathLengths, PathLengths, lengths_or_straight
 
-log = logging.getLogger('osmag_llm.executive')
 
 
 class Candidate(object):
@@ -73,25 +71,7 @@ class CostOrder(object):
         items = here
         goals = [c.pose for c in items]
         levels = [_level_of(c.visit.node, level) for c in items]
-        out = None
-        if self.primary is not None:
-            try:
-                out = list(self.primary.lengths(start, goals, level, levels, self.timeout_s))
-                if len(out) != len(goals):
-                    raise ValueError('%d lengths for %d goals' % (len(out), len(goals)))
-            except t.Preempted:
-                raise
-            except Exception as exc:  # noqa: BLE001 - any failure of the service: straight lines, logged once
-                if not getattr(self.primary, 'fallback_logged', False):     # once per PathLengths object
-                    log.warning('executive: path lengths unavailable (%s): Euclidean distances for the cost order',
-                                exc)
-                    try:
-                        self.primary.fallback_logged = True
-                    except AttributeError:
-                        pass
-                out = None
-        if out is None:
-            out = self.fallback.lengths(start, goals, level, levels)
+        out = lengths_or_straight(self.primary, self.fallback, start, goals, level, levels, self.timeout_s)
         self.calls += 1
         for c, d in zip(items, out):
             c.length = float(d)
