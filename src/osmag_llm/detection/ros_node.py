@@ -18,30 +18,13 @@ from osmag_llm.detection.result import DetectionResult
 from osmag_llm.detection.search import DetectionSearch
 from osmag_llm.detection.verifier import Verifier, create_verifier
 from osmag_llm.resources import find_resource
+from osmag_llm.ros_logging import RosLogHandler
 
 from .ros_camera import SyncedCamera
 from .ros_conversions import image_msg, result_msg
 from .ros_ground_truth import VisibleObjectsClient
 from .ros_head import FailingHead, make_head
 from .ros_tf import Tf2Transformer
-
-
-class RosLogHandler(logging.Handler):
-    """Forwards the ROS-free core's ``logging`` records (logger ``osmag_llm``) to rosout."""
-
-    def emit(self, record):
-        try:
-            msg = self.format(record)
-        except Exception:  # noqa: BLE001
-            return
-        if record.levelno >= logging.ERROR:
-            rospy.logerr(msg)
-        elif record.levelno >= logging.WARNING:
-            rospy.logwarn(msg)
-        elif record.levelno >= logging.INFO:
-            rospy.loginfo(msg)
-        else:
-            rospy.logdebug(msg)
 
 
 class FailingDetector(Detector):

@@ -16,6 +16,7 @@ import time
 import rospy
 
 from osmag_llm.pose import quaternion_from_yaw, yaw_of
+from osmag_llm.ros_logging import RosLogHandler
 
 from ..monitoring.colors import status_rgb
 from . import types as t
@@ -32,17 +33,6 @@ CURRENT_COLOR = status_rgb('current')    # node states: the one colour scheme (d
 
 class _Fatal(Exception):
     pass
-
-
-class RosLogHandler(logging.Handler):
-    def emit(self, record):
-        try:
-            msg = self.format(record)
-        except Exception:  # noqa: BLE001
-            return
-        (rospy.logerr if record.levelno >= logging.ERROR else
-         rospy.logwarn if record.levelno >= logging.WARNING else
-         rospy.loginfo if record.levelno >= logging.INFO else rospy.logdebug)(msg)
 
 
 def node_msg(n):
