@@ -16,12 +16,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "extent_index.h"
 #include "raster_primitives.h"
 
 namespace osmag
 {
 using raster::CarveBox;
 using raster::Edge;
+using raster::ExtentIndex;
 using raster::contains;
 using raster::drawWall;
 using raster::fillCarve;
@@ -39,6 +41,10 @@ struct Rasterizer::Scratch
   std::vector<Extent> area_ext;    // bounding boxes of the areas
   std::vector<Edge> near;          // edges near one passage
   std::vector<const CarveBox*> skip;
+  ExtentIndex areas;               // area_ext, for the passages' nearby edges and probes
+  ExtentIndex carves;              // the carve boxes, for the wall pass
+  std::vector<Extent> carve_ext;
+  std::vector<uint32_t> hits;      // a query's candidates
 };
 
 Rasterizer::Rasterizer(const RenderOptions& options) : options_(options), scratch_(new Scratch) {}
@@ -104,6 +110,8 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
   area_ext.resize(input.areas.size());
   for (std::size_t k = 0; k < input.areas.size(); ++k)
     area_ext[k] = polyExtent(input.areas[k].polygon);
+  sc.areas.build(area_ext);
+  std::vector<uint32_t>& hits = sc.hits;
   std::vector<Edge>& near = sc.near;
   for (std::size_t k = 0; k < input.passages.size(); ++k)
   {
@@ -131,7 +139,8 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
     reach.add(p.b);
     reach = grow(reach, dmax + clear + r);
     near.clear();
-    for (std::size_t q = 0; q < input.areas.size(); ++q)
+    sc.areas.query(reach, &hits);
+    for (const uint32_t q : hits)
     {
       if (!overlaps(area_ext[q], reach))
         continue;
@@ -148,8 +157,9 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
       {
         const Point q(m.x + sg * d * c.nx, m.y + sg * d * c.ny);
         bool inside = false;
-        for (std::size_t t = 0; t < input.areas.size() && !inside; ++t)
-          inside = contains(area_ext[t], q) && osmag::pointInPolygon(q, input.areas[t].polygon);
+        sc.areas.query(q, &hits);
+        for (std::size_t j = 0; j < hits.size() && !inside; ++j)
+          inside = contains(area_ext[hits[j]], q) && osmag::pointInPolygon(q, input.areas[hits[j]].polygon);
         if (!inside)
           continue;
         bool is_clear = true;
@@ -190,6 +200,10 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
   // a wall ACROSS a door (a perpendicular wall meeting its end) is kept.
   const double sin_tol = std::sin(std::max(0.0, std::min(90.0, options_.parallel_tolerance_deg)) * kPi / 180.0);
   std::vector<const CarveBox*>& skip = sc.skip;
+  sc.carve_ext.resize(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k)
+    sc.carve_ext[k] = boxes[k].box;
+  sc.carves.build(sc.carve_ext);
   for (const RenderArea& a : input.areas)
   {
     const Polygon& poly = a.polygon;
@@ -209,8 +223,10 @@ void Rasterizer::render(const RenderInput& input, const GridSpec& spec, Grid* ou
         eb = grow(eb, std::max(h, r));
         const double ex = p1.x - p0.x, ey = p1.y - p0.y;
         const double el = std::hypot(ex, ey);
-        for (const CarveBox& c : boxes)
+        sc.carves.query(eb, &hits);
+        for (const uint32_t j : hits)
         {
+          const CarveBox& c = boxes[j];
           if (!overlaps(eb, c.box))
             continue;
           const bool parallel = el > 0.0 && std::fabs(ex * c.uy - ey * c.ux) <= sin_tol * el;
