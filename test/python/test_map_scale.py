@@ -35,3 +35,40 @@ def test_cpp_door_graph_memory_is_linear(tmp_path):
     assert row[3:5] == ["4001", "4000"], row    # areas, passages
     maxrss_kb = int(row[-2])
     assert maxrss_kb < 150 * 1024, row
+
+
+def test_loading_pauses_the_cyclic_gc_and_restores_it(tmp_path):
+    """Loading makes millions of objects on a large map and no cycles: every full collection walked all of them
+    (1.1 s of a 3.7 s build at 50,000 rooms).  No collection runs during a load (without the pause: hundreds here); the caller's gc state comes back,
+    also after a refused map."""
+    import gc
+    from osmag_llm.map import MapError, load_map
+    p = tmp_path / "corridor.osm"
+    p.write_text(corridor_map(3000))
+    runs = []
+
+    def count(phase, info):
+        if phase == "start":
+            runs.append(info["generation"])
+    gc.callbacks.append(count)
+    try:
+        assert gc.isenabled()
+        m = load_map(str(p))
+        during = list(runs)      # at most the one the first allocation after re-enabling starts
+        assert len(m.areas) == 3001 and len(during) <= 1 and 2 not in during, during
+        assert gc.isenabled()
+        gc.disable()
+        load_map(str(p))
+        assert not gc.isenabled()
+        gc.enable()
+        bad = tmp_path / "bad.osm"
+        bad.write_text("<osm><node id='1' lat='x' lon='0'/></osm>")
+        try:
+            load_map(str(bad))
+            raise AssertionError("a bad lat must be refused")
+        except MapError:
+            pass
+        assert gc.isenabled()
+    finally:
+        gc.callbacks.remove(count)
+        gc.enable()

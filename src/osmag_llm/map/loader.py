@@ -6,6 +6,8 @@ Conventions (docs/osmag_map_model.md; the C++ model implements the same):
 - an element without ``level`` inherits its parent's (passages: their areas'), else ``"0"``;
 - semantic nodes belong to the room their ``osmAG:parent`` names, else the smallest area containing them.
 """
+import contextlib
+import gc
 import hashlib
 import math
 from typing import Dict, List, Optional
@@ -32,12 +34,27 @@ PROJECTED_XY = ("has projected x/y (UTM metres) instead of lat/lon: a file of th
 
 def load_map(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> OsmagMap:
     """Load an osmAG file.  Raises :class:`MapError` for unusable input; untidy input gives ``map.warnings``."""
-    tree, data = read_osm_file(path, max_bytes)
-    return build_map(tree, path, data)
+    with _no_gc():
+        tree, data = read_osm_file(path, max_bytes)
+        return build_map(tree, path, data)
 
 
 def load_map_bytes(data: bytes, path: str = "<bytes>") -> OsmagMap:
-    return build_map(parse_osm_bytes(data, path), path, data)
+    with _no_gc():
+        return build_map(parse_osm_bytes(data, path), path, data)
+
+
+@contextlib.contextmanager
+def _no_gc():
+    """The cyclic garbage collector paused while a map is built: loading makes millions of objects and no cycles
+    to collect, and every full collection walks all of them (a 50,000-room map: 1.1 s of a 3.7 s build)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def _tags(el) -> Dict[str, str]:
