@@ -252,6 +252,10 @@ public:
       const std::string* uri = lookup("");
       out->name = uri && !uri->empty() ? "{" + *uri + "}" + local : local;
     }
+    size_t n_attrs = 0;
+    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
+      ++n_attrs;
+    out->attrs.reserve(n_attrs);
     for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
     {
       const char* n = a->Name();
@@ -277,6 +281,10 @@ public:
                          path_, out->line);
       out->attrs.emplace_back(full, decodeAttr(a->Value()));
     }
+    size_t n_children = 0;
+    for (const tinyxml2::XMLElement* c = el->FirstChildElement(); c; c = c->NextSiblingElement())
+      ++n_children;
+    out->children.reserve(n_children);  // no moves of converted subtrees while the list grows
     for (const tinyxml2::XMLElement* c = el->FirstChildElement(); c; c = c->NextSiblingElement())
     {
       out->children.emplace_back();

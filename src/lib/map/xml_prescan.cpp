@@ -3,6 +3,8 @@
 // (src/osmag_llm/map/xml_io.py), and writes the text tinyxml2 parses.  parseXml (xml_io.cpp) runs it.
 #include "xml_prescan.h"
 
+#include <cstring>
+
 #include <set>
 
 #include "xml_io.h"
@@ -28,6 +30,8 @@ bool validXmlChar(unsigned long v)
 /// Undo the pre-scan's escapes in an attribute value after XML's white-space normalisation of literal ones.
 std::string decodeAttr(const char* v)
 {
+  if (!std::strpbrk(v, "\t\n\r\xEE"))
+    return std::string(v);  // nothing to undo or normalise: most values (one copy instead of a char at a time)
   std::string out;
   for (const char* p = v; *p; ++p)
   {
