@@ -84,6 +84,26 @@ def test_scores_and_summary_by_hand():
     assert [m.q.query for m in rep.misses()] == ["sink", "sink on floor 2", "pillow", "stapler"]
 
 
+def test_fallbacks_and_invalid_ids_are_counted_per_query_and_kind():
+    """An LLM answer that fell back, or whose raw output named ids not in the map, is visible in the report."""
+    class Llm(FakeRetriever):
+        def retrieve(self, query, max_rooms=0):
+            res = FakeRetriever.retrieve(self, query, max_rooms)
+            if query == "kettle":
+                res.invalid_ids, res.fallback_used = 2, True
+            if query == "sink":
+                res.invalid_ids = 1
+            return res
+    rep = evaluate_retrieval(Llm(ANSWERS), QUERIES, ks=(1,))
+    by_q = {d["query"]: d for d in rep.to_dict()["queries"]}
+    assert by_q["kettle"]["invalid_ids"] == 2 and by_q["kettle"]["fallback_used"] is True
+    assert by_q["pillow"]["invalid_ids"] == 0 and by_q["pillow"]["fallback_used"] is False
+    s = rep.summary
+    assert (s["static"]["invalid_ids"], s["static"]["fallbacks"]) == (3, 1)
+    assert (s["unmapped"]["invalid_ids"], s["unmapped"]["fallbacks"]) == (0, 0)
+    assert (s["all"]["invalid_ids"], s["all"]["fallbacks"]) == (3, 1)
+
+
 def test_reports():
     rep = evaluate_retrieval(FakeRetriever(ANSWERS), QUERIES, ks=(1, 3), meta={"map": "x.osm"})
     md = report_markdown(rep)

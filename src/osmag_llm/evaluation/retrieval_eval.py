@@ -5,7 +5,8 @@
     rep.summary["static"]["first_room"]      # first-room accuracy of the static queries
 
 A query whose retrieval does not succeed (BAD_QUERY, BACKEND_ERROR, NO_MATCH) counts as a miss (no rooms), and is
-listed in ``errors``.  The metrics are those of :mod:`.metrics`; a constrained query with a ``level`` needs the room
+listed in ``errors``; per kind the summary also counts answers that came from the fallback and the invalid ids in an
+LLM's raw answers.  The metrics are those of :mod:`.metrics`; a constrained query with a ``level`` needs the room
 on that level.  The node-level hit is not defined for ``unmapped`` queries (no node can name the object) nor for
 ``relocated`` ones (no node names it where it is now) and is left out of their mean; for ``relocated`` queries
 ``stale_hit`` says whether the answer holds one of the query's ``stale`` nodes (it trusted the out-of-date map).
@@ -25,7 +26,7 @@ class QueryScore(object):
 
     def __init__(self, q: Query, rooms: List[str], rank: Optional[int], node_hit: Optional[bool],
                  first_node: str = "", outcome: str = "SUCCESS", message: str = "", backend: str = "",
-                 fallback_used: bool = False, latency_s: float = 0.0):
+                 fallback_used: bool = False, latency_s: float = 0.0, invalid_ids: int = 0):
         self.q = q
         self.rooms = rooms
         self.rank = rank
@@ -36,6 +37,7 @@ class QueryScore(object):
         self.backend = backend
         self.fallback_used = fallback_used
         self.latency_s = latency_s
+        self.invalid_ids = invalid_ids   # ids in an LLM's raw answers not in the map / not in their room
         self.stale_hit = None  # type: Optional[bool]
 
     @property
@@ -47,7 +49,7 @@ class QueryScore(object):
         d.update({"returned_rooms": self.rooms, "rank": self.rank, "node_hit": self.node_hit,
                   "first_node": self.first_node, "outcome": self.outcome, "message": self.message,
                   "backend": self.backend, "fallback_used": self.fallback_used,
-                  "latency_s": round(self.latency_s, 6)})
+                  "latency_s": round(self.latency_s, 6), "invalid_ids": self.invalid_ids})
         if self.stale_hit is not None:
             d["stale_hit"] = self.stale_hit
         return d
@@ -72,7 +74,7 @@ def score_result(q: Query, res) -> QueryScore:
         n = res.nodes[0]
         first = "%s: %s %s" % (n.room_name, n.kind, n.label if len(n.label) <= 60 else n.label[:57] + "...")
     sc = QueryScore(q, [r for r, _ in ranked], rank, hit, first, res.outcome_name, res.message, res.backend,
-                    res.fallback_used, res.latency_s)
+                    res.fallback_used, res.latency_s, res.invalid_ids)
     if q.stale:
         sc.stale_hit = ok and any(n.node_id in q.stale for n in res.nodes)
     return sc
@@ -92,6 +94,8 @@ def summarise(scores: Sequence[QueryScore], ks: Sequence[int]) -> Dict[str, Dict
                "mrr": metrics.mean_reciprocal_rank(ranks),
                "node_n": len(nh), "node_hit": (sum(1.0 for h in nh if h) / len(nh)) if nh else None,
                "errors": sum(1 for s in g if s.outcome != "SUCCESS"),
+               "fallbacks": sum(1 for s in g if s.fallback_used),
+               "invalid_ids": sum(s.invalid_ids for s in g),
                "latency_mean_s": sum(s.latency_s for s in g) / len(g)}
         st = [s.stale_hit for s in g if s.stale_hit is not None]
         if st:
