@@ -2,8 +2,8 @@
 
 Run by ``make test-llm`` (tools/test_llm.sh starts the server and sets OSMAG_LLM_BASE_URL); never by ``make test``.
 Asserts the protocol, not the model's wisdom: every answer schema-valid (no fallback), 0 invalid ids in the raw
-outputs over >= 20 queries, usage fields present, ``osmag eval`` and the timeout reservation against the real
-server.  Timings, tokens and the first-room rate are written to $OSMAG_LLM_REPORT and printed.
+outputs over >= 20 queries, usage fields present, ``osmag eval`` on the demo map and on a generated benchmark of a real
+building (two-stage), and the timeout reservation against the real server.  Timings, tokens and the first-room rate are written to $OSMAG_LLM_REPORT and printed.
 """
 import json
 import os
@@ -21,6 +21,9 @@ DEMO = os.path.join(REPO, "maps", "demo_building.osm")
 DEMO_Q = os.path.join(REPO, "maps", "demo_building_queries.json")
 URL = os.environ.get("OSMAG_LLM_BASE_URL", "")
 N = int(os.environ.get("OSMAG_LLM_QUERIES", "20"))
+BENCH_N = int(os.environ.get("OSMAG_LLM_BENCH_QUERIES", "8"))
+SHANGHAITECH = os.path.join(REPO, "..", "shared", "maps", "shanghaitech_d2_1_2F_3F.osm")
+OSMAG = [sys.executable, os.path.join(REPO, "scripts", "osmag")]
 REPORT = {}
 
 pytestmark = pytest.mark.skipif(not URL, reason="OSMAG_LLM_BASE_URL not set: run make test-llm")
@@ -130,6 +133,64 @@ def test_osmag_eval_cli(tmp_path):
     assert out.exists() and json.loads(out.read_text())
 
 
+@pytest.fixture(scope="module")
+def bench_dir(tmp_path_factory):
+    """A semantic benchmark generated from the real ShanghaiTech map (seed 11), else (no ../shared) from a synthetic
+    40-room building: a map the prompt examples were not written for."""
+    d = tmp_path_factory.mktemp("bench")
+    src = SHANGHAITECH
+    if not os.path.exists(src):
+        src = str(d / "synthetic.osm")
+        subprocess.run([sys.executable, os.path.join(REPO, "bench", "make_bench_map.py"), src, "--rooms", "40",
+                        "--levels", "2", "--seed", "0"], check=True, capture_output=True)
+    out = d / "b"
+    subprocess.run(OSMAG + ["benchmark", "make", src, "--seed", "11", "--out", str(out), "-q"], check=True,
+                   capture_output=True)
+    return str(out)
+
+
+def test_generated_benchmark_osmag_eval_two_stage(bench_dir, tmp_path):
+    """osmag eval of a generated benchmark through the real server, two-stage (the one-stage prompt of a real
+    building's semantic map does not fit the 8192-token context): stage 1 answers room ids, stage 2 that room's node
+    ids, both constrained by the schema; every answer schema-valid without the fallback, 0 invalid ids."""
+    queries = pick(json.load(open(os.path.join(bench_dir, "queries.json"), encoding="utf-8")), BENCH_N)
+    qf = tmp_path / "q.json"
+    qf.write_text(json.dumps(queries))
+    cfg = tmp_path / "llm.yaml"
+    import yaml
+    cfg.write_text(yaml.safe_dump(settings(mode="two_stage")))
+    out = tmp_path / "eval.json"
+    t0 = time.monotonic()
+    p = subprocess.run(OSMAG + ["eval", os.path.join(bench_dir, "map.osm"), str(qf), "--config", str(cfg), "--json",
+                                str(out)], capture_output=True, text=True, timeout=3600)
+    wall = time.monotonic() - t0
+    assert p.returncode == 0, p.stderr[-2000:]
+    rep = json.loads(out.read_text())
+    rows = rep["queries"]
+    for r in rows:
+        print("  %-45s %-14s %-22s inv=%d in=%d out=%d %.1f s%s" % (
+            r["query"][:45], r["kind"], (r["returned_rooms"] or [""])[0][:22], r["invalid_ids"], r["tokens_in"],
+            r["tokens_out"], r["latency_s"], " FALLBACK" if r["fallback_used"] else ""))
+    lat = sorted(r["latency_s"] for r in rows)
+    a = rep["summary"]["all"]
+    REPORT["benchmark_two_stage"] = {
+        "map": os.path.basename(os.path.realpath(SHANGHAITECH)) if os.path.exists(SHANGHAITECH) else "synthetic 40",
+        "seed": 11, "queries": len(rows), "errors": a["errors"], "fallbacks": a["fallbacks"],
+        "invalid_ids": a["invalid_ids"], "first_room_count": a["first_room_count"],
+        "by_kind": {k: v["first_room_count"] for k, v in rep["summary"].items() if k != "all"},
+        "tokens_in": sum(r["tokens_in"] for r in rows), "tokens_out": sum(r["tokens_out"] for r in rows),
+        "latency_median_s": round(lat[len(lat) // 2], 1), "latency_max_s": round(lat[-1], 1),
+        "wall_s": round(wall, 1)}
+    _write_report()
+    s = REPORT["benchmark_two_stage"]
+    print("\n[real LLM, generated benchmark] %s" % json.dumps(s))
+    assert len(rows) == len(queries) >= min(BENCH_N, 8)
+    assert a["errors"] == 0 and a["fallbacks"] == 0, [r for r in rows
+                                                      if r["fallback_used"] or r["outcome"] != "SUCCESS"]
+    assert a["invalid_ids"] == 0, [r for r in rows if r["invalid_ids"]]
+    assert all(r["tokens_in"] > 0 and r["tokens_out"] > 0 for r in rows)   # the server's usage fields
+
+
 def test_timeout_reserved_for_fallback():
     """A whole-request timeout far below what the model needs: the answer comes from the fallback in time."""
     r = Retriever(DEMO, RetrievalConfig.from_dict(settings(fallback_reserve_s=1.0)))
@@ -167,7 +228,7 @@ def test_retrieval_service_node():
             except OSError:
                 time.sleep(0.3)
         chat = settings()["chat"]
-        params = ["_map_file:=%s" % DEMO, "_backend:=openai", "_mode:=one_stage", "_max_rooms:=1",
+        params = ["_osmag_file:=%s" % DEMO, "_backend:=openai", "_mode:=one_stage", "_max_rooms:=1",
                   "_max_nodes_per_room:=1", "_max_output_tokens:=120", "_cache_dir:=none", "_response_cache:=false",
                   "_request_timeout_s:=300.0", "_fallback_reserve_s:=5.0", "_chat:=%s" % json.dumps(chat)]
         node = subprocess.Popen(["/usr/bin/python3", os.path.join(REPO, "scripts", "retrieval_server")] + params,

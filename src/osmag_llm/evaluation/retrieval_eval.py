@@ -26,7 +26,8 @@ class QueryScore(object):
 
     def __init__(self, q: Query, rooms: List[str], rank: Optional[int], node_hit: Optional[bool],
                  first_node: str = "", outcome: str = "SUCCESS", message: str = "", backend: str = "",
-                 fallback_used: bool = False, latency_s: float = 0.0, invalid_ids: int = 0):
+                 fallback_used: bool = False, latency_s: float = 0.0, invalid_ids: int = 0, tokens_in: int = 0,
+                 tokens_out: int = 0):
         self.q = q
         self.rooms = rooms
         self.rank = rank
@@ -38,6 +39,8 @@ class QueryScore(object):
         self.fallback_used = fallback_used
         self.latency_s = latency_s
         self.invalid_ids = invalid_ids   # ids in an LLM's raw answers not in the map / not in their room
+        self.tokens_in = tokens_in       # the LLM server's usage (0: offline, or a cached answer)
+        self.tokens_out = tokens_out
         self.stale_hit = None  # type: Optional[bool]
 
     @property
@@ -49,7 +52,8 @@ class QueryScore(object):
         d.update({"returned_rooms": self.rooms, "rank": self.rank, "node_hit": self.node_hit,
                   "first_node": self.first_node, "outcome": self.outcome, "message": self.message,
                   "backend": self.backend, "fallback_used": self.fallback_used,
-                  "latency_s": round(self.latency_s, 6), "invalid_ids": self.invalid_ids})
+                  "latency_s": round(self.latency_s, 6), "invalid_ids": self.invalid_ids,
+                  "tokens_in": self.tokens_in, "tokens_out": self.tokens_out})
         if self.stale_hit is not None:
             d["stale_hit"] = self.stale_hit
         return d
@@ -74,7 +78,7 @@ def score_result(q: Query, res) -> QueryScore:
         n = res.nodes[0]
         first = "%s: %s %s" % (n.room_name, n.kind, n.label if len(n.label) <= 60 else n.label[:57] + "...")
     sc = QueryScore(q, [r for r, _ in ranked], rank, hit, first, res.outcome_name, res.message, res.backend,
-                    res.fallback_used, res.latency_s, res.invalid_ids)
+                    res.fallback_used, res.latency_s, res.invalid_ids, res.tokens_in, res.tokens_out)
     if q.stale:
         sc.stale_hit = ok and any(n.node_id in q.stale for n in res.nodes)
     return sc
