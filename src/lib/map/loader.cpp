@@ -39,6 +39,9 @@ const char* const kProjectedXY =
 double MapBuilder::coord(const XmlElement& el, const char* attr, double lo, double hi)
 {
   const std::string* raw = el.get(attr);
+  double v;
+  if (raw && py::parseFloat(*raw, &v) && std::isfinite(v) && v >= lo && v <= hi)
+    return v;  // the common case: no element label built
   const std::string* id = el.get("id");
   const std::string elabel = "node " + (id ? *id : std::string("?"));
   if (!raw)
@@ -47,13 +50,10 @@ double MapBuilder::coord(const XmlElement& el, const char* attr, double lo, doub
       fail(kProjectedXY, el.line, elabel);
     fail(std::string("missing ") + attr, el.line, elabel);
   }
-  double v;
   if (!py::parseFloat(*raw, &v))
     fail(std::string(attr) + " '" + *raw + "' is not a number", el.line, elabel);
-  if (!std::isfinite(v) || v < lo || v > hi)
-    fail(std::string(attr) + " " + *raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
-         el.line, elabel);
-  return v;
+  fail(std::string(attr) + " " + *raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
+       el.line, elabel);
 }
 
 bool MapBuilder::floatTag(const Tags& tags, const char* key, const std::string& element, int line, double* out)

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <map>
+#include <cstddef>
+#include <utility>
 
 #include "pycompat.h"
 
@@ -73,65 +74,81 @@ std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& req
 
 std::vector<std::string> assignStableIds(const std::vector<StableIdRequest>& req, uint64_t (*hash)(const std::string&))
 {
-  // unique (prefix, key) pairs, sorted
-  std::vector<std::pair<std::string, std::string>> unique;
-  unique.reserve(req.size());
-  for (const StableIdRequest& r : req)
-    unique.emplace_back(r.prefix, r.key);
-  std::sort(unique.begin(), unique.end());
-  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-  const size_t n = unique.size();
+  // the requests in (prefix, key) order, stable: each run of equal pairs is one unique key, its requests in
+  // request order (sorts of indices and flat vectors instead of maps of vectors: a 50,000-room map has 50,000 keys)
+  const size_t m = req.size();
+  std::vector<size_t> by_key(m);
+  for (size_t e = 0; e < m; ++e)
+    by_key[e] = e;
+  auto pairLess = [&](size_t a, size_t b) {
+    const int c = req[a].prefix.compare(req[b].prefix);
+    return c != 0 ? c < 0 : req[a].key < req[b].key;
+  };
+  std::stable_sort(by_key.begin(), by_key.end(), pairLess);
+  std::vector<size_t> run_start;  // per unique key: its first position in by_key
+  for (size_t k = 0; k < m; ++k)
+    if (k == 0 || pairLess(by_key[k - 1], by_key[k]))
+      run_start.push_back(k);
+  const size_t n = run_start.size();
+  run_start.push_back(m);
   std::vector<std::string> full(n);
   std::vector<size_t> digits(n, 6);
   char buf[32];
   for (size_t i = 0; i < n; ++i)
   {
-    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(hash(unique[i].second)));
+    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(hash(req[by_key[run_start[i]]].key)));
     full[i] = buf;
   }
-  auto idOf = [&](size_t i) { return unique[i].first + full[i].substr(0, digits[i]); };
+  auto prefixOf = [&](size_t i) -> const std::string& { return req[by_key[run_start[i]]].prefix; };
   // Distinct keys whose displayed ids clash get one more digit, until no clash is left.  Two distinct keys with
   // the same 64-bit hash would never stop growing in Python (a hang): here they stop at 16 digits and are told
-  // apart by "-2", "-3", ... in key order.
+  // apart by "~2", "~3", ... in key order.
   std::vector<std::string> base(n);
+  std::vector<std::pair<std::string, size_t>> shown(n);  // (displayed id, unique key), sorted: clashes are runs
   while (true)
   {
-    std::map<std::string, std::vector<size_t>> groups;
     for (size_t i = 0; i < n; ++i)
-      groups[idOf(i)].push_back(i);
+      shown[i] = std::make_pair(prefixOf(i) + full[i].substr(0, digits[i]), i);
+    std::sort(shown.begin(), shown.end());
     bool grew = false;
-    for (auto& g : groups)
-      if (g.second.size() > 1)
-        for (size_t i : g.second)
-          if (digits[i] < 16)
+    for (size_t a = 0, b; a < n; a = b)
+    {
+      for (b = a + 1; b < n && shown[b].first == shown[a].first; ++b)
+      {
+      }
+      if (b - a > 1)
+        for (size_t k = a; k < b; ++k)
+          if (digits[shown[k].second] < 16)
           {
-            ++digits[i];
+            ++digits[shown[k].second];
             grew = true;
           }
+    }
     if (!grew)
     {
-      for (auto& g : groups)
-        for (size_t k = 0; k < g.second.size(); ++k)
-          base[g.second[k]] = k == 0 ? g.first : g.first + "~" + std::to_string(k + 1);
+      for (size_t a = 0, b; a < n; a = b)
+      {
+        for (b = a + 1; b < n && shown[b].first == shown[a].first; ++b)
+        {
+        }
+        for (size_t k = a; k < b; ++k)  // within a clash, in key order (the sort's second member)
+          base[shown[k].second] = k == a ? shown[a].first : shown[a].first + "~" + std::to_string(k - a + 1);
+      }
       break;
     }
   }
   // elements with the same (prefix, key): the base id, then "-2", "-3", ... in element id order
-  std::vector<std::string> out(req.size());
-  std::map<size_t, std::vector<size_t>> members;
-  for (size_t e = 0; e < req.size(); ++e)
+  std::vector<std::string> out(m);
+  std::vector<size_t> order;
+  for (size_t u = 0; u < n; ++u)
   {
-    const size_t u = static_cast<size_t>(
-        std::lower_bound(unique.begin(), unique.end(), std::make_pair(req[e].prefix, req[e].key)) - unique.begin());
-    members[u].push_back(e);
-  }
-  for (auto& g : members)
-  {
-    std::vector<size_t> order(g.second);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return elementIdLess(req[a].element_id, req[b].element_id); });
+    order.assign(by_key.begin() + static_cast<std::ptrdiff_t>(run_start[u]),
+                 by_key.begin() + static_cast<std::ptrdiff_t>(run_start[u + 1]));
+    if (order.size() > 1)
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return elementIdLess(req[a].element_id, req[b].element_id); });
     for (size_t k = 0; k < order.size(); ++k)
-      out[order[k]] = k == 0 ? base[g.first] : base[g.first] + "-" + std::to_string(k + 1);
+      out[order[k]] = k == 0 ? base[u] : base[u] + "-" + std::to_string(k + 1);
   }
   return out;
 }
