@@ -121,6 +121,27 @@ TEST(ExtentIndex, EmptyAndDegenerateInputs)
   EXPECT_EQ(exact, (std::vector<uint32_t>{10, 11, 12}));
 }
 
+TEST(ExtentIndex, NestedBoxesCoveringTheMapFallBackToTheScanInBoundedMemory)
+{
+  // 3,000 concentric boxes (areas nested inside each other): bucket lists would hold ~9 M entries
+  std::vector<Extent> nested;
+  for (int i = 0; i < 3000; ++i)
+    nested.push_back(box(-3000.0 + i, -3000.0 + i, 3000.0 - i, 3000.0 - i));
+  ExtentIndex ix;
+  ix.build(nested);
+  EXPECT_EQ(ix.listed(), 0u);
+  for (const Extent& q : {box(0, 0, 1, 1), box(2500, 2500, 2600, 2600), box(-2999.5, 0, -2999.5, 0)})
+    EXPECT_EQ(indexed(ix, nested, q), scan(nested, q));
+  // 3,000 rooms side by side: indexed, a few entries each
+  std::vector<Extent> rooms;
+  for (int i = 0; i < 3000; ++i)
+    rooms.push_back(box((i % 60) * 5.0, (i / 60) * 5.0, (i % 60) * 5.0 + 4.5, (i / 60) * 5.0 + 4.5));
+  ix.build(rooms);
+  EXPECT_GT(ix.listed(), 0u);
+  EXPECT_LE(ix.listed(), 16u * rooms.size());
+  EXPECT_EQ(indexed(ix, rooms, box(12.0, 12.0, 13.0, 13.0)), scan(rooms, box(12.0, 12.0, 13.0, 13.0)));
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

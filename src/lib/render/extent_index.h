@@ -5,7 +5,8 @@
 // ascending order and without duplicates, a superset of the items whose box overlaps the query box (closed boxes,
 // as raster::overlaps): the callers keep their exact test, so the index changes only how many items they test,
 // never which ones pass or in what order. Items with an empty box are never returned (they overlap nothing); items
-// or queries with non-finite coordinates fall back to every item.
+// or queries with non-finite coordinates fall back to every item, and so does every query when the bucket lists
+// would exceed 16 entries per item (boxes that each cover much of the map): the plain scan, in bounded memory.
 //
 // Why: the rasterizer's passage carving and wall pass tested every passage against every area and every wall edge
 // against every carve box, quadratic in the map (50,000 rooms: 25,000 x 25,000 per level, seconds of a render).
@@ -60,16 +61,35 @@ public:
                    1e-9});
     nx_ = std::max(1, static_cast<int>(std::min(1e6, std::ceil(w / s_))));
     ny_ = std::max(1, static_cast<int>(std::min(1e6, std::ceil(h / s_))));
+    // the lists' total size first: many boxes that each cover much of the map (e.g. hundreds of thousands of nested
+    // areas) would make it quadratic, and then every item is a candidate of every query instead (the plain scan)
+    size_t total = 0;
+    for (size_t i = 0; i < n_; ++i)
+    {
+      const Extent& e = items[i];
+      if (e.empty() || !finite(e))
+        continue;
+      int bx0, by0, bx1, by1;
+      range(e, &bx0, &by0, &bx1, &by1);
+      total += static_cast<size_t>(bx1 - bx0 + 1) * static_cast<size_t>(by1 - by0 + 1);
+    }
+    if (total > 16 * boxed + (size_t(1) << 20))
+    {
+      nx_ = ny_ = 0;
+      for (size_t i = 0; i < n_; ++i)
+        if (!items[i].empty() && finite(items[i]))
+          wild_.push_back(static_cast<uint32_t>(i));
+      std::sort(wild_.begin(), wild_.end());
+      return;
+    }
     // counting pass, then the lists (compressed rows: bucket b's items are list_[start_[b] .. start_[b + 1]))
     start_.assign(static_cast<size_t>(nx_) * static_cast<size_t>(ny_) + 1, 0);
+    list_.resize(total);
     for (int pass = 0; pass < 2; ++pass)
     {
       if (pass == 1)
-      {
         for (size_t b = 1; b < start_.size(); ++b)
           start_[b] += start_[b - 1];
-        list_.resize(start_.back());
-      }
       for (size_t i = 0; i < n_; ++i)
       {
         const Extent& e = items[i];
@@ -135,6 +155,9 @@ public:
     e.add(p);
     query(e, out);
   }
+
+  /// Bucket entries held (0 when every query scans: see above).
+  size_t listed() const { return nx_ > 0 ? list_.size() : 0; }
 
 private:
   static bool finite(const Extent& e)

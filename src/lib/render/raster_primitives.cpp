@@ -214,6 +214,11 @@ void fillCarve(const CarveBox& c, const GridSpec& g, int8_t value, std::vector<i
 
 /// Draws segment a-b as a wall (centres within h, plus every cell whose closed square it touches) with `value`,
 /// except the cells whose centre is inside one of `skip` (the carve boxes opening this edge).
+namespace
+{
+constexpr double kRowMargin = 1e-6;  // m
+}  // namespace
+
 void drawWall(const Point& a, const Point& b, double h, const GridSpec& g, int8_t value,
               const std::vector<const CarveBox*>& skip, std::vector<int8_t>& data)
 {
@@ -247,6 +252,8 @@ void drawWall(const Point& a, const Point& b, double h, const GridSpec& g, int8_
     {
       if (nc >= 8)
         break;
+      if (yc < c->box.min_y - kRowMargin || yc > c->box.max_y + kRowMargin)
+        continue;  // the row misses the box (its bounding box, with a margin far above rounding): empty anyway
       carve_rows[nc] = c->row(yc);
       int c0, c1;
       if (centresIn(g, carve_rows[nc].lo, carve_rows[nc].hi, &c0, &c1))
