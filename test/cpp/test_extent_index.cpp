@@ -123,7 +123,7 @@ TEST(ExtentIndex, EmptyAndDegenerateInputs)
 
 TEST(ExtentIndex, NestedBoxesCoveringTheMapFallBackToTheScanInBoundedMemory)
 {
-  // 3,000 concentric boxes (areas nested inside each other): bucket lists would hold ~9 M entries
+  // 3,000 concentric boxes (areas nested inside each other): bucket lists would hold ~3 M entries
   std::vector<Extent> nested;
   for (int i = 0; i < 3000; ++i)
     nested.push_back(box(-3000.0 + i, -3000.0 + i, 3000.0 - i, 3000.0 - i));
@@ -140,6 +140,21 @@ TEST(ExtentIndex, NestedBoxesCoveringTheMapFallBackToTheScanInBoundedMemory)
   EXPECT_GT(ix.listed(), 0u);
   EXPECT_LE(ix.listed(), 16u * rooms.size());
   EXPECT_EQ(indexed(ix, rooms, box(12.0, 12.0, 13.0, 13.0)), scan(rooms, box(12.0, 12.0, 13.0, 13.0)));
+}
+
+TEST(ExtentIndex, FiniteBoxesWhoseSpreadOverflowsADoubleAreScanned)
+{
+  // |x| near 1e308: the width of their union is inf (it used to make the bucket size inf and an index NaN)
+  const std::vector<Extent> far = {box(-1e308, 0, -1e308, 1), box(1e308, 0, 1e308, 1), box(0, 0, 1, 1)};
+  ExtentIndex ix;
+  ix.build(far);
+  EXPECT_EQ(ix.listed(), 0u);
+  EXPECT_EQ(indexed(ix, far, box(1e308, 0.5, 1e308, 0.5)), (std::vector<uint32_t>{1}));
+  EXPECT_EQ(indexed(ix, far, box(0.5, 0.5, 0.5, 0.5)), (std::vector<uint32_t>{2}));
+  // zero height and an overflowing width
+  const std::vector<Extent> flat = {box(-1e308, 0, -1e308, 0), box(1e308, 0, 1e308, 0)};
+  ix.build(flat);
+  EXPECT_EQ(indexed(ix, flat, box(-1e308, 0, -1e308, 0)), (std::vector<uint32_t>{0}));
 }
 
 int main(int argc, char** argv)

@@ -6,7 +6,8 @@
 // as raster::overlaps): the callers keep their exact test, so the index changes only how many items they test,
 // never which ones pass or in what order. Items with an empty box are never returned (they overlap nothing); items
 // or queries with non-finite coordinates fall back to every item, and so does every query when the bucket lists
-// would exceed 16 entries per item (boxes that each cover much of the map): the plain scan, in bounded memory.
+// would exceed 16 entries per item plus 2^20 (boxes that each cover much of the map) or the boxes' spread overflows
+// a double: the plain scan, in bounded memory.
 //
 // Why: the rasterizer's passage carving and wall pass tested every passage against every area and every wall edge
 // against every carve box, quadratic in the map (50,000 rooms: 25,000 x 25,000 per level, seconds of a render).
@@ -59,6 +60,11 @@ public:
     const double w = all.width(), h = all.height();
     s_ = std::max({std::sqrt(w * h / static_cast<double>(boxed)), std::max(w, h) / static_cast<double>(boxed),
                    1e-9});
+    if (!std::isfinite(w) || !std::isfinite(h) || !std::isfinite(w * h) || !std::isfinite(s_))
+    {
+      scanAll(items);  // finite boxes whose spread overflows a double (|x| near 1e308): no bucket arithmetic
+      return;
+    }
     nx_ = std::max(1, static_cast<int>(std::min(1e6, std::ceil(w / s_))));
     ny_ = std::max(1, static_cast<int>(std::min(1e6, std::ceil(h / s_))));
     // the lists' total size first: many boxes that each cover much of the map (e.g. hundreds of thousands of nested
@@ -75,11 +81,7 @@ public:
     }
     if (total > 16 * boxed + (size_t(1) << 20))
     {
-      nx_ = ny_ = 0;
-      for (size_t i = 0; i < n_; ++i)
-        if (!items[i].empty() && finite(items[i]))
-          wild_.push_back(static_cast<uint32_t>(i));
-      std::sort(wild_.begin(), wild_.end());
+      scanAll(items);
       return;
     }
     // counting pass, then the lists (compressed rows: bucket b's items are list_[start_[b] .. start_[b + 1]))
@@ -160,6 +162,15 @@ public:
   size_t listed() const { return nx_ > 0 ? list_.size() : 0; }
 
 private:
+  /// Every non-empty item becomes a candidate of every query (the plain scan).
+  void scanAll(const std::vector<Extent>& items)
+  {
+    nx_ = ny_ = 0;
+    for (size_t i = 0; i < n_; ++i)
+      if (!items[i].empty() && finite(items[i]))
+        wild_.push_back(static_cast<uint32_t>(i));
+    std::sort(wild_.begin(), wild_.end());
+  }
   static bool finite(const Extent& e)
   {
     return std::isfinite(e.min_x) && std::isfinite(e.min_y) && std::isfinite(e.max_x) && std::isfinite(e.max_y);

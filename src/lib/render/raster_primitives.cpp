@@ -212,13 +212,18 @@ void fillCarve(const CarveBox& c, const GridSpec& g, int8_t value, std::vector<i
   }
 }
 
-/// Draws segment a-b as a wall (centres within h, plus every cell whose closed square it touches) with `value`,
-/// except the cells whose centre is inside one of `skip` (the carve boxes opening this edge).
 namespace
 {
-constexpr double kRowMargin = 1e-6;  // m
+/// A row this far outside a carve box's bounding box misses the box: 1 um, plus a relative part far above the
+/// rounding of CarveBox::row (about 1e-16 of the coordinates' magnitude).
+double rowMargin(double yc, const CarveBox& c)
+{
+  return 1e-6 + 1e-9 * (std::fabs(yc) + std::fabs(c.box.min_x) + std::fabs(c.box.max_x));
+}
 }  // namespace
 
+/// Draws segment a-b as a wall (centres within h, plus every cell whose closed square it touches) with `value`,
+/// except the cells whose centre is inside one of `skip` (the carve boxes opening this edge).
 void drawWall(const Point& a, const Point& b, double h, const GridSpec& g, int8_t value,
               const std::vector<const CarveBox*>& skip, std::vector<int8_t>& data)
 {
@@ -252,7 +257,7 @@ void drawWall(const Point& a, const Point& b, double h, const GridSpec& g, int8_
     {
       if (nc >= 8)
         break;
-      if (yc < c->box.min_y - kRowMargin || yc > c->box.max_y + kRowMargin)
+      if (yc < c->box.min_y - rowMargin(yc, *c) || yc > c->box.max_y + rowMargin(yc, *c))
         continue;  // the row misses the box (its bounding box, with a margin far above rounding): empty anyway
       carve_rows[nc] = c->row(yc);
       int c0, c1;

@@ -78,7 +78,8 @@ def score_result(q: Query, res) -> QueryScore:
         n = res.nodes[0]
         first = "%s: %s %s" % (n.room_name, n.kind, n.label if len(n.label) <= 60 else n.label[:57] + "...")
     sc = QueryScore(q, [r for r, _ in ranked], rank, hit, first, res.outcome_name, res.message, res.backend,
-                    res.fallback_used, res.latency_s, res.invalid_ids, res.tokens_in, res.tokens_out)
+                    res.fallback_used, res.latency_s, getattr(res, "invalid_ids", 0), getattr(res, "tokens_in", 0),
+                    getattr(res, "tokens_out", 0))
     if q.stale:
         sc.stale_hit = ok and any(n.node_id in q.stale for n in res.nodes)
     return sc
