@@ -52,8 +52,10 @@ def test_deep_tree_retriever_does_not_raise(tmp_path):
         f.write(nested_map(DEEP, deepest_first=False))
     from osmag_llm.retrieval.config import RetrievalConfig
     from osmag_llm.retrieval.retriever import Retriever
+    # port 9 refuses at once; the request's time bound also covers building the body (the one-stage prompt of 5,000
+    # nested areas), which took over 0.5 s on a slow host: 5 s keeps "cannot reach" the only possible failure
     cfg = RetrievalConfig.from_dict({"backend": "openai", "fallback": False, "response_cache": False,
-                                     "chat": {"base_url": "http://127.0.0.1:9/v1", "timeout_s": 0.5,
+                                     "chat": {"base_url": "http://127.0.0.1:9/v1", "timeout_s": 5.0,
                                               "max_retries": 0}})
     for mode in ("one_stage", "two_stage"):
         res = Retriever(load_map(deep_map), cfg).retrieve("a cup", mode=mode)
