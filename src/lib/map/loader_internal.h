@@ -104,6 +104,8 @@ private:
   int inferParent(size_t child) const;
   std::vector<int> wallCandidates(const Passage& p) const;
   std::vector<int> sideAreas(const Passage& p) const;
+  /// The smallest area containing p on the first of `levels` that has one (any level when `levels` is empty).
+  int areaOnLevels(const Point& p, const std::vector<std::string>& levels) const;
   void resolvePassages();
   // loader.py
   void inheritAreaLevels();

@@ -242,20 +242,7 @@ std::vector<int> MapBuilder::sideAreas(const Passage& p) const
     for (double d : kSideProbes)
     {
       const Point q(mid.x + sgn * d * nx, mid.y + sgn * d * ny);
-      int hit = -1;
-      if (lv.empty())
-      {
-        hit = m_.areaAt(q);
-      }
-      else
-      {
-        for (const std::string& level : lv)
-        {
-          hit = m_.areaAt(q, level);
-          if (hit >= 0)
-            break;
-        }
-      }
+      const int hit = areaOnLevels(q, lv);
       if (hit >= 0)
       {
         if (std::find(out.begin(), out.end(), hit) == out.end())
@@ -265,6 +252,19 @@ std::vector<int> MapBuilder::sideAreas(const Passage& p) const
     }
   }
   return out;
+}
+
+int MapBuilder::areaOnLevels(const Point& p, const std::vector<std::string>& levels) const
+{
+  if (levels.empty())
+    return m_.areaAt(p);
+  for (const std::string& level : levels)
+  {
+    const int hit = m_.areaAt(p, level);
+    if (hit >= 0)
+      return hit;
+  }
+  return -1;
 }
 
 void MapBuilder::resolvePassages()

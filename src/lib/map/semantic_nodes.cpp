@@ -108,20 +108,7 @@ void MapBuilder::semanticNodes()
     }
     else
     {
-      int cand = -1;
-      if (levels.empty())
-      {
-        cand = m_.areaAt(p);
-      }
-      else
-      {
-        for (const std::string& lv : levels)
-        {
-          cand = m_.areaAt(p, lv);
-          if (cand >= 0)
-            break;
-        }
-      }
+      const int cand = areaOnLevels(p, levels);
       if (cand >= 0)
       {
         if (!parent_raw.empty())

@@ -70,15 +70,9 @@ public:
     // the lists' total size first: many boxes that each cover much of the map (e.g. hundreds of thousands of nested
     // areas) would make it quadratic, and then every item is a candidate of every query instead (the plain scan)
     size_t total = 0;
-    for (size_t i = 0; i < n_; ++i)
-    {
-      const Extent& e = items[i];
-      if (e.empty() || !finite(e))
-        continue;
-      int bx0, by0, bx1, by1;
-      range(e, &bx0, &by0, &bx1, &by1);
+    forEachRange(items, [&](size_t, int bx0, int by0, int bx1, int by1) {
       total += static_cast<size_t>(bx1 - bx0 + 1) * static_cast<size_t>(by1 - by0 + 1);
-    }
+    });
     if (total > 16 * boxed + (size_t(1) << 20))
     {
       scanAll(items);
@@ -92,13 +86,7 @@ public:
       if (pass == 1)
         for (size_t b = 1; b < start_.size(); ++b)
           start_[b] += start_[b - 1];
-      for (size_t i = 0; i < n_; ++i)
-      {
-        const Extent& e = items[i];
-        if (e.empty() || !finite(e))
-          continue;
-        int bx0, by0, bx1, by1;
-        range(e, &bx0, &by0, &bx1, &by1);
+      forEachRange(items, [&](size_t i, int bx0, int by0, int bx1, int by1) {
         for (int by = by0; by <= by1; ++by)
           for (int bx = bx0; bx <= bx1; ++bx)
           {
@@ -108,7 +96,7 @@ public:
             else
               list_[start_[b]++] = static_cast<uint32_t>(i);
           }
-      }
+      });
     }
     // the second pass advanced every start to the next bucket's: shift back
     for (size_t b = start_.size() - 1; b > 0; --b)
@@ -170,6 +158,20 @@ private:
       if (!items[i].empty() && finite(items[i]))
         wild_.push_back(static_cast<uint32_t>(i));
     std::sort(wild_.begin(), wild_.end());
+  }
+  /// fn(item, bucket range) for every item with a finite, non-empty box.
+  template <class Fn>
+  void forEachRange(const std::vector<Extent>& items, Fn fn) const
+  {
+    for (size_t i = 0; i < n_; ++i)
+    {
+      const Extent& e = items[i];
+      if (e.empty() || !finite(e))
+        continue;
+      int bx0, by0, bx1, by1;
+      range(e, &bx0, &by0, &bx1, &by1);
+      fn(i, bx0, by0, bx1, by1);
+    }
   }
   static bool finite(const Extent& e)
   {
