@@ -13,7 +13,7 @@ from test_map_agreement import DUMP, needs_cpp
 
 
 def test_references_by_name_are_lookups():
-    m = OsmagMap(path="<synthetic>", origin_lat=0.0, origin_lon=0.0, origin_source="root", tree=None)
+    m = OsmagMap(path="<synthetic>", origin_lat=0.0, origin_lon=0.0, origin_source="root")
     n = 20000
     for i in range(n):
         m.areas[str(i)] = Area(id=str(i), name="room %d" % i, level_raw="1", levels=["1"], area_type="room",

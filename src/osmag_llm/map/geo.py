@@ -4,7 +4,7 @@ Matches GeographicLib's ``LocalCartesian`` (used by the C++ model) with every he
 to ECEF on the ellipsoid and rotated into east/north/up at the origin; the up component is dropped.
 """
 import math
-from typing import Tuple
+from typing import List, Tuple
 
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
@@ -55,6 +55,23 @@ class LocalTangentPlane:
     def forward(self, lat: float, lon: float) -> Tuple[float, float]:
         e, n, _ = self._enu(lat, lon)
         return e, n
+
+    def forward_many(self, lat_lon: List[Tuple[float, float]]) -> List[Tuple[float, float]]:
+        """``[forward(lat, lon) for lat, lon in lat_lon]`` with the same arithmetic in one loop (a map's nodes)."""
+        sin, cos, sqrt, rad = math.sin, math.cos, math.sqrt, math.radians
+        ox, oy, oz = self._origin
+        sl, cl, sp, cp = self._slam, self._clam, self._sphi, self._cphi
+        a, e2 = WGS84_A, WGS84_E2
+        out = []
+        for lat, lon in lat_lon:
+            phi, lam = rad(lat), rad(lon)
+            sphi, cphi = sin(phi), cos(phi)
+            n = a / sqrt(1.0 - e2 * sphi * sphi)
+            dx = n * cphi * cos(lam) - ox
+            dy = n * cphi * sin(lam) - oy
+            dz = n * (1.0 - e2) * sphi - oz
+            out.append((-sl * dx + cl * dy, -sp * cl * dx - sp * sl * dy + cp * dz))
+        return out
 
     def inverse(self, x: float, y: float) -> Tuple[float, float]:
         """(x, y) in metres -> (lat, lon) of the point on the ellipsoid whose forward() is (x, y) (< 0.1 mm)."""

@@ -23,7 +23,8 @@ from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVE
                     OsmagMap, Passage, SemanticNode)
 from .resolve import describe_failure, resolve_parents, resolve_passages, resolve_ref
 from .stable_id import area_key, assign_ids, node_key
-from .xml_io import DEFAULT_MAX_BYTES, parse_osm_bytes, read_osm_file
+from .records import NodeRec, Records, records_from_tree, stream_records
+from .xml_io import DEFAULT_MAX_BYTES, check_osm_bytes, parse_osm_bytes, read_osm_bytes
 
 
 # One clear error for maps with projected coordinates (the C++ loader says the same: kProjectedXY).
@@ -34,14 +35,24 @@ PROJECTED_XY = ("has projected x/y (UTM metres) instead of lat/lon: a file of th
 
 def load_map(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> OsmagMap:
     """Load an osmAG file.  Raises :class:`MapError` for unusable input; untidy input gives ``map.warnings``."""
-    with _no_gc():
-        tree, data = read_osm_file(path, max_bytes)
-        return build_map(tree, path, data)
+    return load_map_bytes(read_osm_bytes(path, max_bytes), path)
 
 
 def load_map_bytes(data: bytes, path: str = "<bytes>") -> OsmagMap:
+    """The map of a file's bytes, read by streaming (:func:`.records.stream_records`); its ``tree`` is parsed on
+    first use.  Input the streaming reader leaves to the whole-tree reader is parsed whole (same errors)."""
     with _no_gc():
-        return build_map(parse_osm_bytes(data, path), path, data)
+        check_osm_bytes(data, path)
+        recs = stream_records(data, path)
+        if recs is None:
+            return build_map(parse_osm_bytes(data, path), path, data)
+        return _build(recs, path, data, None)
+
+
+def build_map(tree, path: str, data: bytes = b"") -> OsmagMap:
+    """The map of a parsed tree (e.g. one merged with observations); ``m.tree`` is that tree."""
+    with _no_gc():
+        return _build(records_from_tree(tree), path, data, tree)
 
 
 @contextlib.contextmanager
@@ -57,30 +68,17 @@ def _no_gc():
             gc.enable()
 
 
-def _tags(el) -> Dict[str, str]:
-    out = {}  # type: Dict[str, str]
-    if not len(el):      # most nodes have no children: skip the search
-        return out
-    for t in el.iterchildren("tag"):
-        k = t.get("k")
-        if k is not None:
-            out[k] = t.get("v", "")
-    return out
-
-
-def _coord(el, attr: str, lo: float, hi: float, path: str) -> float:
-    raw = el.get(attr)
-    eid = el.get("id", "?")
+def _coord(rec: NodeRec, raw: Optional[str], attr: str, lo: float, hi: float, path: str) -> float:
     if raw is None:
-        if el.get("lat") is None and el.get("lon") is None and el.get("x") is not None and el.get("y") is not None:
-            raise MapError(PROJECTED_XY, path, el.sourceline, "node %s" % eid)
-        raise MapError("missing %s" % attr, path, el.sourceline, "node %s" % eid)
+        if rec.lat is None and rec.lon is None and rec.xy:
+            raise MapError(PROJECTED_XY, path, rec.line, "node %s" % rec.id)
+        raise MapError("missing %s" % attr, path, rec.line, "node %s" % rec.id)
     try:
         v = float(raw)
     except ValueError:
-        raise MapError("%s '%s' is not a number" % (attr, raw), path, el.sourceline, "node %s" % eid)
+        raise MapError("%s '%s' is not a number" % (attr, raw), path, rec.line, "node %s" % rec.id)
     if not math.isfinite(v) or v < lo or v > hi:
-        raise MapError("%s %s is out of range [%g, %g]" % (attr, raw, lo, hi), path, el.sourceline, "node %s" % eid)
+        raise MapError("%s %s is out of range [%g, %g]" % (attr, raw, lo, hi), path, rec.line, "node %s" % rec.id)
     return v
 
 
@@ -97,69 +95,72 @@ def _float_tag(m: OsmagMap, tags: Dict[str, str], key: str, element: str, line) 
     return None
 
 
-def build_map(tree, path: str, data: bytes = b"") -> OsmagMap:
-    root = tree.getroot()
-    node_els = root.findall("node")
-    way_els = root.findall("way")
-    if not node_els:
-        raise MapError("no <node> elements: not an osmAG map", path, root.sourceline, "<osm>")
+def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
+    if not recs.nodes:
+        raise MapError("no <node> elements: not an osmAG map", path, recs.root_line, "<osm>")
 
     # ---- nodes and origin -------------------------------------------------------------------------------------
     raw_nodes = []
     seen = set()
     origin_el = None
-    for el in node_els:
-        nid = el.get("id")
+    for rec in recs.nodes:
+        nid = rec.id
         if not nid:
-            raise MapError("node without id", path, el.sourceline, "node")
+            raise MapError("node without id", path, rec.line, "node")
         if nid in seen:
-            raise MapError("duplicate node id", path, el.sourceline, "node %s" % nid)
+            raise MapError("duplicate node id", path, rec.line, "node %s" % nid)
         seen.add(nid)
-        lat = _coord(el, "lat", -90.0, 90.0, path)
-        lon = _coord(el, "lon", -180.0, 180.0, path)
-        tags = _tags(el)
-        raw_nodes.append((nid, lat, lon, tags, el.sourceline))
-        if origin_el is None and tags.get(K.NAME) == K.ROOT_NAME:
+        try:
+            lat, lon = float(rec.lat), float(rec.lon)
+            ok = -90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0      # False for NaN; inf is out of range
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:                                                    # the error, as _coord words it
+            lat = _coord(rec, rec.lat, "lat", -90.0, 90.0, path)
+            lon = _coord(rec, rec.lon, "lon", -180.0, 180.0, path)
+        raw_nodes.append((nid, lat, lon, rec.tags, rec.line))
+        if origin_el is None and rec.tags.get(K.NAME) == K.ROOT_NAME:
             origin_el = (lat, lon)
-    m = OsmagMap(path=path, origin_lat=0.0, origin_lon=0.0, origin_source="root", tree=tree,
+    m = OsmagMap(path=path, origin_lat=0.0, origin_lon=0.0, origin_source="root", _tree=tree,
+                 _tree_data=data if tree is None else b"",
                  content_hash=hashlib.sha256(data).hexdigest() if data else "")
     if origin_el is None:
         origin_el = (raw_nodes[0][1], raw_nodes[0][2])
         m.origin_source = "first_node"
         m.warnings.append(W.MapWarning(W.NO_ROOT, "no node tagged name=root; the first node (%s) is the origin"
-                                       % raw_nodes[0][0], "<osm>", root.sourceline))
+                                       % raw_nodes[0][0], "<osm>", recs.root_line))
     m.origin_lat, m.origin_lon = origin_el
     ltp = LocalTangentPlane(m.origin_lat, m.origin_lon)
-    for nid, lat, lon, tags, line in raw_nodes:
-        x, y = ltp.forward(lat, lon)
-        m.nodes[nid] = Node(nid, lat, lon, x, y, tags, line)
+    xy = ltp.forward_many([(r[1], r[2]) for r in raw_nodes])
+    nodes = m.nodes
+    for (nid, lat, lon, tags, line), (x, y) in zip(raw_nodes, xy):
+        nodes[nid] = Node(nid, lat, lon, x, y, tags, line)
 
     # ---- ways -------------------------------------------------------------------------------------------------
     referenced = set()
     way_ids = set()
-    for el in way_els:
-        wid = el.get("id")
+    for w, rec in enumerate(recs.ways):
+        wid = rec.id
         if not wid:
-            raise MapError("way without id", path, el.sourceline, "way")
+            raise MapError("way without id", path, rec.line, "way")
         if wid in way_ids:
-            raise MapError("duplicate way id", path, el.sourceline, "way %s" % wid)
+            raise MapError("duplicate way id", path, rec.line, "way %s" % wid)
         way_ids.add(wid)
-        tags = _tags(el)
-        refs = []
-        for nd in el.findall("nd"):
-            ref = nd.get("ref")
+        tags = rec.tags
+        refs = rec.refs
+        for k, ref in enumerate(refs):
             if ref not in m.nodes:
-                raise MapError("references node %s which does not exist" % ref, path, nd.sourceline,
+                raise MapError("references node %s which does not exist" % ref, path, recs.nd_line(w, k),
                                "way %s" % wid)
-            refs.append(ref)
         referenced.update(refs)
         name = tags.get(K.NAME, "")
         elabel = "way %s '%s'" % (wid, name) if name else "way %s" % wid
         wtype = tags.get(K.TYPE, "")
+        line = rec.line
         if wtype == "area":
-            _add_area(m, wid, name, elabel, refs, tags, el.sourceline, path)
+            _add_area(m, wid, name, elabel, refs, tags, line, path)
         elif wtype == "passage":
-            _add_passage(m, wid, name, elabel, refs, tags, el.sourceline, path)
+            _add_passage(m, wid, name, elabel, refs, tags, line, path)
         elif any(k.startswith(K.FURNITURE_PREFIX) for k in tags):
             pts = [(m.nodes[r].x, m.nodes[r].y) for r in refs]
             closed = len(refs) > 2 and refs[0] == refs[-1]
@@ -167,7 +168,7 @@ def build_map(tree, path: str, data: bytes = b"") -> OsmagMap:
                 pts = pts[:-1]
             m.furniture[wid] = Furniture(wid, tags.get("osmAG:furniture_name", name),
                                          tags.get("osmAG:furniture_type", ""), refs, pts, closed, tags,
-                                         tags.get(K.PARENT, ""), el.sourceline)
+                                         tags.get(K.PARENT, ""), line)
 
     for nid, node in m.nodes.items():
         if nid not in referenced and not node.tags:
@@ -271,9 +272,11 @@ def _duplicate_names(m: OsmagMap) -> None:
 
 def _area_ids(m: OsmagMap) -> None:
     keys, prefixes = {}, {}
+    nodes = m.nodes
     for a in m.areas.values():
-        lat = sum(m.nodes[n].lat for n in a.node_ids) / len(a.node_ids)
-        lon = sum(m.nodes[n].lon for n in a.node_ids) / len(a.node_ids)
+        ring = [nodes[n] for n in a.node_ids]
+        lat = sum([n.lat for n in ring]) / len(ring)       # summed in ring order (the key's digits depend on it)
+        lon = sum([n.lon for n in ring]) / len(ring)
         keys[a.id] = area_key(a.name, a.level_raw, lat, lon)
         prefixes[a.id] = "r"
     ids = assign_ids(keys, prefixes)

@@ -170,8 +170,24 @@ class OsmagMap:
     semantic_nodes: Dict[str, SemanticNode] = field(default_factory=dict)   # keyed by stable id
     warnings: list = field(default_factory=list)
     ref_stats: RefStats = field(default_factory=RefStats)
-    tree: object = None                             # the lxml ElementTree (for round-trip writing)
+    _tree: object = field(default=None, repr=False, compare=False)         # see ``tree``
+    _tree_data: bytes = field(default=b"", repr=False, compare=False)     # the bytes ``tree`` is parsed from
     content_hash: str = ""                          # sha256 of the file bytes
+
+    @property
+    def tree(self):
+        """The file's lxml ElementTree (for the editors' round-trip writing).  A map read by streaming
+        (:func:`.loader.load_map`) parses it on first use, once; ``None`` for a map built without one."""
+        if self._tree is None and self._tree_data:
+            from .xml_io import parse_osm_bytes
+            self._tree = parse_osm_bytes(self._tree_data, self.path)
+            self._tree_data = b""
+        return self._tree
+
+    @tree.setter
+    def tree(self, tree) -> None:
+        self._tree = tree
+        self._tree_data = b""
 
     # ---- queries -------------------------------------------------------------------------------------------
     def levels(self) -> List[str]:

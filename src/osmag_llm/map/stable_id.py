@@ -65,6 +65,9 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     for e in keys:
         groups.setdefault((prefixes[e], keys[e]), []).append(e)
     for u, members in groups.items():
+        if len(members) == 1:
+            out[members[0]] = base[u]
+            continue
         for n, e in enumerate(sorted(members, key=_id_order)):
             out[e] = base[u] if n == 0 else "%s-%d" % (base[u], n + 1)
     return out

@@ -15,9 +15,14 @@ from .errors import MapError
 DEFAULT_MAX_BYTES = 200 * 1024 * 1024
 
 
+def parser_options() -> dict:
+    """The one set of libxml2 options of every reader here (the tree parser and the streaming one)."""
+    return dict(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False, huge_tree=False,
+                remove_blank_text=False, remove_comments=False)
+
+
 def _parser() -> "etree.XMLParser":
-    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
-                           huge_tree=False, remove_blank_text=False, remove_comments=False)
+    return etree.XMLParser(**parser_options())
 
 
 def _refuse_doctype(data: bytes, path: str) -> None:
@@ -38,11 +43,16 @@ def _refuse_nul(data: bytes, path: str) -> None:
     raise MapError("not well-formed XML: invalid character value 0x0", path, data.count(b"\n", 0, i) + 1)
 
 
-def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
+def check_osm_bytes(data: bytes, path: str) -> None:
+    """What is refused before any parser sees the bytes: empty input, a DOCTYPE in the prolog, NUL bytes."""
     if not data.strip():
         raise MapError("empty file", path)
     _refuse_doctype(data, path)
     _refuse_nul(data, path)
+
+
+def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
+    check_osm_bytes(data, path)
     try:
         root = etree.fromstring(data, parser=_parser())
     except etree.XMLSyntaxError as e:
@@ -65,8 +75,14 @@ def parse_osm_bytes(data: bytes, path: str = "<bytes>") -> "etree._ElementTree":
 
 
 def read_osm_file(path: str, max_bytes: int = DEFAULT_MAX_BYTES):
-    """Returns (tree, raw bytes).  Only regular files are read: a FIFO, device, socket or directory is refused
-    without blocking (opened non-blocking, checked with fstat).  ``-`` is a file name like any other, not stdin."""
+    """Returns (tree, raw bytes) (see :func:`read_osm_bytes`)."""
+    data = read_osm_bytes(path, max_bytes)
+    return parse_osm_bytes(data, path), data
+
+
+def read_osm_bytes(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> bytes:
+    """The file's bytes.  Only regular files are read: a FIFO, device, socket or directory is refused without
+    blocking (opened non-blocking, checked with fstat).  ``-`` is a file name like any other, not stdin."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
@@ -86,7 +102,7 @@ def read_osm_file(path: str, max_bytes: int = DEFAULT_MAX_BYTES):
             raise MapError("cannot read file: %s" % e.strerror, path)
     if len(data) > max_bytes:
         raise MapError("file is over the limit of %d bytes (max_bytes)" % max_bytes, path)
-    return parse_osm_bytes(data, path), data
+    return data
 
 
 def _file_kind(mode: int) -> str:
