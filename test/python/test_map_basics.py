@@ -77,3 +77,42 @@ def test_align_needs_two_points():
         estimate([(0, 0)], [(1, 1)])
     with pytest.raises(ValueError):
         estimate([(0, 0), (0, 0)], [(1, 1), (2, 2)])
+
+
+def _assign_ids_reference(keys, prefixes):
+    """The plain statement of the id rule (every distinct key grows while any clash remains), for comparison."""
+    unique = sorted(set((prefixes[e], keys[e]) for e in keys))
+    full = {u: "%016x" % fnv1a64(u[1]) for u in unique}
+    digits = {u: 6 for u in unique}
+    while True:
+        seen = {}
+        for u in unique:
+            seen.setdefault(u[0] + full[u][:digits[u]], []).append(u)
+        grown = [u for us in seen.values() if len(us) > 1 for u in us if digits[u] < 16]
+        for u in grown:
+            digits[u] += 1
+        if not grown:
+            break
+    base = {u: s if n == 0 else "%s~%d" % (s, n + 1) for s, us in seen.items() for n, u in enumerate(us)}
+    out, groups = {}, {}
+    for e in keys:
+        groups.setdefault((prefixes[e], keys[e]), []).append(e)
+    for u, members in groups.items():
+        for n, e in enumerate(sorted(members, key=lambda i: (0, abs(int(i)), i))):
+            out[e] = base[u] if n == 0 else "%s-%d" % (base[u], n + 1)
+    return out
+
+
+def test_stable_ids_of_many_keys_match_the_rule():
+    """30,000 keys: dozens of six-digit clashes (birthday bound), duplicates, two prefixes."""
+    rnd = random.Random(5)
+    keys, prefixes = {}, {}
+    for i in range(30000):
+        e = str(rnd.randrange(-10 ** 6, 10 ** 6))
+        keys[e] = "object|mug %d|1|%.7f,%.7f" % (rnd.randrange(40), rnd.uniform(30, 31), rnd.uniform(121, 122))
+        if rnd.random() < 0.01:
+            keys[e] = "object|dup|1|0.0,0.0"
+        prefixes[e] = rnd.choice("ov")
+    got = assign_ids(keys, prefixes)
+    assert got == _assign_ids_reference(keys, prefixes)
+    assert len(set(got.values())) == len(got) and any(len(v) > 7 and "-" not in v for v in got.values())

@@ -4,6 +4,7 @@ Python subcommands: info, validate, strip, align, dump, retrieve.  C++ subcomman
 binaries.
 """
 import argparse
+import gc
 import json
 import os
 import sys
@@ -117,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("map", help="osmAG .osm file")
         sp.add_argument("--max-mb", type=max_mb, default=200.0,
                         help="refuse files larger than this, MB in (0, 1e6] (default 200)")
-        sp.set_defaults(fn=fn)
+        sp.set_defaults(fn=fn, loads_one_map=True)
         return sp
 
     sp = with_map("info", "levels, areas by type, passages, semantic nodes, bbox, reference resolution, warnings",
@@ -161,6 +162,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not getattr(args, "fn", None):
         parser.print_help()
         return 2
+    if getattr(args, "loads_one_map", False):
+        # One map, one answer, exit: the model holds millions of objects and no cycles, and every collection of
+        # the cyclic gc would walk them all again (0.5 s and more at 50,000 rooms; docs/hardening.md "Scale").
+        gc.disable()
     try:
         return args.fn(args)
     except MapError as e:

@@ -15,6 +15,7 @@ from .model import OsmagMap
 
 MIN_AREA_M2 = 1e-3
 CROSS_TOL = 1e-6   # m: a vertex this close to the other edge's line counts as touching, not crossing
+SMALL_RING = 8     # rings up to this many vertices test every pair of edges (two edges that cross overlap in x)
 
 
 def _side(a, b, c) -> float:
@@ -39,6 +40,12 @@ def self_intersects(poly: List[Tuple[float, float]]) -> bool:
     ranges overlap are compared (linear for room-like rings)."""
     n = len(poly)
     if n < 4:
+        return False
+    if n <= SMALL_RING:          # every non-adjacent pair: fewer tests than the sweep's set-up
+        for i in range(n - 2):
+            for j in range(i + 2, n if i else n - 1):
+                if _cross(poly[i], poly[i + 1], poly[j], poly[(j + 1) % n]):
+                    return True
         return False
     edges = []
     for i in range(n):

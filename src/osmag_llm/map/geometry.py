@@ -17,12 +17,9 @@ def signed_area(poly: Sequence[Point]) -> float:
 
 
 def polygon_area(poly: Sequence[Point]) -> float:
-    """Unsigned shoelace area."""
+    """Unsigned shoelace area (the terms summed in ring order)."""
     s = 0.0
-    n = len(poly)
-    for i in range(n):
-        x1, y1 = poly[i]
-        x2, y2 = poly[(i + 1) % n]
+    for (x1, y1), (x2, y2) in zip(poly, poly[1:] + poly[:1]):
         s += x1 * y2 - x2 * y1
     return abs(s) * 0.5
 

@@ -10,8 +10,13 @@ DEFAULT_LEVEL = "0"
 
 def split_levels(raw: str) -> List[str]:
     """``"1;2"`` -> ``["1", "2"]``; empty or blank -> ``[]``.  Order kept, duplicates dropped."""
+    if not raw:
+        return []
+    if ";" not in raw:           # one level (nearly every element): no split
+        tok = raw.strip()
+        return [tok] if tok else []
     out = []  # type: List[str]
-    for tok in (raw or "").split(";"):
+    for tok in raw.split(";"):
         tok = tok.strip()
         if tok and tok not in out:
             out.append(tok)

@@ -10,7 +10,7 @@ import contextlib
 import gc
 import hashlib
 import math
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 from . import errors as W
 from . import semantic_keys as K
@@ -82,6 +82,32 @@ def _coord(rec: NodeRec, raw: Optional[str], attr: str, lo: float, hi: float, pa
     return v
 
 
+def _node_coordinates(recs: List[NodeRec], path: str) -> Tuple[List[str], List[float], List[float]]:
+    """Node ids, latitudes and longitudes, checked: every node has an id, no id twice, lat/lon numbers in range.
+    Checked for all nodes at once; when a check fails, node by node for the first error in file order."""
+    ids = [r.id for r in recs]
+    try:
+        lats = list(map(float, [r.lat for r in recs]))
+        lons = list(map(float, [r.lon for r in recs]))
+        ok = (all(ids) and len(set(ids)) == len(ids) and -90.0 <= min(lats) and max(lats) <= 90.0
+              and -180.0 <= min(lons) and max(lons) <= 180.0
+              and not any(map(math.isnan, lats)) and not any(map(math.isnan, lons)))
+    except (TypeError, ValueError):
+        ok = False
+    if ok:
+        return ids, lats, lons
+    seen = set()
+    for rec in recs:
+        if not rec.id:
+            raise MapError("node without id", path, rec.line, "node")
+        if rec.id in seen:
+            raise MapError("duplicate node id", path, rec.line, "node %s" % rec.id)
+        seen.add(rec.id)
+        _coord(rec, rec.lat, "lat", -90.0, 90.0, path)
+        _coord(rec, rec.lon, "lon", -180.0, 180.0, path)
+    raise AssertionError("node checks disagree")        # the bulk check failed, so one node fails above
+
+
 def _float_tag(m: OsmagMap, tags: Dict[str, str], key: str, element: str, line) -> Optional[float]:
     if key not in tags:
         return None
@@ -100,45 +126,31 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
         raise MapError("no <node> elements: not an osmAG map", path, recs.root_line, "<osm>")
 
     # ---- nodes and origin -------------------------------------------------------------------------------------
-    raw_nodes = []
-    seen = set()
+    ids, lats, lons = _node_coordinates(recs.nodes, path)
     origin_el = None
-    for rec in recs.nodes:
-        nid = rec.id
-        if not nid:
-            raise MapError("node without id", path, rec.line, "node")
-        if nid in seen:
-            raise MapError("duplicate node id", path, rec.line, "node %s" % nid)
-        seen.add(nid)
-        try:
-            lat, lon = float(rec.lat), float(rec.lon)
-            ok = -90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0      # False for NaN; inf is out of range
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:                                                    # the error, as _coord words it
-            lat = _coord(rec, rec.lat, "lat", -90.0, 90.0, path)
-            lon = _coord(rec, rec.lon, "lon", -180.0, 180.0, path)
-        raw_nodes.append((nid, lat, lon, rec.tags, rec.line))
-        if origin_el is None and rec.tags.get(K.NAME) == K.ROOT_NAME:
+    for rec, lat, lon in zip(recs.nodes, lats, lons):
+        if rec.tags and rec.tags.get(K.NAME) == K.ROOT_NAME:
             origin_el = (lat, lon)
+            break
     m = OsmagMap(path=path, origin_lat=0.0, origin_lon=0.0, origin_source="root", _tree=tree,
                  _tree_data=data if tree is None else b"",
                  content_hash=hashlib.sha256(data).hexdigest() if data else "")
     if origin_el is None:
-        origin_el = (raw_nodes[0][1], raw_nodes[0][2])
+        origin_el = (lats[0], lons[0])
         m.origin_source = "first_node"
         m.warnings.append(W.MapWarning(W.NO_ROOT, "no node tagged name=root; the first node (%s) is the origin"
-                                       % raw_nodes[0][0], "<osm>", recs.root_line))
+                                       % ids[0], "<osm>", recs.root_line))
     m.origin_lat, m.origin_lon = origin_el
     ltp = LocalTangentPlane(m.origin_lat, m.origin_lon)
-    xy = ltp.forward_many([(r[1], r[2]) for r in raw_nodes])
-    nodes = m.nodes
-    for (nid, lat, lon, tags, line), (x, y) in zip(raw_nodes, xy):
-        nodes[nid] = Node(nid, lat, lon, x, y, tags, line)
+    xy = ltp.forward_many(list(zip(lats, lons)))
+    m.nodes = {rec.id: Node(rec.id, lat, lon, x, y, rec.tags, rec.line)
+               for rec, lat, lon, (x, y) in zip(recs.nodes, lats, lons, xy)}
 
     # ---- ways -------------------------------------------------------------------------------------------------
     referenced = set()
     way_ids = set()
+    nodes = m.nodes
+    has_node = nodes.__contains__
     for w, rec in enumerate(recs.ways):
         wid = rec.id
         if not wid:
@@ -148,10 +160,10 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
         way_ids.add(wid)
         tags = rec.tags
         refs = rec.refs
-        for k, ref in enumerate(refs):
-            if ref not in m.nodes:
-                raise MapError("references node %s which does not exist" % ref, path, recs.nd_line(w, k),
-                               "way %s" % wid)
+        if not all(map(has_node, refs)):
+            k = next(k for k, ref in enumerate(refs) if ref not in nodes)
+            raise MapError("references node %s which does not exist" % refs[k], path, recs.nd_line(w, k),
+                           "way %s" % wid)
         referenced.update(refs)
         name = tags.get(K.NAME, "")
         elabel = "way %s '%s'" % (wid, name) if name else "way %s" % wid
@@ -188,21 +200,21 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
 
 
 def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
-    ring = list(refs)
-    if len(ring) >= 2 and ring[0] == ring[-1]:
-        ring = ring[:-1]
-    elif ring:
-        m.warnings.append(W.MapWarning(W.UNCLOSED_RING, "area ring is not closed; closed it", elabel, line))
-    distinct = []
-    for r in ring:
-        if not distinct or distinct[-1] != r:
-            distinct.append(r)
+    if len(refs) >= 2 and refs[0] == refs[-1]:
+        ring = refs[:-1]
+    else:
+        ring = list(refs)
+        if ring:
+            m.warnings.append(W.MapWarning(W.UNCLOSED_RING, "area ring is not closed; closed it", elabel, line))
+    distinct = [r for i, r in enumerate(ring) if not i or ring[i - 1] != r]      # repeated nodes in a row: once
     if len(distinct) > 1 and distinct[0] == distinct[-1]:
         distinct.pop()
-    pts = [(m.nodes[r].x, m.nodes[r].y) for r in distinct]
+    nodes = m.nodes
+    pts = [(q.x, q.y) for q in [nodes[r] for r in distinct]]
     if len(set(pts)) < 3:
         raise MapError("area has %d distinct points, needs at least 3" % len(set(pts)), path, line, elabel)
-    a = Area(id=wid, name=name, level_raw=tags.get(K.LEVEL, "").strip(), levels=split_levels(tags.get(K.LEVEL, "")),
+    level = tags.get(K.LEVEL, "")
+    a = Area(id=wid, name=name, level_raw=level.strip(), levels=split_levels(level),
              area_type=tags.get(K.AREA_TYPE, ""), usage=tags.get(K.AREA_USAGE, ""), height=None,
              node_ids=distinct, polygon=pts, tags=tags, line=line, parent_ref=tags.get(K.PARENT, "").strip(),
              description=tags.get(K.DESCRIPTION, ""))
@@ -280,7 +292,8 @@ def _area_ids(m: OsmagMap) -> None:
         keys[a.id] = area_key(a.name, a.level_raw, lat, lon)
         prefixes[a.id] = "r"
     ids = assign_ids(keys, prefixes)
-    explicit = _explicit_ids(m, [(a.id, a.tags, a.label(), a.line) for a in m.areas.values()])
+    explicit = _explicit_ids(m, [(a.id, a.tags, a.label(), a.line) for a in m.areas.values()
+                                 if K.STABLE_ID in a.tags])
     for a in m.areas.values():
         a.sid = explicit.get(a.id, ids[a.id])
 
@@ -319,7 +332,8 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
     keys = {n.id: node_key(kind, label, n.tags.get(K.LEVEL, "").strip(), n.lat, n.lon) for n, kind, label in found}
     prefixes = {n.id: ("o" if kind == OBJECT else "v") for n, kind, _ in found}
     ids = assign_ids(keys, prefixes)
-    explicit = _explicit_ids(m, [(n.id, n.tags, "node %s" % n.id, n.line) for n, _, _ in found])
+    explicit = _explicit_ids(m, [(n.id, n.tags, "node %s" % n.id, n.line) for n, _, _ in found
+                                 if K.STABLE_ID in n.tags])
     used = set(a.sid for a in m.areas.values())
     for n, kind, label in found:
         elabel = "node %s '%s'" % (n.id, label[:40])

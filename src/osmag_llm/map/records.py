@@ -142,7 +142,11 @@ class _Target:
         self.depth -= 1
 
     def close(self):
-        return self
+        """What was read; the target lets go of it (lxml's parser context may outlive the parse in a reference
+        cycle, and with the collector paused the records would stay alive with it)."""
+        out = (self.nodes, self.ways, self.seen, self.root_tag)
+        self.nodes, self.ways, self.tags, self.refs = [], [], None, None
+        return out
 
 
 def _streamable(data: bytes) -> bool:
@@ -173,15 +177,14 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
         return None
     opts = parser_options()
     opts["resolve_entities"] = True
-    target = _Target()
     try:
-        etree.fromstring(data, etree.XMLParser(target=target, **opts))
+        raw_nodes, raw_ways, seen, root_tag = etree.fromstring(data, etree.XMLParser(target=_Target(), **opts))
     except etree.XMLSyntaxError:
         return None
-    if target.root_tag != "osm":
+    if root_tag != "osm":
         return None
     ends = [mo.end() for mo in _START_TAG.finditer(data)]
-    if len(ends) != target.seen:
+    if len(ends) != seen:
         return None
     lines = []
     line, last = 1, 0
@@ -189,8 +192,9 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
         line += data.count(b"\n", last, e)
         last = e
         lines.append(line)
-    nodes = [NodeRec(r[0], r[1], r[2], r[3], lines[r[4]], r[5]) for r in target.nodes]
-    ways = [WayRec(r[0], r[1], r[2], lines[r[3]]) for r in target.ways]
+    nodes = [NodeRec(r[0], r[1], r[2], r[3], lines[r[4]], r[5]) for r in raw_nodes]
+    ways = [WayRec(r[0], r[1], r[2], lines[r[3]]) for r in raw_ways]
+    del raw_nodes, raw_ways
     root_line = 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
 
     def nd_line(w: int, k: int) -> Optional[int]:

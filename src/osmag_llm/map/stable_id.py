@@ -38,8 +38,41 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     Distinct keys whose leading digits clash get more digits until they differ.  Elements with the very same
     key (a duplicate: same label, level and place) share the base id and get ``-2``, ``-3``, ... in element id order.
     """
-    unique = sorted(set((prefixes[e], keys[e]) for e in keys))
-    full = {u: "%016x" % fnv1a64(u[1]) for u in unique}
+    pairs = {e: (prefixes[e], keys[e]) for e in keys}
+    full = {u: "%016x" % fnv1a64(u[1]) for u in set(pairs.values())}
+    base = {}  # type: Dict[tuple, str]
+    first = {}  # type: Dict[str, List[tuple]]
+    for u, h in full.items():
+        first.setdefault(u[0] + h[:DEFAULT_DIGITS], []).append(u)
+    if len(set(len(u[0]) for u in full)) == 1:
+        # One prefix length: a key alone at six digits keeps them (a longer id never equals a shorter one), so
+        # only the crowded keys take part in the growing below.
+        crowded = []
+        for shown, us in first.items():
+            if len(us) == 1:
+                base[us[0]] = shown
+            else:
+                crowded.extend(us)
+    else:
+        crowded = list(full)
+    if crowded:
+        base.update(_grow(sorted(crowded), full))
+    out = {}  # type: Dict[str, str]
+    groups = {}  # type: Dict[tuple, List[str]]
+    for e, u in pairs.items():
+        groups.setdefault(u, []).append(e)
+    for u, members in groups.items():
+        if len(members) == 1:
+            out[members[0]] = base[u]
+            continue
+        for n, e in enumerate(sorted(members, key=_id_order)):
+            out[e] = base[u] if n == 0 else "%s-%d" % (base[u], n + 1)
+    return out
+
+
+def _grow(unique: List[tuple], full: Dict[tuple, str]) -> Dict[tuple, str]:
+    """Shown ids of distinct keys (sorted) whose leading digits clash: every key of a clash gets one more digit,
+    until none clash."""
     digits = {u: DEFAULT_DIGITS for u in unique}
     while True:
         seen = {}  # type: Dict[str, List[tuple]]
@@ -60,17 +93,7 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     for shown, us in seen.items():
         for n, u in enumerate(us):
             base[u] = shown if n == 0 else "%s~%d" % (shown, n + 1)
-    out = {}  # type: Dict[str, str]
-    groups = {}  # type: Dict[tuple, List[str]]
-    for e in keys:
-        groups.setdefault((prefixes[e], keys[e]), []).append(e)
-    for u, members in groups.items():
-        if len(members) == 1:
-            out[members[0]] = base[u]
-            continue
-        for n, e in enumerate(sorted(members, key=_id_order)):
-            out[e] = base[u] if n == 0 else "%s-%d" % (base[u], n + 1)
-    return out
+    return base
 
 
 def _id_order(eid: str):
