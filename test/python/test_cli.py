@@ -70,3 +70,22 @@ def test_native_subcommand_message_when_not_built():
         assert "not built" not in r.stderr
     else:
         assert r.returncode == 2 and "osmag_render" in r.stderr and "not built" in r.stderr
+
+
+def test_map_commands_run_without_the_cyclic_gc(capsys):
+    """`osmag info/validate/strip/dump` load one map and exit: the collector is off for them (each collection
+    re-walked a 50,000-room model for 0.5 s); other subcommands keep it."""
+    import gc
+    from osmag_llm.cli.main import main
+    demo = os.path.join(REPO, "maps", "demo_building.osm")
+    try:
+        for argv in (["info", demo], ["strip", demo], ["dump", demo], ["validate", demo]):
+            gc.enable()
+            main(argv)
+            assert not gc.isenabled(), argv
+        gc.enable()
+        main(["align", "--pair", "0", "0", "1", "1", "--pair", "1", "0", "2", "1"])
+        assert gc.isenabled()
+    finally:
+        gc.enable()
+    capsys.readouterr()
