@@ -109,7 +109,12 @@ def cmd_align(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
+MAP_COMMANDS = ("info", "validate", "strip", "dump")
+
+
+def build_parser(only_map_commands: bool = False) -> argparse.ArgumentParser:
+    """The whole command line; ``only_map_commands``: just the map-model subcommands (``osmag info MAP`` then
+    skips importing retrieval, enrichment, evaluation, the executive and numpy: ~0.15 s of every call)."""
     p = argparse.ArgumentParser(prog="osmag", description="Inspect, validate and use semantic-osmAG maps.")
     sub = p.add_subparsers(dest="cmd", metavar="SUBCOMMAND")
 
@@ -129,6 +134,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp = with_map("strip", "print the simplified text map an LLM sees (no coordinates, no polygons)", cmd_strip)
     sp.add_argument("--rooms-only", action="store_true", help="rooms and descriptions only (two-stage prompt)")
     with_map("dump", "canonical JSON of the whole model (used by the C++/Python agreement test)", cmd_dump)
+    if only_map_commands:
+        return p
     sp = sub.add_parser("align", help="estimate the map -> osmag transform from >= 2 point correspondences",
                         description="Least-squares map -> osmag transform (x, y, yaw[, scale]) from pairs of the "
                                     "same point in the robot's map frame and in the osmag frame; prints residuals.")
@@ -157,7 +164,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in NATIVE:
         return run_native(argv[0], NATIVE[argv[0]], argv[1:])
-    parser = build_parser()
+    parser = build_parser(only_map_commands=bool(argv) and argv[0] in MAP_COMMANDS)
     args = parser.parse_args(argv)
     if not getattr(args, "fn", None):
         parser.print_help()
