@@ -149,6 +149,7 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
     # ---- ways -------------------------------------------------------------------------------------------------
     referenced = set()
     way_ids = set()
+    ring_means = {}  # type: Dict[str, tuple]
     nodes = m.nodes
     has_node = nodes.__contains__
     for w, rec in enumerate(recs.ways):
@@ -170,7 +171,7 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
         wtype = tags.get(K.TYPE, "")
         line = rec.line
         if wtype == "area":
-            _add_area(m, wid, name, elabel, refs, tags, line, path)
+            _add_area(m, wid, name, elabel, refs, tags, line, path, ring_means)
         elif wtype == "passage":
             _add_passage(m, wid, name, elabel, refs, tags, line, path)
         elif any(k.startswith(K.FURNITURE_PREFIX) for k in tags):
@@ -193,13 +194,15 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
     resolve_passages(m)
     _passage_levels(m)
     _duplicate_names(m)
-    _area_ids(m)
+    _area_ids(m, ring_means)
     _semantic_nodes(m, path)
     check_map(m)
     return m
 
 
-def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
+def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path, ring_means: Dict[str, tuple]) -> None:
+    """Adds the area of a way; ``ring_means[wid]``: the mean lat / lon of its distinct ring nodes (its stable id's
+    key)."""
     if len(refs) >= 2 and refs[0] == refs[-1]:
         ring = refs[:-1]
     else:
@@ -210,7 +213,8 @@ def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
     if len(distinct) > 1 and distinct[0] == distinct[-1]:
         distinct.pop()
     nodes = m.nodes
-    pts = [(q.x, q.y) for q in [nodes[r] for r in distinct]]
+    ring_nodes = [nodes[r] for r in distinct]
+    pts = [(q.x, q.y) for q in ring_nodes]
     if len(set(pts)) < 3:
         raise MapError("area has %d distinct points, needs at least 3" % len(set(pts)), path, line, elabel)
     level = tags.get(K.LEVEL, "")
@@ -221,6 +225,8 @@ def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
     a.height = _float_tag(m, tags, K.HEIGHT, elabel, line)
     a.area_m2 = polygon_area(pts)
     m.areas[wid] = a
+    n = len(ring_nodes)           # summed in ring order: the key's digits depend on it
+    ring_means[wid] = (sum([q.lat for q in ring_nodes]) / n, sum([q.lon for q in ring_nodes]) / n)
 
 
 def _add_passage(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
@@ -282,15 +288,9 @@ def _duplicate_names(m: OsmagMap) -> None:
             seen[(a.name, lv)] = a
 
 
-def _area_ids(m: OsmagMap) -> None:
-    keys, prefixes = {}, {}
-    nodes = m.nodes
-    for a in m.areas.values():
-        ring = [nodes[n] for n in a.node_ids]
-        lat = sum([n.lat for n in ring]) / len(ring)       # summed in ring order (the key's digits depend on it)
-        lon = sum([n.lon for n in ring]) / len(ring)
-        keys[a.id] = area_key(a.name, a.level_raw, lat, lon)
-        prefixes[a.id] = "r"
+def _area_ids(m: OsmagMap, ring_means: Dict[str, tuple]) -> None:
+    keys = {a.id: area_key(a.name, a.level_raw, *ring_means[a.id]) for a in m.areas.values()}
+    prefixes = dict.fromkeys(keys, "r")
     ids = assign_ids(keys, prefixes)
     explicit = _explicit_ids(m, [(a.id, a.tags, a.label(), a.line) for a in m.areas.values()
                                  if K.STABLE_ID in a.tags])

@@ -99,42 +99,55 @@ _DECL_ENCODING = re.compile(rb"encoding\s*=\s*[\"']([^\"']*)[\"']")
 _ASCII_SAFE = (b"utf-8", b"utf8", b"us-ascii", b"ascii")
 
 
-class _Target:
-    """lxml parser target: the records of the root's <node> / <way> children, and for each of them the ordinal of
-    its start tag among all <node> / <way> start tags (any depth): its line comes from :data:`_START_TAG`."""
+_new = tuple.__new__      # a NodeRec / WayRec without NamedTuple's Python-level __new__ (300,000 per 50k rooms)
 
-    def __init__(self):
+
+class _Target:
+    """lxml parser target: NodeRec / WayRec of the root's <node> / <way> children; ``lines[k]``: the line of the
+    k-th <node> / <way> start tag (any depth), from :data:`_START_TAG`; ``seen`` counts them here (the caller
+    checks that both counts agree)."""
+
+    def __init__(self, lines: List[int]):
+        self.lines = lines
+        self.nlines = len(lines)
         self.depth = 0
-        self.seen = 0            # <node> / <way> start tags so far
-        self.nodes = []  # type: List[list]
-        self.ways = []  # type: List[list]
+        self.seen = 0
+        self.nodes = []  # type: List[NodeRec]
+        self.ways = []  # type: List[WayRec]
         self.tags = None  # type: Optional[dict]
         self.refs = None  # type: Optional[list]
         self.root_tag = None
 
     def start(self, tag, a):
         d = self.depth = self.depth + 1
+        if d == 3:                                  # most elements: a <tag> or <nd> of a node or way
+            tags = self.tags
+            if tags is not None:
+                if tag == "tag":
+                    k = a.get("k")
+                    if k is not None:
+                        tags[k] = a.get("v", "")
+                    return
+                if tag == "nd":
+                    if self.refs is not None:
+                        self.refs.append(a.get("ref"))
+                    return
         if tag == "node" or tag == "way":
-            self.seen += 1
-        if d == 2:
+            k = self.seen
+            self.seen = k + 1
+            if d != 2:
+                return                              # nested in another element: not read (as findall)
+            line = self.lines[k] if k < self.nlines else None
+            self.tags = {}
             if tag == "node":
-                self.tags = {}
                 self.refs = None
-                self.nodes.append([a.get("id"), a.get("lat"), a.get("lon"), self.tags, self.seen - 1,
-                                   "x" in a and "y" in a])
-            elif tag == "way":
-                self.tags = {}
-                self.refs = []
-                self.ways.append([a.get("id"), self.tags, self.refs, self.seen - 1])
+                self.nodes.append(_new(NodeRec, (a.get("id"), a.get("lat"), a.get("lon"), self.tags, line,
+                                                 "x" in a and "y" in a)))
             else:
-                self.tags = None
-        elif d == 3 and self.tags is not None:
-            if tag == "tag":
-                k = a.get("k")
-                if k is not None:
-                    self.tags[k] = a.get("v", "")
-            elif tag == "nd" and self.refs is not None:
-                self.refs.append(a.get("ref"))
+                self.refs = []
+                self.ways.append(_new(WayRec, (a.get("id"), self.tags, self.refs, line)))
+        elif d == 2:
+            self.tags = None
         elif d == 1:
             self.root_tag = tag
 
@@ -145,7 +158,7 @@ class _Target:
         """What was read; the target lets go of it (lxml's parser context may outlive the parse in a reference
         cycle, and with the collector paused the records would stay alive with it)."""
         out = (self.nodes, self.ways, self.seen, self.root_tag)
-        self.nodes, self.ways, self.tags, self.refs = [], [], None, None
+        self.nodes, self.ways, self.tags, self.refs, self.lines = [], [], None, None, []
         return out
 
 
@@ -175,26 +188,21 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
     interface hands ``&amp;`` over as ``&#38;``)."""
     if not _streamable(data):
         return None
-    opts = parser_options()
-    opts["resolve_entities"] = True
-    try:
-        raw_nodes, raw_ways, seen, root_tag = etree.fromstring(data, etree.XMLParser(target=_Target(), **opts))
-    except etree.XMLSyntaxError:
-        return None
-    if root_tag != "osm":
-        return None
-    ends = [mo.end() for mo in _START_TAG.finditer(data)]
-    if len(ends) != seen:
-        return None
     lines = []
     line, last = 1, 0
-    for e in ends:                              # libxml2's line of an element: that of its start tag's ">"
+    for mo in _START_TAG.finditer(data):        # libxml2's line of an element: that of its start tag's ">"
+        e = mo.end()
         line += data.count(b"\n", last, e)
         last = e
         lines.append(line)
-    nodes = [NodeRec(r[0], r[1], r[2], r[3], lines[r[4]], r[5]) for r in raw_nodes]
-    ways = [WayRec(r[0], r[1], r[2], lines[r[3]]) for r in raw_ways]
-    del raw_nodes, raw_ways
+    opts = parser_options()
+    opts["resolve_entities"] = True
+    try:
+        nodes, ways, seen, root_tag = etree.fromstring(data, etree.XMLParser(target=_Target(lines), **opts))
+    except etree.XMLSyntaxError:
+        return None
+    if root_tag != "osm" or seen != len(lines):
+        return None
     root_line = 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
 
     def nd_line(w: int, k: int) -> Optional[int]:

@@ -9,6 +9,7 @@ Six digits are used; when two distinct keys share six digits, both get more digi
 identical keys get "-2", "-3", ... suffixes in element id order.
 An explicit ``semantic_osmAG:id`` tag overrides the derived id.
 """
+from collections import Counter
 from typing import Dict, List
 
 FNV_OFFSET = 0xCBF29CE484222325
@@ -40,23 +41,19 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     """
     pairs = {e: (prefixes[e], keys[e]) for e in keys}
     full = {u: "%016x" % fnv1a64(u[1]) for u in set(pairs.values())}
-    base = {}  # type: Dict[tuple, str]
-    first = {}  # type: Dict[str, List[tuple]]
-    for u, h in full.items():
-        first.setdefault(u[0] + h[:DEFAULT_DIGITS], []).append(u)
+    shown = {u: u[0] + h[:DEFAULT_DIGITS] for u, h in full.items()}
     if len(set(len(u[0]) for u in full)) == 1:
         # One prefix length: a key alone at six digits keeps them (a longer id never equals a shorter one), so
         # only the crowded keys take part in the growing below.
-        crowded = []
-        for shown, us in first.items():
-            if len(us) == 1:
-                base[us[0]] = shown
-            else:
-                crowded.extend(us)
+        count = Counter(shown.values())
+        crowded = [u for u, s in shown.items() if count[s] > 1]
     else:
         crowded = list(full)
+    base = shown
     if crowded:
         base.update(_grow(sorted(crowded), full))
+    if len(full) == len(pairs):               # no two elements with the very same key
+        return {e: base[u] for e, u in pairs.items()}
     out = {}  # type: Dict[str, str]
     groups = {}  # type: Dict[tuple, List[str]]
     for e, u in pairs.items():
