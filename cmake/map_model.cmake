@@ -34,7 +34,9 @@ set(OSMAG_MAP_SOURCES
   ${_osmag_map_dir}/semantic_nodes.cpp
   ${_osmag_map_dir}/stable_id.cpp
   ${_osmag_map_dir}/warnings.cpp
+  ${_osmag_map_dir}/xml_doc.cpp
   ${_osmag_map_dir}/xml_io.cpp
+  ${_osmag_map_dir}/xml_namespaces.cpp
   ${_osmag_map_dir}/xml_prescan.cpp)
 
 # osmag_core: what the map model and the planner share without the planner linking the map model: level
@@ -50,8 +52,8 @@ target_compile_options(osmag_core PRIVATE -Wall -Wextra)
 add_library(osmag_map STATIC ${OSMAG_MAP_SOURCES})
 set_target_properties(osmag_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(osmag_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(osmag_map SYSTEM PUBLIC ${OSMAG_TINYXML2_INCLUDE_DIRS} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
-target_link_libraries(osmag_map PUBLIC osmag_core ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES})
+target_include_directories(osmag_map SYSTEM PUBLIC ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
+target_link_libraries(osmag_map PUBLIC osmag_core ${OSMAG_GEOGRAPHICLIB_LIBRARIES})
 target_compile_options(osmag_map PRIVATE -Wall -Wextra)
 
 add_executable(osmag_dump src/tools/osmag_dump.cpp)
@@ -101,15 +103,14 @@ if(OSMAG_FUZZ)
   set(_osmag_fuzz_out ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/osmag_fuzz_parser)
   set(_osmag_fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/fuzz_map_parser.cpp)
   set(_osmag_fuzz_inc)
-  foreach(_d ${CMAKE_CURRENT_SOURCE_DIR}/include ${_osmag_map_dir} ${OSMAG_TINYXML2_INCLUDE_DIRS}
-             ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
+  foreach(_d ${CMAKE_CURRENT_SOURCE_DIR}/include ${_osmag_map_dir} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
     list(APPEND _osmag_fuzz_inc -I${_d})
   endforeach()
   add_custom_command(OUTPUT ${_osmag_fuzz_out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
     COMMAND ${OSMAG_FUZZ_CLANG} -std=c++14 -g -O1 -fsanitize=fuzzer,address,undefined
             -fno-sanitize-recover=undefined ${_osmag_fuzz_inc} ${_osmag_fuzz_src} ${OSMAG_CORE_SOURCES} ${OSMAG_MAP_SOURCES}
-            ${OSMAG_TINYXML2_LIBRARIES} ${OSMAG_GEOGRAPHICLIB_LIBRARIES} -o ${_osmag_fuzz_out}
+            ${OSMAG_GEOGRAPHICLIB_LIBRARIES} -o ${_osmag_fuzz_out}
     DEPENDS ${_osmag_fuzz_src} ${OSMAG_CORE_SOURCES} ${OSMAG_MAP_SOURCES}
     COMMENT "clang libFuzzer target osmag_fuzz_parser"
     VERBATIM)

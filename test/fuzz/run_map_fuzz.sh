@@ -27,7 +27,7 @@ if [ -z "$BIN" ] || [ "$BIN" = "$WORK/osmag_fuzz_parser" ]; then
     echo "[fuzz] building $BIN with $CXX"
     "$CXX" -std=c++14 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
       -I"$ROOT/include" -I"$ROOT/src/lib/map" "$ROOT/test/fuzz/fuzz_map_parser.cpp" "${SRCS[@]}" \
-      -ltinyxml2 -lGeographicLib -o "$BIN"
+      -lGeographicLib -o "$BIN"
   fi
 fi
 mkdir -p "$WORK/corpus" "$WORK/seeds" "$WORK/artifacts"

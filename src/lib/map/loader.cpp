@@ -36,23 +36,24 @@ const char* const kProjectedXY =
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------- helpers
-double MapBuilder::coord(const XmlElement& el, const char* attr, double lo, double hi)
+double MapBuilder::coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi)
 {
-  const std::string* raw = el.get(attr);
+  const StrRef* raw_ref = doc.get(el, attr);
   double v;
-  if (raw && py::parseFloat(*raw, &v) && std::isfinite(v) && v >= lo && v <= hi)
+  if (raw_ref && py::parseFloat(raw_ref->data, raw_ref->size, &v) && std::isfinite(v) && v >= lo && v <= hi)
     return v;  // the common case: no element label built
-  const std::string* id = el.get("id");
-  const std::string elabel = "node " + (id ? *id : std::string("?"));
-  if (!raw)
+  const StrRef* id = doc.get(el, "id");
+  const std::string elabel = "node " + (id ? id->str() : std::string("?"));
+  if (!raw_ref)
   {
-    if (!el.get("lat") && !el.get("lon") && el.get("x") && el.get("y"))
+    if (!doc.get(el, "lat") && !doc.get(el, "lon") && doc.get(el, "x") && doc.get(el, "y"))
       fail(kProjectedXY, el.line, elabel);
     fail(std::string("missing ") + attr, el.line, elabel);
   }
-  if (!py::parseFloat(*raw, &v))
-    fail(std::string(attr) + " '" + *raw + "' is not a number", el.line, elabel);
-  fail(std::string(attr) + " " + *raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
+  const std::string raw = raw_ref->str();
+  if (!py::parseFloat(raw, &v))
+    fail(std::string(attr) + " '" + raw + "' is not a number", el.line, elabel);
+  fail(std::string(attr) + " " + raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
        el.line, elabel);
 }
 
@@ -72,14 +73,15 @@ bool MapBuilder::floatTag(const Tags& tags, const char* key, const std::string& 
 }
 
 // ---------------------------------------------------------------------------------------------- build_map
-Map MapBuilder::build(const XmlElement& root)
+Map MapBuilder::build(const XmlDoc& doc)
 {
-  std::vector<const XmlElement*> node_els, way_els;
-  for (const XmlElement& c : root.children)
+  const XmlElem& root = doc.root();
+  std::vector<const XmlElem*> node_els, way_els;
+  for (const XmlElem& c : doc.children(root))
   {
-    if (c.name == "node")
+    if (c.name.is("node"))
       node_els.push_back(&c);
-    else if (c.name == "way")
+    else if (c.name.is("way"))
       way_els.push_back(&c);
   }
   if (node_els.empty())
@@ -89,18 +91,18 @@ Map MapBuilder::build(const XmlElement& root)
   m_.nodes_.reserve(node_els.size());
   bool have_origin = false;
   double olat = 0.0, olon = 0.0;
-  for (const XmlElement* el : node_els)
+  for (const XmlElem* el : node_els)
   {
-    const std::string* nid = el->get("id");
+    const StrRef* nid = doc.get(*el, "id");
     if (!nid || nid->empty())
       fail("node without id", el->line, "node");
-    if (m_.node_index_.count(*nid))
-      fail("duplicate node id", el->line, "node " + *nid);
     Node n;
-    n.id = *nid;
-    n.lat = coord(*el, "lat", -90.0, 90.0);
-    n.lon = coord(*el, "lon", -180.0, 180.0);
-    n.tags = tagsOf(*el);
+    n.id = nid->str();
+    if (m_.node_index_.count(n.id))
+      fail("duplicate node id", el->line, "node " + n.id);
+    n.lat = coord(doc, *el, "lat", -90.0, 90.0);
+    n.lon = coord(doc, *el, "lon", -180.0, 180.0);
+    n.tags = tagsOf(doc, *el);
     n.line = el->line;
     if (!have_origin && tagOr(n.tags, kName) == kRootName && hasTag(n.tags, kName))
     {
@@ -131,26 +133,27 @@ Map MapBuilder::build(const XmlElement& root)
   // ---- ways
   std::vector<bool> referenced(m_.nodes_.size(), false);
   std::unordered_set<std::string> way_ids;
-  for (const XmlElement* el : way_els)
+  for (const XmlElem* el : way_els)
   {
-    const std::string* wid_p = el->get("id");
+    const StrRef* wid_p = doc.get(*el, "id");
     if (!wid_p || wid_p->empty())
       fail("way without id", el->line, "way");
-    const std::string wid = *wid_p;
+    const std::string wid = wid_p->str();
     if (!way_ids.insert(wid).second)
       fail("duplicate way id", el->line, "way " + wid);
-    Tags tags = tagsOf(*el);
+    Tags tags = tagsOf(doc, *el);
     std::vector<std::string> refs;
-    for (const XmlElement& nd : el->children)
+    for (const XmlElem& nd : doc.children(*el))
     {
-      if (nd.name != "nd")
+      if (!nd.name.is("nd"))
         continue;
-      const std::string* ref = nd.get("ref");
-      auto it = ref ? m_.node_index_.find(*ref) : m_.node_index_.end();
+      const StrRef* ref_p = doc.get(nd, "ref");
+      std::string ref = ref_p ? ref_p->str() : std::string();
+      auto it = ref_p ? m_.node_index_.find(ref) : m_.node_index_.end();
       if (it == m_.node_index_.end())
-        fail("references node " + (ref ? *ref : std::string("None")) + " which does not exist", nd.line,
+        fail("references node " + (ref_p ? ref : std::string("None")) + " which does not exist", nd.line,
              "way " + wid);
-      refs.push_back(*ref);
+      refs.push_back(std::move(ref));
       referenced[static_cast<size_t>(it->second)] = true;
     }
     const std::string name = tagOr(tags, kName);
@@ -450,17 +453,17 @@ void MapBuilder::finish()
 // ---------------------------------------------------------------------------------------------- public API
 Map loadMapFromString(const std::string& data, const std::string& path)
 {
-  const detail::XmlElement root = detail::parseXml(data, path);
+  const detail::XmlDoc doc = detail::parseXml(data, path);
   detail::MapBuilder b(path);
-  return b.build(root);
+  return b.build(doc);
 }
 
 Map loadMap(const std::string& path, const LoadOptions& options)
 {
   const std::string data = detail::readFileLimited(path, options.max_bytes);
-  const detail::XmlElement root = detail::parseXml(data, path);
+  const detail::XmlDoc doc = detail::parseXml(data, path);  // points into data
   detail::MapBuilder b(path);
-  return b.build(root);
+  return b.build(doc);
 }
 
 }  // namespace osmag

@@ -50,18 +50,23 @@ inline bool hasTag(const Tags& tags, const char* key)
   return tags.find(key) != tags.end();
 }
 
-inline Tags tagsOf(const XmlElement& el)
+/// The <tag k= v=> children of an element (a later k wins, as in a Python dict).
+inline Tags tagsOf(const XmlDoc& doc, const XmlElem& el)
 {
   Tags out;
-  for (const XmlElement& t : el.children)
+  for (const XmlElem& t : doc.children(el))
   {
-    if (t.name != "tag")
+    if (!t.name.is("tag"))
       continue;
-    const std::string* k = t.get("k");
+    const StrRef* k = doc.get(t, "k");
     if (!k)
       continue;
-    const std::string* v = t.get("v");
-    out[*k] = v ? *v : std::string();
+    const StrRef* v = doc.get(t, "v");
+    auto r = out.emplace(k->str(), std::string());
+    if (v)
+      r.first->second.assign(v->data, v->size);
+    else
+      r.first->second.clear();
   }
   return out;
 }
@@ -77,7 +82,7 @@ class MapBuilder
 public:
   MapBuilder(const std::string& path) : path_(path) { m_.path_ = path; }
 
-  Map build(const XmlElement& root);
+  Map build(const XmlDoc& doc);
 
 private:
   void warn(const char* code, const std::string& msg, const std::string& element, int line)
@@ -89,7 +94,7 @@ private:
     throw MapError(msg, path_, line, element);
   }
 
-  double coord(const XmlElement& el, const char* attr, double lo, double hi);
+  double coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi);
   bool floatTag(const Tags& tags, const char* key, const std::string& element, int line, double* out);
   void addArea(const std::string& wid, const std::string& name, const std::string& elabel,
                const std::vector<std::string>& refs, Tags tags, int line);

@@ -38,73 +38,108 @@ std::string escapeAttr(const std::string& s)
   return out;
 }
 
-/// Element names of the parsed tree are lxml's ("{uri}name" for namespaced ones); OSM files have none, and a
-/// namespaced element cannot be written back faithfully, so it is refused.
-void writeElement(std::ostringstream& os, const detail::XmlElement& e, const std::string& path)
+/// Writes "<name attr=..." of an element.  Element names of the parsed tree are lxml's ("{uri}name" for namespaced
+/// ones); OSM files have none, and a namespaced element cannot be written back faithfully, so it is refused.
+std::string writeStartTag(std::ostringstream& os, const detail::XmlDoc& doc, const detail::XmlElem& e,
+                          const std::string& path)
 {
-  if (!e.name.empty() && e.name[0] == '{')
-    throw MapError("namespaced element " + e.name + " cannot be merged", path, e.line);
-  os << '<' << e.name;
-  for (const auto& kv : e.attrs)
+  const std::string name = e.name.str();
+  if (!name.empty() && name[0] == '{')
+    throw MapError("namespaced element " + name + " cannot be merged", path, e.line);
+  os << '<' << name;
+  for (const detail::XmlAttr* a = doc.attrsBegin(e); a != doc.attrsEnd(e); ++a)
   {
-    if (!kv.first.empty() && kv.first[0] == '{')
-      throw MapError("namespaced attribute " + kv.first + " cannot be merged", path, e.line, "<" + e.name + ">");
-    os << ' ' << kv.first << "=\"" << escapeAttr(kv.second) << '"';
+    const std::string key = a->name.str();
+    if (!key.empty() && key[0] == '{')
+      throw MapError("namespaced attribute " + key + " cannot be merged", path, e.line, "<" + name + ">");
+    os << ' ' << key << "=\"" << escapeAttr(a->value.str()) << '"';
   }
-  if (e.children.empty())
+  return name;
+}
+
+void writeElement(std::ostringstream& os, const detail::XmlDoc& doc, const detail::XmlElem& e, const std::string& path)
+{
+  const std::string name = writeStartTag(os, doc, e, path);
+  if (e.first_child < 0)
   {
     os << "/>\n";
     return;
   }
   os << ">\n";
-  for (const detail::XmlElement& c : e.children)
-    writeElement(os, c, path);
-  os << "</" << e.name << ">\n";
+  for (const detail::XmlElem& c : doc.children(e))
+    writeElement(os, doc, c, path);
+  os << "</" << name << ">\n";
 }
+
+/// A child of the merged root: an element of the map's or of the observations' document.
+struct Child
+{
+  const detail::XmlDoc* doc;
+  const detail::XmlElem* el;
+};
 
 }  // namespace
 
 std::string mergeObservationsXml(const std::string& map_xml, const std::string& obs_xml, const std::string& map_path,
                                  const std::string& obs_path)
 {
-  detail::XmlElement root = detail::parseXml(map_xml, map_path);
-  const detail::XmlElement obs = detail::parseXml(obs_xml, obs_path);
-  if (obs.name != "osm")
-    throw MapError("not an observations file (root <" + obs.name + ">, expected <osm>)", obs_path, obs.line);
+  const detail::XmlDoc map_doc = detail::parseXml(map_xml, map_path);
+  const detail::XmlDoc obs = detail::parseXml(obs_xml, obs_path);
+  if (!obs.root().name.is("osm"))
+    throw MapError("not an observations file (root <" + obs.root().name.str() + ">, expected <osm>)", obs_path,
+                   obs.root().line);
+  const detail::XmlElem& root = map_doc.root();
+  std::vector<Child> children;
+  for (const detail::XmlElem& c : map_doc.children(root))
+    children.push_back(Child{ &map_doc, &c });
   std::map<std::string, size_t> by_id;
   int last_node = -1;
-  for (size_t i = 0; i < root.children.size(); ++i)
+  for (size_t i = 0; i < children.size(); ++i)
   {
-    const detail::XmlElement& c = root.children[i];
-    if (c.name != "node")
+    const detail::XmlElem& c = *children[i].el;
+    if (!c.name.is("node"))
       continue;
     last_node = static_cast<int>(i);
-    const std::string* id = c.get("id");
+    const detail::StrRef* id = map_doc.get(c, "id");
     if (id != nullptr)
-      by_id.emplace(*id, i);
+      by_id.emplace(id->str(), i);
   }
-  for (const detail::XmlElement& n : obs.children)
+  for (const detail::XmlElem& n : obs.children(obs.root()))
   {
-    const std::string* id = n.get("id");
-    if (n.name != "node" || id == nullptr || id->empty())
-      throw MapError("an observations file holds only <node id=...> elements", obs_path, n.line, "<" + n.name + ">");
-    auto it = by_id.find(*id);
+    const detail::StrRef* id_ref = obs.get(n, "id");
+    if (!n.name.is("node") || id_ref == nullptr || id_ref->empty())
+      throw MapError("an observations file holds only <node id=...> elements", obs_path, n.line,
+                     "<" + n.name.str() + ">");
+    const std::string id = id_ref->str();
+    auto it = by_id.find(id);
     if (it != by_id.end())
     {
-      root.children[it->second] = n;
+      children[it->second] = Child{ &obs, &n };
       continue;
     }
     const size_t at = static_cast<size_t>(last_node + 1);
-    root.children.insert(root.children.begin() + static_cast<std::ptrdiff_t>(at), n);
+    children.insert(children.begin() + static_cast<std::ptrdiff_t>(at), Child{ &obs, &n });
     for (auto& kv : by_id)
       if (kv.second >= at)
         ++kv.second;
-    by_id.emplace(*id, at);
+    by_id.emplace(id, at);
     last_node = static_cast<int>(at);
   }
   std::ostringstream os;
   os << "<?xml version='1.0' encoding='UTF-8'?>\n";
-  writeElement(os, root, map_path);
+  // the root as writeElement writes it, with the merged children
+  const std::string name = writeStartTag(os, map_doc, root, map_path);
+  if (children.empty())
+  {
+    os << "/>\n";
+  }
+  else
+  {
+    os << ">\n";
+    for (const Child& c : children)
+      writeElement(os, *c.doc, *c.el, map_path);
+    os << "</" << name << ">\n";
+  }
   return os.str();
 }
 

@@ -216,6 +216,37 @@ bool parseFloat(const std::string& text, double* out)
   return end && *end == '\0';
 }
 
+bool parseFloat(const char* text, size_t n, double* out)
+{
+  // The common form [+-]digits[.digits] (every coordinate of an OSM file): strtod on it directly gives what the
+  // general path gives (there the cleaned text is the same characters).  Anything else takes the general path.
+  char buf[64];
+  if (n > 0 && n < sizeof(buf))
+  {
+    size_t i = text[0] == '+' || text[0] == '-' ? 1 : 0;
+    const size_t d0 = i;
+    while (i < n && text[i] >= '0' && text[i] <= '9')
+      ++i;
+    bool plain = i > d0;
+    if (plain && i < n)
+    {
+      plain = text[i] == '.';
+      const size_t f0 = ++i;
+      while (i < n && text[i] >= '0' && text[i] <= '9')
+        ++i;
+      plain = plain && i > f0 && i == n;
+    }
+    if (plain)
+    {
+      std::memcpy(buf, text, n);
+      buf[n] = '\0';
+      *out = std::strtod(buf, nullptr);
+      return true;
+    }
+  }
+  return parseFloat(std::string(text, n), out);
+}
+
 bool parseIntDigits(const std::string& text, std::string* digits)
 {
   const std::string s = strip(text);

@@ -3,6 +3,7 @@
 #ifndef OSMAG_LLM_MAP_PYCOMPAT_H
 #define OSMAG_LLM_MAP_PYCOMPAT_H
 
+#include <cstddef>
 #include <string>
 
 namespace osmag
@@ -17,6 +18,8 @@ std::string stripChars(const std::string& s, const std::string& chars);
 /// float(s): Python's float syntax (white space around, '_' between digits, inf/infinity/nan any case).
 /// Returns false where Python raises ValueError.  Non-ASCII decimal digits are not accepted (Python accepts them).
 bool parseFloat(const std::string& s, double* out);
+/// parseFloat of the n characters at text (the common plain decimal form without a copy).
+bool parseFloat(const char* text, size_t n, double* out);
 /// int(s) for the decimal form (white space around, sign, '_' between digits): on success the digits without sign,
 /// '_' and leading zeros ("0" for zero) in *digits, so that |value| compares as (length, text).
 bool parseIntDigits(const std::string& s, std::string* digits);

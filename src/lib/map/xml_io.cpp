@@ -3,31 +3,21 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <map>
-#include <set>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tinyxml2.h>
-
 #include "osmag_llm/map/errors.h"
 #include "pycompat.h"
+#include "xml_namespaces.h"
 #include "xml_prescan.h"
 
 namespace osmag
 {
 namespace detail
 {
-
-const std::string* XmlElement::get(const char* key) const
-{
-  for (const auto& kv : attrs)
-    if (kv.first == key)
-      return &kv.second;
-  return nullptr;
-}
 
 // ============================================================================================== file reading
 std::string readFileLimited(const std::string& path, std::size_t max_bytes)
@@ -196,139 +186,9 @@ size_t parseDeclaration(const std::string& s, size_t start, std::string* encodin
   return p + 2;
 }
 
-// ---------------------------------------------------------------------------------------------- namespaces
-const char* const kXmlUri = "http://www.w3.org/XML/1998/namespace";
-
-class Converter
-{
-public:
-  Converter(const std::vector<int>& lines, const std::string& path) : lines_(lines), path_(path) {}
-
-  void convert(const tinyxml2::XMLElement* el, XmlElement* out)
-  {
-    const size_t idx = next_++;
-    out->line = idx < lines_.size() ? lines_[idx] : 0;
-    const size_t mark = ns_.size();
-    bool prefixed_attr = false;
-    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
-    {
-      const char* n = a->Name();
-      if (std::strcmp(n, "xmlns") == 0)
-      {
-        ns_.emplace_back(std::string(), decodeAttr(a->Value()));
-      }
-      else if (std::strncmp(n, "xmlns:", 6) == 0)
-      {
-        std::string xp, xl;
-        split(n, &xp, &xl, out->line);  // "xmlns:" / "xmlns:a:b" are not QNames
-        const std::string uri = decodeAttr(a->Value());
-        if (uri.empty())
-          throw MapError(std::string(kNotWellFormed) + n + ": Empty XML namespace is not allowed", path_, out->line);
-        if (xl == "xmlns")
-          throw MapError(std::string(kNotWellFormed) + "redefinition of the xmlns prefix is forbidden", path_,
-                         out->line);
-        if (xl == "xml" && uri != kXmlUri)
-          throw MapError(std::string(kNotWellFormed) + "xml namespace prefix mapped to wrong URI", path_, out->line);
-        ns_.emplace_back(xl, uri);
-      }
-      else if (std::strchr(n, ':'))
-      {
-        prefixed_attr = true;
-      }
-    }
-    const std::string raw = el->Name();
-    std::string prefix, local;
-    if (split(raw, &prefix, &local, out->line))
-    {
-      const std::string* uri = lookup(prefix);
-      if (!uri || uri->empty())
-        throw MapError(std::string(kNotWellFormed) + "Namespace prefix " + prefix + " on " + local +
-                           " is not defined",
-                       path_, out->line);
-      out->name = "{" + *uri + "}" + local;
-    }
-    else
-    {
-      const std::string* uri = lookup("");
-      out->name = uri && !uri->empty() ? "{" + *uri + "}" + local : local;
-    }
-    size_t n_attrs = 0;
-    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
-      ++n_attrs;
-    out->attrs.reserve(n_attrs);
-    for (const tinyxml2::XMLAttribute* a = el->FirstAttribute(); a; a = a->Next())
-    {
-      const char* n = a->Name();
-      if (std::strcmp(n, "xmlns") == 0 || std::strncmp(n, "xmlns:", 6) == 0)
-        continue;
-      if (!prefixed_attr || !std::strchr(n, ':'))
-      {
-        out->attrs.emplace_back(n, decodeAttr(a->Value()));
-        continue;
-      }
-      std::string aprefix, alocal;
-      split(n, &aprefix, &alocal, out->line);
-      const std::string* uri = lookup(aprefix);
-      if (!uri || uri->empty())
-        throw MapError(std::string(kNotWellFormed) + "Namespace prefix " + aprefix + " for " + alocal + " on " +
-                           local + " is not defined",
-                       path_, out->line);
-      const std::string full = "{" + *uri + "}" + alocal;
-      for (const auto& kv : out->attrs)
-        if (kv.first == full)
-          throw MapError(std::string(kNotWellFormed) + "Namespaced Attribute " + alocal + " in '" + *uri +
-                             "' redefined",
-                         path_, out->line);
-      out->attrs.emplace_back(full, decodeAttr(a->Value()));
-    }
-    size_t n_children = 0;
-    for (const tinyxml2::XMLElement* c = el->FirstChildElement(); c; c = c->NextSiblingElement())
-      ++n_children;
-    out->children.reserve(n_children);  // no moves of converted subtrees while the list grows
-    for (const tinyxml2::XMLElement* c = el->FirstChildElement(); c; c = c->NextSiblingElement())
-    {
-      out->children.emplace_back();
-      convert(c, &out->children.back());
-    }
-    ns_.resize(mark);
-  }
-
-  size_t count() const { return next_; }
-
-private:
-  const std::string* lookup(const std::string& prefix) const
-  {
-    for (size_t i = ns_.size(); i-- > 0;)
-      if (ns_[i].first == prefix)
-        return &ns_[i].second;
-    static const std::string kXml = kXmlUri;
-    return prefix == "xml" ? &kXml : nullptr;
-  }
-
-  bool split(const std::string& raw, std::string* prefix, std::string* local, int line)
-  {
-    const size_t c = raw.find(':');
-    if (c == std::string::npos)
-    {
-      *local = raw;
-      return false;
-    }
-    *prefix = raw.substr(0, c);
-    *local = raw.substr(c + 1);
-    if (prefix->empty() || local->empty() || local->find(':') != std::string::npos)
-      throw MapError(std::string(kNotWellFormed) + "Failed to parse QName '" + raw + "'", path_, line);
-    return true;
-  }
-
-  const std::vector<int>& lines_;
-  const std::string& path_;
-  size_t next_ = 0;
-  std::vector<std::pair<std::string, std::string>> ns_;
-};
-
 }  // namespace
 
-XmlElement parseXml(const std::string& input, const std::string& path)
+XmlDoc parseXml(const std::string& input, const std::string& path)
 {
   if (input.find_first_not_of(" \t\n\r\v\f") == std::string::npos)
     throw MapError("empty file", path);
@@ -457,33 +317,21 @@ XmlElement parseXml(const std::string& input, const std::string& path)
     }
   }
 
-  // ---- lexical pre-scan (after the declaration, already checked)
-  PreScan scan(s, body, path);
+  // ---- the tree (after the declaration, already checked), then its names as lxml spells them
+  XmlDoc doc;
+  if (data == &converted)
+    data = &doc.keepText(std::move(converted));  // the views point into the text the document keeps
+  doc.elems_.reserve(data->size() / 32 + 1);  // about 40 bytes of text per element and 20 per attribute in OSM
+  doc.attrs_.reserve(data->size() / 16 + 1);
+  PreScan scan(*data, body, path, &doc);
   scan.run();
-
-  // ---- tree
-  tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
-  if (doc.Parse(scan.out_.data(), scan.out_.size()) != tinyxml2::XML_SUCCESS)
-  {
-    // the rewritten text keeps every line break of the input: tinyxml2's line is the input's
-    throw MapError(std::string(kNotWellFormed) + (doc.ErrorStr() ? doc.ErrorStr() : doc.ErrorName()), path,
-                   doc.ErrorLineNum());
-  }
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  if (!root || root->NextSiblingElement())
-    throw MapError(std::string(kNotWellFormed) + "expected exactly one root element", path,
-                   scan.start_lines_.empty() ? 0 : scan.start_lines_.front());
-  XmlElement out;
-  Converter conv(scan.start_lines_, path);
-  conv.convert(root, &out);
-  if (conv.count() != scan.start_lines_.size())
-    throw MapError(std::string(kNotWellFormed) + "element structure not understood (" +
-                       std::to_string(conv.count()) + " elements parsed, " +
-                       std::to_string(scan.start_lines_.size()) + " start tags seen)",
-                   path, 0);
-  if (out.name != "osm")
-    throw MapError("root element is <" + out.name + ">, expected <osm>", path, out.line, "<" + out.name + ">");
-  return out;
+  if (scan.needs_namespaces_)
+    resolveNamespaces(&doc, path);
+  const XmlElem& root = doc.root();
+  if (!root.name.is("osm"))
+    throw MapError("root element is <" + root.name.str() + ">, expected <osm>", path, root.line,
+                   "<" + root.name.str() + ">");
+  return doc;
 }
 
 }  // namespace detail

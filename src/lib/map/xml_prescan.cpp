@@ -1,11 +1,10 @@
-// The lexical pre-scan of OSM XML (class PreScan, declared in xml_prescan.h) and its character helpers: validates
-// what tinyxml2 lets through, with the messages of lxml/libxml2 as the Python model uses it
-// (src/osmag_llm/map/xml_io.py), and writes the text tinyxml2 parses.  parseXml (xml_io.cpp) runs it.
+// The tokenizer of OSM XML (class PreScan, declared in xml_prescan.h) and its character helpers: validates the
+// document with the messages of lxml/libxml2 as the Python model uses it (src/osmag_llm/map/xml_io.py) and builds
+// the flat XmlDoc.  parseXml (xml_io.cpp) runs it.
 #include "xml_prescan.h"
 
 #include <cstring>
 
-#include <set>
 
 #include "xml_io.h"
 
@@ -17,8 +16,6 @@ namespace detail
 namespace
 {
 
-const char* const kEsc = "\xEE\x80\x80";  // U+E000, escape of the pre-scan in attribute values
-
 bool validXmlChar(unsigned long v)
 {
   return v == 0x9 || v == 0xA || v == 0xD || (v >= 0x20 && v <= 0xD7FF) || (v >= 0xE000 && v <= 0xFFFD) ||
@@ -26,40 +23,6 @@ bool validXmlChar(unsigned long v)
 }
 
 }  // namespace
-
-/// Undo the pre-scan's escapes in an attribute value after XML's white-space normalisation of literal ones.
-std::string decodeAttr(const char* v)
-{
-  if (!std::strpbrk(v, "\t\n\r\xEE"))
-    return std::string(v);  // nothing to undo or normalise: most values (one copy instead of a char at a time)
-  std::string out;
-  for (const char* p = v; *p; ++p)
-  {
-    const char c = *p;
-    if (c == '\t' || c == '\n' || c == '\r')
-    {
-      out += ' ';
-    }
-    else if (c == '\xEE' && p[1] == '\x80' && p[2] == '\x80' && p[3])
-    {
-      const char n = p[3];
-      if (n == 't')
-        out += '\t';
-      else if (n == 'n')
-        out += '\n';
-      else if (n == 'r')
-        out += '\r';
-      else
-        out += kEsc;  // U+E000 U+E000
-      p += n == '\xEE' ? 5 : 3;
-    }
-    else
-    {
-      out += c;
-    }
-  }
-  return out;
-}
 
 void appendUtf8(std::string* out, unsigned long cp)
 {
@@ -89,7 +52,6 @@ void appendUtf8(std::string* out, unsigned long cp)
 
 size_t PreScan::reference(size_t p, bool in_attr)
 {
-  const size_t amp = p;
   ++p;
   if (p < s_.size() && s_[p] == '#')
   {
@@ -125,46 +87,9 @@ size_t PreScan::reference(size_t p, bool in_attr)
     ++p;
     if (nd == 0 || !validXmlChar(v))
       fail("xmlParseCharRef: invalid xmlChar value " + std::to_string(nd ? v : 0), p);
-    if (!in_attr)
-      return p;  // text content is never read: validated only
-    // In attribute values every character reference becomes its character, so that tinyxml2 never decodes one.
-    // '\t' '\n' '\r' must survive the white-space normalisation of literal ones (XML: literal -> space):
-    // they are written as U+E000 + 't' / 'n' / 'r', and a real U+E000 as U+E000 U+E000 (see decodeAttr).
-    flushTo(amp, p);
-    switch (v)
-    {
-      case '\t':
-        out_ += kEsc;
-        out_ += 't';
-        break;
-      case '\n':
-        out_ += kEsc;
-        out_ += 'n';
-        break;
-      case '\r':
-        out_ += kEsc;
-        out_ += 'r';
-        break;
-      case 0xE000:
-        out_ += kEsc;
-        out_ += kEsc;
-        break;
-      case '<':
-        out_ += "&lt;";
-        break;
-      case '&':
-        out_ += "&amp;";
-        break;
-      case '"':
-        out_ += "&quot;";
-        break;
-      case '\'':
-        out_ += "&apos;";
-        break;
-      default:
-        appendUtf8(&out_, v);
-    }
-    return p;
+    if (in_attr)
+      appendUtf8(&val_, v);  // as written: a referenced tab or line break is not normalised
+    return p;  // in text content, which the model never reads: validated only
   }
   const size_t e = readName(p);
   if (e == p)
@@ -174,7 +99,9 @@ size_t PreScan::reference(size_t p, bool in_attr)
     fail("EntityRef: expecting ';'", e);
   if (name != "amp" && name != "lt" && name != "gt" && name != "quot" && name != "apos")
     fail("Entity '" + name + "' not defined", e + 1);
-  return e + 1;  // copied as is
+  if (in_attr)
+    val_ += name[0] == 'a' ? (name[1] == 'm' ? '&' : '\'') : name[0] == 'l' ? '<' : name[0] == 'g' ? '>' : '"';
+  return e + 1;
 }
 
 void PreScan::comment()
@@ -216,12 +143,7 @@ void PreScan::pi()
   const size_t end = s_.find("?>", e);
   if (end == std::string::npos)
     fail("ParsePI: PI " + s_.substr(t, e - t) + " never end ...", pos_);
-  // tinyxml2 takes every PI for an XML declaration and refuses it after the prolog: drop it, keep its lines
-  flushTo(pos_, end + 2);
-  for (size_t k = pos_; k < end; ++k)
-    if (s_[k] == '\n')
-      out_ += '\n';
-  pos_ = end + 2;
+  pos_ = end + 2;  // not kept: the model reads elements only
 }
 
 void PreScan::endTag()
@@ -230,21 +152,63 @@ void PreScan::endTag()
   const size_t n1 = readName(n0);
   if (n1 == n0)
     fail("StartTag: invalid element name", n0);
-  const std::string name = s_.substr(n0, n1 - n0);
+  const StrRef name(s_.data() + n0, n1 - n0);
   const size_t p = skipSpace(n1);
   if (p >= s_.size() || s_[p] != '>')
     fail("expected '>'", p);
   if (open_.empty())
     fail("StartTag: invalid element name", pos_ + 1);
-  if (open_.back().first != name)
-    fail("Opening and ending tag mismatch: " + open_.back().first + " line " + std::to_string(open_.back().second) +
-             " and " + name,
+  const XmlElem& open = doc_->elem(open_.back().elem);
+  if (open.name != name)
+    fail("Opening and ending tag mismatch: " + open.name.str() + " line " + std::to_string(open.line) + " and " +
+             name.str(),
          p);
   open_.pop_back();
   --depth_;
   if (depth_ == 0)
     root_done_ = true;
   pos_ = p + 1;
+}
+
+void PreScan::appendLiteral(size_t b, size_t e)
+{
+  // XML's attribute value normalisation of literal white space: each tab and line break becomes a space, after
+  // line-end normalisation as the C++ model has always done it (tinyxml2's rule): CR LF, LF CR and a lone CR are one
+  // line break.  A run ends before a reference or the closing quote, so such a pair never spans two runs.
+  for (size_t k = b; k < e; ++k)
+  {
+    const char c = s_[k];
+    if (c == '\r' || c == '\n')
+    {
+      if (k + 1 < e && s_[k + 1] == (c == '\r' ? '\n' : '\r'))
+        ++k;
+      val_ += ' ';
+    }
+    else
+    {
+      val_ += c == '\t' ? ' ' : c;
+    }
+  }
+}
+
+bool PreScan::seenAttr(size_t first, const StrRef& name)
+{
+  const std::vector<XmlAttr>& attrs = doc_->attrs_;
+  const size_t n = attrs.size() - first;
+  if (n < 16)
+  {
+    for (size_t i = first; i < attrs.size(); ++i)
+      if (attrs[i].name == name)
+        return true;
+    return false;
+  }
+  if (n == 16)  // many attributes: a set from here on, not a quadratic scan
+  {
+    seen_.clear();
+    for (size_t i = first; i < attrs.size(); ++i)
+      seen_.insert(attrs[i].name.str());
+  }
+  return !seen_.insert(name.str()).second;
 }
 
 void PreScan::startTag()
@@ -255,15 +219,18 @@ void PreScan::startTag()
   const size_t n1 = readName(n0);
   if (n1 == n0)
     fail("StartTag: invalid element name", n0);
-  const std::string name = s_.substr(n0, n1 - n0);
-  std::set<std::string> seen;
+  const StrRef name(s_.data() + n0, n1 - n0);
+  if (std::memchr(name.data, ':', name.size))
+    needs_namespaces_ = true;
+  std::vector<XmlAttr>& attrs = doc_->attrs_;
+  const size_t first_attr = attrs.size();
   size_t p = n1;
   bool empty = false;
   while (true)
   {
     const size_t q = skipSpace(p);
     if (q >= s_.size())
-      fail("Couldn't find end of Start Tag " + name, q);
+      fail("Couldn't find end of Start Tag " + name.str(), q);
     if (s_[q] == '>')
     {
       p = q + 1;
@@ -277,22 +244,25 @@ void PreScan::startTag()
         empty = true;
         break;
       }
-      fail("Couldn't find end of Start Tag " + name, q);
+      fail("Couldn't find end of Start Tag " + name.str(), q);
     }
     if (q == p)
       fail("attributes construct error", q);
     const size_t a1 = readName(q);
     if (a1 == q)
       fail("error parsing attribute name", q);
-    const std::string attr = s_.substr(q, a1 - q);
+    const StrRef attr(s_.data() + q, a1 - q);
     size_t r = skipSpace(a1);
     if (r >= s_.size() || s_[r] != '=')
-      fail("Specification mandates value for attribute " + attr, r);
+      fail("Specification mandates value for attribute " + attr.str(), r);
     r = skipSpace(r + 1);
     if (r >= s_.size() || (s_[r] != '"' && s_[r] != '\''))
       fail("AttValue: \" or ' expected", r);
     const char quote = s_[r];
     ++r;
+    const size_t v0 = r;
+    size_t lit = r;       // start of the literal run not yet in val_
+    bool decoded = false;  // val_ holds the value (a reference or white space to normalise was met)
     while (true)
     {
       if (r >= s_.size())
@@ -304,31 +274,64 @@ void PreScan::startTag()
         fail("Unescaped '<' not allowed in attributes values", r);
       if (c == '&')
       {
+        if (!decoded)
+          val_.clear();
+        decoded = true;
+        appendLiteral(lit, r);
         r = reference(r, true);
+        lit = r;
         continue;
       }
-      if (c == '\xEE' && s_.compare(r, 3, kEsc) == 0)
+      if (c == '\t' || c == '\n' || c == '\r')
       {
-        flushTo(r, r + 3);
-        out_ += kEsc;
-        out_ += kEsc;
-        r += 3;
-        continue;
+        if (!decoded)
+          val_.clear();
+        decoded = true;
       }
       ++r;
     }
-    if (!seen.insert(attr).second)
-      fail("Attribute " + attr + " redefined", r);
+    if (seenAttr(first_attr, attr))
+      fail("Attribute " + attr.str() + " redefined", r);
+    XmlAttr a;
+    a.name = attr;
+    if (decoded)
+    {
+      appendLiteral(lit, r);
+      a.value = doc_->store(val_);
+    }
+    else
+    {
+      a.value = StrRef(s_.data() + v0, r - v0);
+    }
+    if (attr.is("xmlns") || std::memchr(attr.data, ':', attr.size))
+      needs_namespaces_ = true;
+    attrs.push_back(a);
     p = r + 1;
   }
-  start_lines_.push_back(lineAt(p - 1));
+  const int line = lineAt(p - 1);
+  const int idx = static_cast<int>(doc_->elems_.size());
+  XmlElem el;
+  el.name = name;
+  el.line = line;
+  el.attr_begin = static_cast<uint32_t>(first_attr);
+  el.attr_end = static_cast<uint32_t>(attrs.size());
+  doc_->elems_.push_back(el);
+  if (!open_.empty())
+  {
+    Open& parent = open_.back();
+    if (parent.last_child < 0)
+      doc_->elems_[static_cast<size_t>(parent.elem)].first_child = idx;
+    else
+      doc_->elems_[static_cast<size_t>(parent.last_child)].next_sibling = idx;
+    parent.last_child = idx;
+  }
   root_started_ = true;
   if (!empty)
   {
     ++depth_;
     if (depth_ > kMaxElementDepth)
       fail("Excessive depth in document: " + std::to_string(kMaxElementDepth) + " (osmAG maps need 3)", p - 1);
-    open_.emplace_back(name, lineAt(p - 1));
+    open_.push_back(Open{ idx, -1 });
   }
   else if (depth_ == 0)
   {
@@ -371,7 +374,10 @@ void PreScan::run()
       text();
       continue;
     }
-    if (startsWith("<!--"))
+    const char next = s_[pos_ + 1];  // '\0' at the end (std::string's terminator)
+    if (next != '!' && next != '?' && next != '/')
+      startTag();  // the common case first; the tests below are in libxml2's order
+    else if (startsWith("<!--"))
       comment();
     else if (startsWith("<![CDATA["))
       cdata();
@@ -382,17 +388,16 @@ void PreScan::run()
       fail("StartTag: invalid element name", pos_ + 1);
     else if (startsWith("<?"))
       pi();
-    else if (startsWith("</"))
-      endTag();
     else
-      startTag();
+      endTag();
   }
-  flushTo(s_.size(), s_.size());
   if (!root_started_)
     fail("Start tag expected, '<' not found", s_.size());
   if (!open_.empty())
-    fail("Premature end of data in tag " + open_.back().first + " line " + std::to_string(open_.back().second),
-         s_.size());
+  {
+    const XmlElem& open = doc_->elem(open_.back().elem);
+    fail("Premature end of data in tag " + open.name.str() + " line " + std::to_string(open.line), s_.size());
+  }
 }
 
 }  // namespace detail

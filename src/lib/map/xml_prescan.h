@@ -1,17 +1,19 @@
-// Private to src/lib/map (not installed): the lexical pre-scan of OSM XML that parseXml (xml_io.cpp) runs before
-// tinyxml2, so that the accepted language is that of lxml/libxml2 as src/osmag_llm/map/xml_io.py uses it (Python
-// needs no separate pass): references, comments, CDATA, PIs, tags and attributes checked with libxml2's messages,
-// and attribute values rewritten for tinyxml2 (decodeAttr undoes the escapes).
+// Private to src/lib/map (not installed): the tokenizer of OSM XML that parseXml (xml_io.cpp) runs: it checks the
+// document so that the accepted language is that of lxml/libxml2 as src/osmag_llm/map/xml_io.py uses it
+// (references, comments, CDATA, PIs, tags and attributes, with libxml2's messages) and builds the flat XmlDoc
+// (xml_doc.h) as it goes: attribute values decoded (references replaced, literal white space normalised).
 #ifndef OSMAG_LLM_MAP_XML_PRESCAN_H
 #define OSMAG_LLM_MAP_XML_PRESCAN_H
 
 #include <cstddef>
 #include <cstring>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
 #include "osmag_llm/map/errors.h"
+#include "xml_doc.h"
 
 namespace osmag
 {
@@ -19,9 +21,6 @@ namespace detail
 {
 
 const char* const kNotWellFormed = "not well-formed XML: ";
-
-/// Undo the pre-scan's escapes in an attribute value after XML's white-space normalisation of literal ones.
-std::string decodeAttr(const char* v);
 
 inline bool isXmlSpace(char c)
 {
@@ -41,35 +40,39 @@ inline bool isNameChar(char c)
 
 void appendUtf8(std::string* out, unsigned long cp);
 
-/// Tokenizes the document once: validates what tinyxml2 lets through, records the line of every start tag's end
-/// (document order) and writes the text tinyxml2 is to parse (attribute white space normalised, character
-/// references replaced by their characters or a canonical form tinyxml2 decodes exactly).
+/// Tokenizes the document once: validates it, records every element (with the line of its start tag's end) and
+/// attribute in `doc`, and notes whether any name needs namespace resolution (a ':' or an xmlns attribute).
 class PreScan
 {
 public:
-  PreScan(const std::string& s, size_t start, const std::string& path) : s_(s), pos_(start), path_(path)
+  PreScan(const std::string& s, size_t start, const std::string& path, XmlDoc* doc)
+    : s_(s), pos_(start), path_(path), doc_(doc)
   {
-    out_.reserve(s.size() + 16);
-    out_.append(s, 0, start);
-    copied_ = start;
   }
 
   void run();
 
-  std::string out_;
-  std::vector<int> start_lines_;
+  bool needs_namespaces_ = false;  ///< a name with ':' or an attribute xmlns: resolveNamespaces has work to do
 
 private:
+  struct Open
+  {
+    int elem;
+    int last_child;
+  };
+
   const std::string& s_;
   size_t pos_;
   const std::string& path_;
-  size_t copied_;
+  XmlDoc* doc_;
   size_t line_pos_ = 0;
   int line_ = 1;
   int depth_ = 0;
   bool root_started_ = false;
   bool root_done_ = false;
-  std::vector<std::pair<std::string, int>> open_;  // name, line
+  std::vector<Open> open_;  // the open elements, innermost last
+  std::string val_;         // an attribute value being decoded
+  std::unordered_set<std::string> seen_;  // attribute names of a start tag with many attributes
 
   int lineAt(size_t p)
   {
@@ -96,13 +99,6 @@ private:
     return s_.compare(pos_, std::strlen(lit), lit) == 0;
   }
 
-  /// Copy s_[copied_, upto) to out_ and continue after `resume`.
-  void flushTo(size_t upto, size_t resume)
-  {
-    out_.append(s_, copied_, upto - copied_);
-    copied_ = resume;
-  }
-
   size_t readName(size_t p) const
   {
     if (p >= s_.size() || !isNameStart(s_[p]))
@@ -120,8 +116,13 @@ private:
     return p;
   }
 
-  /// A reference at s_[p] == '&': validates it, writes its replacement, returns the position after it.
+  /// A reference at s_[p] == '&': validates it, appends its character to val_ when in_attr, returns the position
+  /// after it.
   size_t reference(size_t p, bool in_attr);
+  /// Appends the literal attribute text s_[b, e) to val_, white space normalised (see xml_prescan.cpp).
+  void appendLiteral(size_t b, size_t e);
+  /// Attribute `name` already seen among this element's attributes doc_->attrs_[first, end)?
+  bool seenAttr(size_t first, const StrRef& name);
   void comment();
   void cdata();
   void pi();
