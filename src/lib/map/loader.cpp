@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <set>
+#include <map>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
@@ -89,6 +89,7 @@ Map MapBuilder::build(const XmlDoc& doc)
 
   // ---- nodes and origin
   m_.nodes_.reserve(node_els.size());
+  m_.node_index_.reserve(node_els.size());
   bool have_origin = false;
   double olat = 0.0, olon = 0.0;
   for (const XmlElem* el : node_els)
@@ -98,7 +99,7 @@ Map MapBuilder::build(const XmlDoc& doc)
       fail("node without id", el->line, "node");
     Node n;
     n.id = nid->str();
-    if (m_.node_index_.count(n.id))
+    if (!m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size())).second)
       fail("duplicate node id", el->line, "node " + n.id);
     n.lat = coord(doc, *el, "lat", -90.0, 90.0);
     n.lon = coord(doc, *el, "lon", -180.0, 180.0);
@@ -110,7 +111,6 @@ Map MapBuilder::build(const XmlDoc& doc)
       olat = n.lat;
       olon = n.lon;
     }
-    m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size()));
     m_.nodes_.push_back(std::move(n));
   }
   m_.origin_source_ = OriginSource::Root;
@@ -133,6 +133,13 @@ Map MapBuilder::build(const XmlDoc& doc)
   // ---- ways
   std::vector<bool> referenced(m_.nodes_.size(), false);
   std::unordered_set<std::string> way_ids;
+  way_ids.reserve(way_els.size());
+  m_.areas_.reserve(way_els.size());  // ways are mostly areas and passages; unused capacity is never touched
+  m_.passages_.reserve(way_els.size());
+  m_.area_index_.reserve(way_els.size());
+  m_.passage_index_.reserve(way_els.size());
+  std::vector<std::string> refs;
+  std::vector<int> ref_idx;
   for (const XmlElem* el : way_els)
   {
     const StrRef* wid_p = doc.get(*el, "id");
@@ -142,7 +149,8 @@ Map MapBuilder::build(const XmlDoc& doc)
     if (!way_ids.insert(wid).second)
       fail("duplicate way id", el->line, "way " + wid);
     Tags tags = tagsOf(doc, *el);
-    std::vector<std::string> refs;
+    refs.clear();
+    ref_idx.clear();
     for (const XmlElem& nd : doc.children(*el))
     {
       if (!nd.name.is("nd"))
@@ -154,6 +162,7 @@ Map MapBuilder::build(const XmlDoc& doc)
         fail("references node " + (ref_p ? ref : std::string("None")) + " which does not exist", nd.line,
              "way " + wid);
       refs.push_back(std::move(ref));
+      ref_idx.push_back(it->second);
       referenced[static_cast<size_t>(it->second)] = true;
     }
     const std::string name = tagOr(tags, kName);
@@ -161,11 +170,11 @@ Map MapBuilder::build(const XmlDoc& doc)
     const std::string wtype = tagOr(tags, kType);
     if (wtype == "area")
     {
-      addArea(wid, name, elabel, refs, std::move(tags), el->line);
+      addArea(wid, name, elabel, ref_idx, std::move(tags), el->line);
     }
     else if (wtype == "passage")
     {
-      addPassage(wid, name, elabel, refs, std::move(tags), el->line);
+      addPassage(wid, name, elabel, refs, ref_idx, std::move(tags), el->line);
     }
     else
     {
@@ -183,8 +192,8 @@ Map MapBuilder::build(const XmlDoc& doc)
         f.name = tagOr(tags, "osmAG:furniture_name", name);
         f.furniture_type = tagOr(tags, "osmAG:furniture_type");
         f.node_ids = refs;
-        for (const std::string& r : refs)
-          f.polygon.push_back(nodeOf(r).point());
+        for (int r : ref_idx)
+          f.polygon.push_back(nodeAt(r).point());
         f.closed = refs.size() > 2 && refs.front() == refs.back();
         if (f.closed)
           f.polygon.pop_back();
@@ -204,6 +213,7 @@ Map MapBuilder::build(const XmlDoc& doc)
   }
 
   // ---- references, levels
+  by_name_.reserve(m_.areas_.size());
   for (size_t i = 0; i < m_.areas_.size(); ++i)
     by_name_[m_.areas_[i].name].push_back(static_cast<int>(i));
   resolveParents();
@@ -220,23 +230,25 @@ Map MapBuilder::build(const XmlDoc& doc)
 }
 
 void MapBuilder::addArea(const std::string& wid, const std::string& name, const std::string& elabel,
-                         const std::vector<std::string>& refs, Tags tags, int line)
+                         const std::vector<int>& idx, Tags tags, int line)
 {
-  std::vector<std::string> ring(refs);
+  // on node indices: one per id, so equal indices are equal ids
+  std::vector<int> ring(idx);
   if (ring.size() >= 2 && ring.front() == ring.back())
     ring.pop_back();
   else if (!ring.empty())
     warn(warn::kUnclosedRing, "area ring is not closed; closed it", elabel, line);
-  std::vector<std::string> distinct;
-  for (const std::string& r : ring)
+  std::vector<int> distinct;
+  distinct.reserve(ring.size());
+  for (int r : ring)
     if (distinct.empty() || distinct.back() != r)
       distinct.push_back(r);
   if (distinct.size() > 1 && distinct.front() == distinct.back())
     distinct.pop_back();
   Polygon pts;
   pts.reserve(distinct.size());
-  for (const std::string& r : distinct)
-    pts.push_back(nodeOf(r).point());
+  for (int r : distinct)
+    pts.push_back(nodeAt(r).point());
   std::vector<std::pair<double, double>> uniq;
   uniq.reserve(pts.size());
   for (const Point& p : pts)
@@ -252,7 +264,9 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
   a.levels = splitLevels(tagOr(tags, kLevel));
   a.area_type = tagOr(tags, kAreaType);
   a.usage = tagOr(tags, kAreaUsage);
-  a.node_ids = std::move(distinct);
+  a.node_ids.reserve(distinct.size());
+  for (int r : distinct)
+    a.node_ids.push_back(nodeAt(r).id);
   a.polygon = std::move(pts);
   a.bbox = BBox::of(a.polygon);
   a.line = line;
@@ -262,16 +276,19 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
   a.area_m2 = polygonArea(a.polygon);
   a.tags = std::move(tags);
   raw_levels_.push_back(a.levels);
+  area_nodes_.push_back(std::move(distinct));
   m_.area_index_.emplace(a.id, static_cast<int>(m_.areas_.size()));
   m_.areas_.push_back(std::move(a));
 }
 
 void MapBuilder::addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                            const std::vector<std::string>& refs, Tags tags, int line)
+                            const std::vector<std::string>& refs, const std::vector<int>& idx, Tags tags, int line)
 {
-  const std::set<std::string> uniq(refs.begin(), refs.end());
-  if (refs.size() < 2 || (refs.front() == refs.back() && uniq.size() < 2))
-    fail("passage has " + std::to_string(uniq.size()) + " distinct nodes, needs 2", line, elabel);
+  std::vector<int> sorted(idx);  // the distinct nodes (equal indices are equal ids)
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n_uniq = static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  if (refs.size() < 2 || (refs.front() == refs.back() && n_uniq < 2))
+    fail("passage has " + std::to_string(n_uniq) + " distinct nodes, needs 2", line, elabel);
   if (refs.size() > 2)
     warn(warn::kPassageExtraNodes, "passage has " + std::to_string(refs.size()) + " nodes; its end points are used",
          elabel, line);
@@ -282,8 +299,8 @@ void MapBuilder::addPassage(const std::string& wid, const std::string& name, con
   p.levels = splitLevels(tagOr(tags, kLevel));
   p.passage_type = tagOr(tags, kPassageType);
   p.node_ids = { refs.front(), refs.back() };
-  p.a = nodeOf(refs.front()).point();
-  p.b = nodeOf(refs.back()).point();
+  p.a = nodeAt(idx.front()).point();
+  p.b = nodeAt(idx.back()).point();
   p.line = line;
   p.from_ref = py::strip(tagOr(tags, kFrom));
   p.to_ref = py::strip(tagOr(tags, kTo));
@@ -405,13 +422,14 @@ void MapBuilder::areaIds()
 {
   std::vector<StableIdRequest> req;
   req.reserve(m_.areas_.size());
-  for (const Area& a : m_.areas_)
+  for (size_t i = 0; i < m_.areas_.size(); ++i)
   {
+    const Area& a = m_.areas_[i];
     double lat = 0.0, lon = 0.0;
-    for (const std::string& nid : a.node_ids)
-      lat += nodeOf(nid).lat;
-    for (const std::string& nid : a.node_ids)
-      lon += nodeOf(nid).lon;
+    for (int k : area_nodes_[i])  // a.node_ids as indices
+      lat += nodeAt(k).lat;
+    for (int k : area_nodes_[i])
+      lon += nodeAt(k).lon;
     const double n = static_cast<double>(a.node_ids.size());
     req.push_back(StableIdRequest{ a.id, areaKey(a.name, a.level_raw, lat / n, lon / n), "r" });
   }

@@ -96,10 +96,11 @@ private:
 
   double coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi);
   bool floatTag(const Tags& tags, const char* key, const std::string& element, int line, double* out);
-  void addArea(const std::string& wid, const std::string& name, const std::string& elabel,
-               const std::vector<std::string>& refs, Tags tags, int line);
+  // refs: the way's node ids, idx: their indices into m_.nodes_
+  void addArea(const std::string& wid, const std::string& name, const std::string& elabel, const std::vector<int>& idx,
+               Tags tags, int line);
   void addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                  const std::vector<std::string>& refs, Tags tags, int line);
+                  const std::vector<std::string>& refs, const std::vector<int>& idx, Tags tags, int line);
 
   // resolve.py
   ResolvedRef resolveRef(const std::string& value, const std::vector<std::string>& levels, int exclude) const;
@@ -122,14 +123,12 @@ private:
   void semanticNodes();
   void finish();
 
-  const Node& nodeOf(const std::string& id) const
-  {
-    return m_.nodes_[static_cast<size_t>(m_.node_index_.at(id))];
-  }
+  const Node& nodeAt(int i) const { return m_.nodes_[static_cast<size_t>(i)]; }
 
   std::string path_;
   Map m_;
   std::vector<std::vector<std::string>> raw_levels_;  // per area: split_levels(level_raw)
+  std::vector<std::vector<int>> area_nodes_;           // per area: node_ids as indices into m_.nodes_
   std::unordered_map<std::string, std::vector<int>> by_name_;  // area name -> indices, file order (resolve by name)
 };
 
