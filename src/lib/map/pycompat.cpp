@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -425,6 +426,16 @@ bool validUtf8(const std::string& s, size_t* bad_offset)
   const size_t n = s.size();
   while (i < n)
   {
+    if (i + 8 <= n)  // eight ASCII bytes at once (most of an OSM file)
+    {
+      uint64_t w;
+      std::memcpy(&w, s.data() + i, 8);
+      if ((w & 0x8080808080808080ULL) == 0)
+      {
+        i += 8;
+        continue;
+      }
+    }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     size_t len;
     unsigned v, min;

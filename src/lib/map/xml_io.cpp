@@ -1,6 +1,7 @@
 #include "xml_io.h"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <utility>
@@ -301,6 +302,20 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
   }
   for (size_t i = 0; i < s.size(); ++i)
   {
+    if (i + 8 <= s.size())
+    {
+      // eight bytes at once when none is below 0x20 (tab and line breaks included) and none is 0xEF: the classic
+      // "has a byte less than n" / "has a zero byte" word tests, exact as to whether any byte qualifies
+      uint64_t w;
+      std::memcpy(&w, s.data() + i, 8);
+      const uint64_t ones = 0x0101010101010101ULL, highs = 0x8080808080808080ULL;
+      const uint64_t e = w ^ (0xEF * ones);
+      if (((((w - 0x20 * ones) & ~w) | ((e - ones) & ~e)) & highs) == 0)
+      {
+        i += 7;
+        continue;
+      }
+    }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     const bool ctrl = c < 0x20 && c != '\t' && c != '\n' && c != '\r';
     const bool nonchar =
