@@ -77,6 +77,7 @@ if(CATKIN_ENABLE_TESTING)
     test/cpp/test_map_units.cpp
     test/cpp/test_map_graph.cpp
     test/cpp/test_map_observations.cpp
+    test/cpp/test_map_reader.cpp
     test/cpp/test_map_main.cpp)
   if(TARGET osmag_test_map_model)
     target_link_libraries(osmag_test_map_model osmag_map)

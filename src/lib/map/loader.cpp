@@ -12,10 +12,10 @@
 #include <map>
 #include <tuple>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "osmag_llm/map/levels.h"
 #include "osmag_llm/map/stable_id.h"
+#include "id_index.h"
 #include "pycompat.h"
 #include "warnings.h"
 #include "xml_io.h"
@@ -90,6 +90,12 @@ Map MapBuilder::build(const XmlDoc& doc)
   // ---- nodes and origin
   m_.nodes_.reserve(node_els.size());
   m_.node_index_.reserve(node_els.size());
+  std::vector<StrRef> keys;
+  keys.reserve(node_els.size());
+  for (const XmlElem* el : node_els)
+    if (const StrRef* nid = doc.get(*el, "id"))
+      keys.push_back(*nid);
+  IdIndex node_ids(keys);  // the same as m_.node_index_, for the ways' lookups below
   bool have_origin = false;
   double olat = 0.0, olon = 0.0;
   for (const XmlElem* el : node_els)
@@ -97,10 +103,10 @@ Map MapBuilder::build(const XmlDoc& doc)
     const StrRef* nid = doc.get(*el, "id");
     if (!nid || nid->empty())
       fail("node without id", el->line, "node");
+    if (node_ids.insert(*nid, static_cast<int>(m_.nodes_.size())) >= 0)
+      fail("duplicate node id", el->line, "node " + nid->str());
     Node n;
     n.id = nid->str();
-    if (!m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size())).second)
-      fail("duplicate node id", el->line, "node " + n.id);
     n.lat = coord(doc, *el, "lat", -90.0, 90.0);
     n.lon = coord(doc, *el, "lon", -180.0, 180.0);
     n.tags = tagsOf(doc, *el);
@@ -111,6 +117,7 @@ Map MapBuilder::build(const XmlDoc& doc)
       olat = n.lat;
       olon = n.lon;
     }
+    m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size()));
     m_.nodes_.push_back(std::move(n));
   }
   m_.origin_source_ = OriginSource::Root;
@@ -132,38 +139,37 @@ Map MapBuilder::build(const XmlDoc& doc)
 
   // ---- ways
   std::vector<bool> referenced(m_.nodes_.size(), false);
-  std::unordered_set<std::string> way_ids;
-  way_ids.reserve(way_els.size());
+  keys.clear();
+  for (const XmlElem* el : way_els)
+    if (const StrRef* wid = doc.get(*el, "id"))
+      keys.push_back(*wid);
+  IdIndex way_ids(keys);
   m_.areas_.reserve(way_els.size());  // ways are mostly areas and passages; unused capacity is never touched
   m_.passages_.reserve(way_els.size());
   m_.area_index_.reserve(way_els.size());
   m_.passage_index_.reserve(way_els.size());
-  std::vector<std::string> refs;
-  std::vector<int> ref_idx;
+  std::vector<int> ref_idx;  // a way's nodes, as indices into m_.nodes_ (one per id: equal indices are equal ids)
   for (const XmlElem* el : way_els)
   {
     const StrRef* wid_p = doc.get(*el, "id");
     if (!wid_p || wid_p->empty())
       fail("way without id", el->line, "way");
     const std::string wid = wid_p->str();
-    if (!way_ids.insert(wid).second)
+    if (way_ids.insert(*wid_p, 0) >= 0)
       fail("duplicate way id", el->line, "way " + wid);
     Tags tags = tagsOf(doc, *el);
-    refs.clear();
     ref_idx.clear();
     for (const XmlElem& nd : doc.children(*el))
     {
       if (!nd.name.is("nd"))
         continue;
-      const StrRef* ref_p = doc.get(nd, "ref");
-      std::string ref = ref_p ? ref_p->str() : std::string();
-      auto it = ref_p ? m_.node_index_.find(ref) : m_.node_index_.end();
-      if (it == m_.node_index_.end())
-        fail("references node " + (ref_p ? ref : std::string("None")) + " which does not exist", nd.line,
+      const StrRef* ref = doc.get(nd, "ref");
+      const int k = ref ? node_ids.find(*ref) : -1;
+      if (k < 0)
+        fail("references node " + (ref ? ref->str() : std::string("None")) + " which does not exist", nd.line,
              "way " + wid);
-      refs.push_back(std::move(ref));
-      ref_idx.push_back(it->second);
-      referenced[static_cast<size_t>(it->second)] = true;
+      ref_idx.push_back(k);
+      referenced[static_cast<size_t>(k)] = true;
     }
     const std::string name = tagOr(tags, kName);
     const std::string elabel = name.empty() ? "way " + wid : "way " + wid + " '" + name + "'";
@@ -174,7 +180,7 @@ Map MapBuilder::build(const XmlDoc& doc)
     }
     else if (wtype == "passage")
     {
-      addPassage(wid, name, elabel, refs, ref_idx, std::move(tags), el->line);
+      addPassage(wid, name, elabel, ref_idx, std::move(tags), el->line);
     }
     else
     {
@@ -191,10 +197,12 @@ Map MapBuilder::build(const XmlDoc& doc)
         f.id = wid;
         f.name = tagOr(tags, "osmAG:furniture_name", name);
         f.furniture_type = tagOr(tags, "osmAG:furniture_type");
-        f.node_ids = refs;
+        f.node_ids.reserve(ref_idx.size());
+        for (int r : ref_idx)
+          f.node_ids.push_back(nodeAt(r).id);
         for (int r : ref_idx)
           f.polygon.push_back(nodeAt(r).point());
-        f.closed = refs.size() > 2 && refs.front() == refs.back();
+        f.closed = ref_idx.size() > 2 && ref_idx.front() == ref_idx.back();
         if (f.closed)
           f.polygon.pop_back();
         f.parent_ref = tagOr(tags, kParent);
@@ -282,15 +290,15 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
 }
 
 void MapBuilder::addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                            const std::vector<std::string>& refs, const std::vector<int>& idx, Tags tags, int line)
+                            const std::vector<int>& idx, Tags tags, int line)
 {
   std::vector<int> sorted(idx);  // the distinct nodes (equal indices are equal ids)
   std::sort(sorted.begin(), sorted.end());
   const size_t n_uniq = static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-  if (refs.size() < 2 || (refs.front() == refs.back() && n_uniq < 2))
+  if (idx.size() < 2 || (idx.front() == idx.back() && n_uniq < 2))
     fail("passage has " + std::to_string(n_uniq) + " distinct nodes, needs 2", line, elabel);
-  if (refs.size() > 2)
-    warn(warn::kPassageExtraNodes, "passage has " + std::to_string(refs.size()) + " nodes; its end points are used",
+  if (idx.size() > 2)
+    warn(warn::kPassageExtraNodes, "passage has " + std::to_string(idx.size()) + " nodes; its end points are used",
          elabel, line);
   Passage p;
   p.id = wid;
@@ -298,7 +306,7 @@ void MapBuilder::addPassage(const std::string& wid, const std::string& name, con
   p.level_raw = py::strip(tagOr(tags, kLevel));
   p.levels = splitLevels(tagOr(tags, kLevel));
   p.passage_type = tagOr(tags, kPassageType);
-  p.node_ids = { refs.front(), refs.back() };
+  p.node_ids = { nodeAt(idx.front()).id, nodeAt(idx.back()).id };
   p.a = nodeAt(idx.front()).point();
   p.b = nodeAt(idx.back()).point();
   p.line = line;

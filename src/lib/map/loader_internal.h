@@ -96,11 +96,11 @@ private:
 
   double coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi);
   bool floatTag(const Tags& tags, const char* key, const std::string& element, int line, double* out);
-  // refs: the way's node ids, idx: their indices into m_.nodes_
+  // idx: the way's nodes as indices into m_.nodes_
   void addArea(const std::string& wid, const std::string& name, const std::string& elabel, const std::vector<int>& idx,
                Tags tags, int line);
   void addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                  const std::vector<std::string>& refs, const std::vector<int>& idx, Tags tags, int line);
+                  const std::vector<int>& idx, Tags tags, int line);
 
   // resolve.py
   ResolvedRef resolveRef(const std::string& value, const std::vector<std::string>& levels, int exclude) const;
