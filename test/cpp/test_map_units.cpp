@@ -1,9 +1,11 @@
 // Unit tests of the map model's building blocks: Python-compatible text/number handling, levels, stable ids,
-// geometry and the WGS84 <-> osmag frame.  Expected values were taken from the Python model (python3 -c ...).
+// geometry, the WGS84 <-> osmag frame and the id table of the Map's lookups.  Expected values were taken from the Python model (python3 -c ...).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "osmag_llm/osmag_map.h"
 #include "pycompat.h"
@@ -219,6 +221,31 @@ TEST(GeoFrame, ForwardInverseAndPythonValues)
   EXPECT_NEAR(back.y, -567.8, 1e-4);
   const osmag::GeoFrame copy = f;
   EXPECT_EQ(copy.forward(31.001, 121.001), p);
+}
+
+}  // namespace
+
+namespace
+{
+
+TEST(IdTable, InsertFindGrowCopy)
+{
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5000; ++i)
+    ids.push_back(i % 3 ? std::to_string(-i) : "way" + std::to_string(i));
+  const auto idOf = [&ids](int k) -> const std::string& { return ids[static_cast<size_t>(k)]; };
+  osmag::IdTable t;
+  EXPECT_EQ(t.find("x", idOf), -1);  // empty
+  t.reserve(10);                     // fewer than inserted: it grows
+  for (size_t i = 0; i < ids.size(); ++i)
+    EXPECT_TRUE(t.insert(ids[i], static_cast<int>(i), idOf));
+  EXPECT_FALSE(t.insert(ids[7], 99, idOf));  // already there
+  EXPECT_EQ(t.size(), ids.size());
+  const osmag::IdTable copy = t;
+  for (size_t i = 0; i < ids.size(); ++i)
+    EXPECT_EQ(copy.find(ids[i], idOf), static_cast<int>(i));
+  EXPECT_EQ(copy.find("-5000", idOf), -1);
+  EXPECT_EQ(copy.find("", idOf), -1);
 }
 
 }  // namespace

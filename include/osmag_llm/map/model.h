@@ -14,6 +14,7 @@
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/geo.h"
 #include "osmag_llm/map/geometry.h"
+#include "osmag_llm/map/id_table.h"
 #include "osmag_llm/map/passage_graph.h"
 
 namespace osmag
@@ -241,7 +242,8 @@ private:
   std::vector<SemanticNode> semantic_;
   std::vector<MapWarning> warnings_;
   RefStats ref_stats_;
-  std::unordered_map<std::string, int> node_index_, area_index_, passage_index_, semantic_index_;
+  IdTable node_index_, area_index_, passage_index_;  // positions in nodes_ / areas_ / passages_ by id
+  std::unordered_map<std::string, int> semantic_index_;
   std::vector<std::vector<int>> children_;
   PassageGraph graph_;
 };

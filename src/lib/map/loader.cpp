@@ -90,6 +90,7 @@ Map MapBuilder::build(const XmlDoc& doc)
   // ---- nodes and origin
   m_.nodes_.reserve(node_els.size());
   m_.node_index_.reserve(node_els.size());
+  const auto nodeId = [this](int k) -> const std::string& { return m_.nodes_[static_cast<size_t>(k)].id; };
   std::vector<StrRef> keys;
   keys.reserve(node_els.size());
   for (const XmlElem* el : node_els)
@@ -117,7 +118,7 @@ Map MapBuilder::build(const XmlDoc& doc)
       olat = n.lat;
       olon = n.lon;
     }
-    m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size()));
+    m_.node_index_.insert(n.id, static_cast<int>(m_.nodes_.size()), nodeId);
     m_.nodes_.push_back(std::move(n));
   }
   m_.origin_source_ = OriginSource::Root;
@@ -285,7 +286,8 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
   a.tags = std::move(tags);
   raw_levels_.push_back(a.levels);
   area_nodes_.push_back(std::move(distinct));
-  m_.area_index_.emplace(a.id, static_cast<int>(m_.areas_.size()));
+  m_.area_index_.insert(a.id, static_cast<int>(m_.areas_.size()),
+                        [this](int k) -> const std::string& { return m_.areas_[static_cast<size_t>(k)].id; });
   m_.areas_.push_back(std::move(a));
 }
 
@@ -313,7 +315,8 @@ void MapBuilder::addPassage(const std::string& wid, const std::string& name, con
   p.from_ref = py::strip(tagOr(tags, kFrom));
   p.to_ref = py::strip(tagOr(tags, kTo));
   p.tags = std::move(tags);
-  m_.passage_index_.emplace(p.id, static_cast<int>(m_.passages_.size()));
+  m_.passage_index_.insert(p.id, static_cast<int>(m_.passages_.size()),
+                           [this](int k) -> const std::string& { return m_.passages_[static_cast<size_t>(k)].id; });
   m_.passages_.push_back(std::move(p));
 }
 

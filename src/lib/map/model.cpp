@@ -123,30 +123,32 @@ std::map<std::string, int> Map::warningCodes() const
 
 const Node* Map::node(const std::string& id) const
 {
-  const int i = lookup(node_index_, id);
+  const int i = node_index_.find(id,
+                                [this](int k) -> const std::string& { return nodes_[static_cast<size_t>(k)].id; });
   return i < 0 ? nullptr : &nodes_[static_cast<size_t>(i)];
 }
 
 const Area* Map::area(const std::string& id) const
 {
-  const int i = lookup(area_index_, id);
+  const int i = areaIndex(id);
   return i < 0 ? nullptr : &areas_[static_cast<size_t>(i)];
 }
 
 int Map::areaIndex(const std::string& id) const
 {
-  return lookup(area_index_, id);
+  return area_index_.find(id, [this](int k) -> const std::string& { return areas_[static_cast<size_t>(k)].id; });
 }
 
 const Passage* Map::passage(const std::string& id) const
 {
-  const int i = lookup(passage_index_, id);
+  const int i = passageIndex(id);
   return i < 0 ? nullptr : &passages_[static_cast<size_t>(i)];
 }
 
 int Map::passageIndex(const std::string& id) const
 {
-  return lookup(passage_index_, id);
+  return passage_index_.find(id,
+                             [this](int k) -> const std::string& { return passages_[static_cast<size_t>(k)].id; });
 }
 
 const SemanticNode* Map::semanticBySid(const std::string& sid) const

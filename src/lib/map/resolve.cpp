@@ -32,10 +32,10 @@ ResolvedRef MapBuilder::resolveRef(const std::string& value, const std::vector<s
   ResolvedRef r;
   if (value.empty())
     return r;  // (None, NONE)
-  auto it = m_.area_index_.find(value);
-  if (it != m_.area_index_.end() && it->second != exclude)
+  const int by_id = m_.areaIndex(value);
+  if (by_id >= 0 && by_id != exclude)
   {
-    r.area = it->second;
+    r.area = by_id;
     r.how = RefHow::ById;
     return r;
   }
