@@ -1,5 +1,6 @@
 // Unit tests of the map model's building blocks: Python-compatible text/number handling, levels, stable ids,
-// geometry, the WGS84 <-> osmag frame and the id table of the Map's lookups.  Expected values were taken from the Python model (python3 -c ...).
+// geometry, the WGS84 <-> osmag frame and the id table of the Map's lookups.  Expected values were taken from the
+// Python model (python3 -c ...).
 #include <gtest/gtest.h>
 
 #include <cmath>
