@@ -73,7 +73,8 @@ TEST(XmlDoc, NamespacesAsLxml)
   EXPECT_EQ(doc.get(node, "k")->str(), "2");
   EXPECT_EQ(doc.elem(node.first_child).name.str(), "{urn:p}x");
   EXPECT_EQ(doc.elem(node.next_sibling).name.str(), "{urn:d}way");
-  EXPECT_THROW(osmag::detail::parseXml("<osm><q:node/></osm>", "t.osm"), osmag::MapError);
+  const std::string bad = "<osm><q:node/></osm>";
+  EXPECT_THROW(osmag::detail::parseXml(bad, "t.osm"), osmag::MapError);
 }
 
 TEST(XmlDoc, ManyAttributesAndDuplicates)
@@ -81,13 +82,14 @@ TEST(XmlDoc, ManyAttributesAndDuplicates)
   std::string tag = "<osm";
   for (int i = 0; i < 100; ++i)
     tag += " a" + std::to_string(i) + "='" + std::to_string(i) + "'";
-  const XmlDoc doc = osmag::detail::parseXml(tag + "/>", "t.osm");
+  const std::string text = tag + "/>";
+  const XmlDoc doc = osmag::detail::parseXml(text, "t.osm");
   EXPECT_EQ(doc.get(doc.root(), "a99")->str(), "99");
   for (const std::string& dup : { tag + " a5='x'/>", tag + " a77='x'/>", std::string("<osm b='1' a='2' b='3'/>") })
   {
     try
     {
-      osmag::detail::parseXml(dup, "t.osm");
+      const XmlDoc d = osmag::detail::parseXml(dup, "t.osm");
       ADD_FAILURE() << "no error for a duplicate attribute";
     }
     catch (const osmag::MapError& e)

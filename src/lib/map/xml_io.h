@@ -19,6 +19,7 @@ namespace detail
 /// Parse a whole document (the bytes of a file).  Throws MapError with `path`.  The document's names and values
 /// point into `data` (or into a converted copy the document keeps): `data` must outlive it.
 XmlDoc parseXml(const std::string& data, const std::string& path);
+XmlDoc parseXml(std::string&& data, const std::string& path) = delete;  // a temporary would leave the views dangling
 /// Read a file, refusing it when over max_bytes.  Throws MapError.
 std::string readFileLimited(const std::string& path, std::size_t max_bytes);
 
