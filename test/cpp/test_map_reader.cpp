@@ -150,7 +150,9 @@ TEST(PyCompat, FloatFastPathAgreesWithTheGeneralOne)
     const bool ok_b = osmag::py::parseFloat(str.data(), str.size(), &b);
     EXPECT_EQ(ok_a, ok_b) << s;
     if (ok_a && ok_b)
+    {
       EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b))) << s;
+    }
   }
 }
 
