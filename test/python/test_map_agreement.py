@@ -147,7 +147,7 @@ def _cpp_error(path):
 def assert_errors_agree(path, py_err, cc_text):
     assert cc_text is not None, "Python refuses %s (%s) but C++ loads it" % (path, py_err)
     if py_err.message.startswith("not well-formed XML"):
-        # libxml2 and the C++ pre-scan / tinyxml2 word syntax errors differently: the kind and the file agree
+        # libxml2 and the C++ tokenizer (xml_prescan.cpp) word syntax errors differently: the kind and the file agree
         assert cc_text.startswith(path) and "not well-formed XML" in cc_text, (cc_text, str(py_err))
     else:
         assert cc_text == str(py_err)
