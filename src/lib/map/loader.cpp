@@ -9,13 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <set>
+#include <map>
 #include <tuple>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "osmag_llm/map/levels.h"
 #include "osmag_llm/map/stable_id.h"
+#include "id_index.h"
 #include "pycompat.h"
 #include "warnings.h"
 #include "xml_io.h"
@@ -36,23 +36,24 @@ const char* const kProjectedXY =
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------- helpers
-double MapBuilder::coord(const XmlElement& el, const char* attr, double lo, double hi)
+double MapBuilder::coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi)
 {
-  const std::string* raw = el.get(attr);
+  const StrRef* raw_ref = doc.get(el, attr);
   double v;
-  if (raw && py::parseFloat(*raw, &v) && std::isfinite(v) && v >= lo && v <= hi)
+  if (raw_ref && py::parseFloat(raw_ref->data, raw_ref->size, &v) && std::isfinite(v) && v >= lo && v <= hi)
     return v;  // the common case: no element label built
-  const std::string* id = el.get("id");
-  const std::string elabel = "node " + (id ? *id : std::string("?"));
-  if (!raw)
+  const StrRef* id = doc.get(el, "id");
+  const std::string elabel = "node " + (id ? id->str() : std::string("?"));
+  if (!raw_ref)
   {
-    if (!el.get("lat") && !el.get("lon") && el.get("x") && el.get("y"))
+    if (!doc.get(el, "lat") && !doc.get(el, "lon") && doc.get(el, "x") && doc.get(el, "y"))
       fail(kProjectedXY, el.line, elabel);
     fail(std::string("missing ") + attr, el.line, elabel);
   }
-  if (!py::parseFloat(*raw, &v))
-    fail(std::string(attr) + " '" + *raw + "' is not a number", el.line, elabel);
-  fail(std::string(attr) + " " + *raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
+  const std::string raw = raw_ref->str();
+  if (!py::parseFloat(raw, &v))
+    fail(std::string(attr) + " '" + raw + "' is not a number", el.line, elabel);
+  fail(std::string(attr) + " " + raw + " is out of range [" + py::formatG(lo) + ", " + py::formatG(hi) + "]",
        el.line, elabel);
 }
 
@@ -72,14 +73,15 @@ bool MapBuilder::floatTag(const Tags& tags, const char* key, const std::string& 
 }
 
 // ---------------------------------------------------------------------------------------------- build_map
-Map MapBuilder::build(const XmlElement& root)
+Map MapBuilder::build(const XmlDoc& doc)
 {
-  std::vector<const XmlElement*> node_els, way_els;
-  for (const XmlElement& c : root.children)
+  const XmlElem& root = doc.root();
+  std::vector<const XmlElem*> node_els, way_els;
+  for (const XmlElem& c : doc.children(root))
   {
-    if (c.name == "node")
+    if (c.name.is("node"))
       node_els.push_back(&c);
-    else if (c.name == "way")
+    else if (c.name.is("way"))
       way_els.push_back(&c);
   }
   if (node_els.empty())
@@ -87,20 +89,28 @@ Map MapBuilder::build(const XmlElement& root)
 
   // ---- nodes and origin
   m_.nodes_.reserve(node_els.size());
+  m_.node_index_.reserve(node_els.size());
+  const auto nodeId = [this](int k) -> const std::string& { return m_.nodes_[static_cast<size_t>(k)].id; };
+  std::vector<StrRef> keys;
+  keys.reserve(node_els.size());
+  for (const XmlElem* el : node_els)
+    if (const StrRef* nid = doc.get(*el, "id"))
+      keys.push_back(*nid);
+  IdIndex node_ids(keys);  // the same as m_.node_index_, for the ways' lookups below
   bool have_origin = false;
   double olat = 0.0, olon = 0.0;
-  for (const XmlElement* el : node_els)
+  for (const XmlElem* el : node_els)
   {
-    const std::string* nid = el->get("id");
+    const StrRef* nid = doc.get(*el, "id");
     if (!nid || nid->empty())
       fail("node without id", el->line, "node");
-    if (m_.node_index_.count(*nid))
-      fail("duplicate node id", el->line, "node " + *nid);
+    if (node_ids.insert(*nid, static_cast<int>(m_.nodes_.size())) >= 0)
+      fail("duplicate node id", el->line, "node " + nid->str());
     Node n;
-    n.id = *nid;
-    n.lat = coord(*el, "lat", -90.0, 90.0);
-    n.lon = coord(*el, "lon", -180.0, 180.0);
-    n.tags = tagsOf(*el);
+    n.id = nid->str();
+    n.lat = coord(doc, *el, "lat", -90.0, 90.0);
+    n.lon = coord(doc, *el, "lon", -180.0, 180.0);
+    n.tags = tagsOf(doc, *el);
     n.line = el->line;
     if (!have_origin && tagOr(n.tags, kName) == kRootName && hasTag(n.tags, kName))
     {
@@ -108,7 +118,7 @@ Map MapBuilder::build(const XmlElement& root)
       olat = n.lat;
       olon = n.lon;
     }
-    m_.node_index_.emplace(n.id, static_cast<int>(m_.nodes_.size()));
+    m_.node_index_.insert(n.id, static_cast<int>(m_.nodes_.size()), nodeId);
     m_.nodes_.push_back(std::move(n));
   }
   m_.origin_source_ = OriginSource::Root;
@@ -130,39 +140,48 @@ Map MapBuilder::build(const XmlElement& root)
 
   // ---- ways
   std::vector<bool> referenced(m_.nodes_.size(), false);
-  std::unordered_set<std::string> way_ids;
-  for (const XmlElement* el : way_els)
+  keys.clear();
+  for (const XmlElem* el : way_els)
+    if (const StrRef* wid = doc.get(*el, "id"))
+      keys.push_back(*wid);
+  IdIndex way_ids(keys);
+  m_.areas_.reserve(way_els.size());  // ways are mostly areas and passages; unused capacity is never touched
+  m_.passages_.reserve(way_els.size());
+  m_.area_index_.reserve(way_els.size());
+  m_.passage_index_.reserve(way_els.size());
+  std::vector<int> ref_idx;  // a way's nodes, as indices into m_.nodes_ (one per id: equal indices are equal ids)
+  for (const XmlElem* el : way_els)
   {
-    const std::string* wid_p = el->get("id");
+    const StrRef* wid_p = doc.get(*el, "id");
     if (!wid_p || wid_p->empty())
       fail("way without id", el->line, "way");
-    const std::string wid = *wid_p;
-    if (!way_ids.insert(wid).second)
+    const std::string wid = wid_p->str();
+    if (way_ids.insert(*wid_p, 0) >= 0)
       fail("duplicate way id", el->line, "way " + wid);
-    Tags tags = tagsOf(*el);
-    std::vector<std::string> refs;
-    for (const XmlElement& nd : el->children)
+    Tags tags = tagsOf(doc, *el);
+    ref_idx.clear();
+    for (const XmlElem& nd : doc.children(*el))
     {
-      if (nd.name != "nd")
+      if (!nd.name.is("nd"))
         continue;
-      const std::string* ref = nd.get("ref");
-      auto it = ref ? m_.node_index_.find(*ref) : m_.node_index_.end();
-      if (it == m_.node_index_.end())
-        fail("references node " + (ref ? *ref : std::string("None")) + " which does not exist", nd.line,
+      const StrRef* ref = doc.get(nd, "ref");
+      const int k = ref ? node_ids.find(*ref) : -1;
+      if (k < 0)
+        fail("references node " + (ref ? ref->str() : std::string("None")) + " which does not exist", nd.line,
              "way " + wid);
-      refs.push_back(*ref);
-      referenced[static_cast<size_t>(it->second)] = true;
+      ref_idx.push_back(k);
+      referenced[static_cast<size_t>(k)] = true;
     }
     const std::string name = tagOr(tags, kName);
     const std::string elabel = name.empty() ? "way " + wid : "way " + wid + " '" + name + "'";
     const std::string wtype = tagOr(tags, kType);
     if (wtype == "area")
     {
-      addArea(wid, name, elabel, refs, std::move(tags), el->line);
+      addArea(wid, name, elabel, ref_idx, std::move(tags), el->line);
     }
     else if (wtype == "passage")
     {
-      addPassage(wid, name, elabel, refs, std::move(tags), el->line);
+      addPassage(wid, name, elabel, ref_idx, std::move(tags), el->line);
     }
     else
     {
@@ -179,10 +198,12 @@ Map MapBuilder::build(const XmlElement& root)
         f.id = wid;
         f.name = tagOr(tags, "osmAG:furniture_name", name);
         f.furniture_type = tagOr(tags, "osmAG:furniture_type");
-        f.node_ids = refs;
-        for (const std::string& r : refs)
-          f.polygon.push_back(nodeOf(r).point());
-        f.closed = refs.size() > 2 && refs.front() == refs.back();
+        f.node_ids.reserve(ref_idx.size());
+        for (int r : ref_idx)
+          f.node_ids.push_back(nodeAt(r).id);
+        for (int r : ref_idx)
+          f.polygon.push_back(nodeAt(r).point());
+        f.closed = ref_idx.size() > 2 && ref_idx.front() == ref_idx.back();
         if (f.closed)
           f.polygon.pop_back();
         f.parent_ref = tagOr(tags, kParent);
@@ -201,6 +222,7 @@ Map MapBuilder::build(const XmlElement& root)
   }
 
   // ---- references, levels
+  by_name_.reserve(m_.areas_.size());
   for (size_t i = 0; i < m_.areas_.size(); ++i)
     by_name_[m_.areas_[i].name].push_back(static_cast<int>(i));
   resolveParents();
@@ -217,23 +239,25 @@ Map MapBuilder::build(const XmlElement& root)
 }
 
 void MapBuilder::addArea(const std::string& wid, const std::string& name, const std::string& elabel,
-                         const std::vector<std::string>& refs, Tags tags, int line)
+                         const std::vector<int>& idx, Tags tags, int line)
 {
-  std::vector<std::string> ring(refs);
+  // on node indices: one per id, so equal indices are equal ids
+  std::vector<int> ring(idx);
   if (ring.size() >= 2 && ring.front() == ring.back())
     ring.pop_back();
   else if (!ring.empty())
     warn(warn::kUnclosedRing, "area ring is not closed; closed it", elabel, line);
-  std::vector<std::string> distinct;
-  for (const std::string& r : ring)
+  std::vector<int> distinct;
+  distinct.reserve(ring.size());
+  for (int r : ring)
     if (distinct.empty() || distinct.back() != r)
       distinct.push_back(r);
   if (distinct.size() > 1 && distinct.front() == distinct.back())
     distinct.pop_back();
   Polygon pts;
   pts.reserve(distinct.size());
-  for (const std::string& r : distinct)
-    pts.push_back(nodeOf(r).point());
+  for (int r : distinct)
+    pts.push_back(nodeAt(r).point());
   std::vector<std::pair<double, double>> uniq;
   uniq.reserve(pts.size());
   for (const Point& p : pts)
@@ -249,7 +273,9 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
   a.levels = splitLevels(tagOr(tags, kLevel));
   a.area_type = tagOr(tags, kAreaType);
   a.usage = tagOr(tags, kAreaUsage);
-  a.node_ids = std::move(distinct);
+  a.node_ids.reserve(distinct.size());
+  for (int r : distinct)
+    a.node_ids.push_back(nodeAt(r).id);
   a.polygon = std::move(pts);
   a.bbox = BBox::of(a.polygon);
   a.line = line;
@@ -259,18 +285,22 @@ void MapBuilder::addArea(const std::string& wid, const std::string& name, const 
   a.area_m2 = polygonArea(a.polygon);
   a.tags = std::move(tags);
   raw_levels_.push_back(a.levels);
-  m_.area_index_.emplace(a.id, static_cast<int>(m_.areas_.size()));
+  area_nodes_.push_back(std::move(distinct));
+  m_.area_index_.insert(a.id, static_cast<int>(m_.areas_.size()),
+                        [this](int k) -> const std::string& { return m_.areas_[static_cast<size_t>(k)].id; });
   m_.areas_.push_back(std::move(a));
 }
 
 void MapBuilder::addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                            const std::vector<std::string>& refs, Tags tags, int line)
+                            const std::vector<int>& idx, Tags tags, int line)
 {
-  const std::set<std::string> uniq(refs.begin(), refs.end());
-  if (refs.size() < 2 || (refs.front() == refs.back() && uniq.size() < 2))
-    fail("passage has " + std::to_string(uniq.size()) + " distinct nodes, needs 2", line, elabel);
-  if (refs.size() > 2)
-    warn(warn::kPassageExtraNodes, "passage has " + std::to_string(refs.size()) + " nodes; its end points are used",
+  std::vector<int> sorted(idx);  // the distinct nodes (equal indices are equal ids)
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n_uniq = static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  if (idx.size() < 2 || (idx.front() == idx.back() && n_uniq < 2))
+    fail("passage has " + std::to_string(n_uniq) + " distinct nodes, needs 2", line, elabel);
+  if (idx.size() > 2)
+    warn(warn::kPassageExtraNodes, "passage has " + std::to_string(idx.size()) + " nodes; its end points are used",
          elabel, line);
   Passage p;
   p.id = wid;
@@ -278,14 +308,15 @@ void MapBuilder::addPassage(const std::string& wid, const std::string& name, con
   p.level_raw = py::strip(tagOr(tags, kLevel));
   p.levels = splitLevels(tagOr(tags, kLevel));
   p.passage_type = tagOr(tags, kPassageType);
-  p.node_ids = { refs.front(), refs.back() };
-  p.a = nodeOf(refs.front()).point();
-  p.b = nodeOf(refs.back()).point();
+  p.node_ids = { nodeAt(idx.front()).id, nodeAt(idx.back()).id };
+  p.a = nodeAt(idx.front()).point();
+  p.b = nodeAt(idx.back()).point();
   p.line = line;
   p.from_ref = py::strip(tagOr(tags, kFrom));
   p.to_ref = py::strip(tagOr(tags, kTo));
   p.tags = std::move(tags);
-  m_.passage_index_.emplace(p.id, static_cast<int>(m_.passages_.size()));
+  m_.passage_index_.insert(p.id, static_cast<int>(m_.passages_.size()),
+                           [this](int k) -> const std::string& { return m_.passages_[static_cast<size_t>(k)].id; });
   m_.passages_.push_back(std::move(p));
 }
 
@@ -402,13 +433,14 @@ void MapBuilder::areaIds()
 {
   std::vector<StableIdRequest> req;
   req.reserve(m_.areas_.size());
-  for (const Area& a : m_.areas_)
+  for (size_t i = 0; i < m_.areas_.size(); ++i)
   {
+    const Area& a = m_.areas_[i];
     double lat = 0.0, lon = 0.0;
-    for (const std::string& nid : a.node_ids)
-      lat += nodeOf(nid).lat;
-    for (const std::string& nid : a.node_ids)
-      lon += nodeOf(nid).lon;
+    for (int k : area_nodes_[i])  // a.node_ids as indices
+      lat += nodeAt(k).lat;
+    for (int k : area_nodes_[i])
+      lon += nodeAt(k).lon;
     const double n = static_cast<double>(a.node_ids.size());
     req.push_back(StableIdRequest{ a.id, areaKey(a.name, a.level_raw, lat / n, lon / n), "r" });
   }
@@ -450,17 +482,17 @@ void MapBuilder::finish()
 // ---------------------------------------------------------------------------------------------- public API
 Map loadMapFromString(const std::string& data, const std::string& path)
 {
-  const detail::XmlElement root = detail::parseXml(data, path);
+  const detail::XmlDoc doc = detail::parseXml(data, path);
   detail::MapBuilder b(path);
-  return b.build(root);
+  return b.build(doc);
 }
 
 Map loadMap(const std::string& path, const LoadOptions& options)
 {
   const std::string data = detail::readFileLimited(path, options.max_bytes);
-  const detail::XmlElement root = detail::parseXml(data, path);
+  const detail::XmlDoc doc = detail::parseXml(data, path);  // points into data
   detail::MapBuilder b(path);
-  return b.build(root);
+  return b.build(doc);
 }
 
 }  // namespace osmag

@@ -50,18 +50,23 @@ inline bool hasTag(const Tags& tags, const char* key)
   return tags.find(key) != tags.end();
 }
 
-inline Tags tagsOf(const XmlElement& el)
+/// The <tag k= v=> children of an element (a later k wins, as in a Python dict).
+inline Tags tagsOf(const XmlDoc& doc, const XmlElem& el)
 {
   Tags out;
-  for (const XmlElement& t : el.children)
+  for (const XmlElem& t : doc.children(el))
   {
-    if (t.name != "tag")
+    if (!t.name.is("tag"))
       continue;
-    const std::string* k = t.get("k");
+    const StrRef* k = doc.get(t, "k");
     if (!k)
       continue;
-    const std::string* v = t.get("v");
-    out[*k] = v ? *v : std::string();
+    const StrRef* v = doc.get(t, "v");
+    auto r = out.emplace(k->str(), std::string());
+    if (v)
+      r.first->second.assign(v->data, v->size);
+    else
+      r.first->second.clear();
   }
   return out;
 }
@@ -77,7 +82,7 @@ class MapBuilder
 public:
   MapBuilder(const std::string& path) : path_(path) { m_.path_ = path; }
 
-  Map build(const XmlElement& root);
+  Map build(const XmlDoc& doc);
 
 private:
   void warn(const char* code, const std::string& msg, const std::string& element, int line)
@@ -89,12 +94,13 @@ private:
     throw MapError(msg, path_, line, element);
   }
 
-  double coord(const XmlElement& el, const char* attr, double lo, double hi);
+  double coord(const XmlDoc& doc, const XmlElem& el, const char* attr, double lo, double hi);
   bool floatTag(const Tags& tags, const char* key, const std::string& element, int line, double* out);
-  void addArea(const std::string& wid, const std::string& name, const std::string& elabel,
-               const std::vector<std::string>& refs, Tags tags, int line);
+  // idx: the way's nodes as indices into m_.nodes_
+  void addArea(const std::string& wid, const std::string& name, const std::string& elabel, const std::vector<int>& idx,
+               Tags tags, int line);
   void addPassage(const std::string& wid, const std::string& name, const std::string& elabel,
-                  const std::vector<std::string>& refs, Tags tags, int line);
+                  const std::vector<int>& idx, Tags tags, int line);
 
   // resolve.py
   ResolvedRef resolveRef(const std::string& value, const std::vector<std::string>& levels, int exclude) const;
@@ -117,14 +123,12 @@ private:
   void semanticNodes();
   void finish();
 
-  const Node& nodeOf(const std::string& id) const
-  {
-    return m_.nodes_[static_cast<size_t>(m_.node_index_.at(id))];
-  }
+  const Node& nodeAt(int i) const { return m_.nodes_[static_cast<size_t>(i)]; }
 
   std::string path_;
   Map m_;
   std::vector<std::vector<std::string>> raw_levels_;  // per area: split_levels(level_raw)
+  std::vector<std::vector<int>> area_nodes_;           // per area: node_ids as indices into m_.nodes_
   std::unordered_map<std::string, std::vector<int>> by_name_;  // area name -> indices, file order (resolve by name)
 };
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -216,6 +217,37 @@ bool parseFloat(const std::string& text, double* out)
   return end && *end == '\0';
 }
 
+bool parseFloat(const char* text, size_t n, double* out)
+{
+  // The common form [+-]digits[.digits] (every coordinate of an OSM file): strtod on it directly gives what the
+  // general path gives (there the cleaned text is the same characters).  Anything else takes the general path.
+  char buf[64];
+  if (n > 0 && n < sizeof(buf))
+  {
+    size_t i = text[0] == '+' || text[0] == '-' ? 1 : 0;
+    const size_t d0 = i;
+    while (i < n && text[i] >= '0' && text[i] <= '9')
+      ++i;
+    bool plain = i > d0;
+    if (plain && i < n)
+    {
+      plain = text[i] == '.';
+      const size_t f0 = ++i;
+      while (i < n && text[i] >= '0' && text[i] <= '9')
+        ++i;
+      plain = plain && i > f0 && i == n;
+    }
+    if (plain)
+    {
+      std::memcpy(buf, text, n);
+      buf[n] = '\0';
+      *out = std::strtod(buf, nullptr);
+      return true;
+    }
+  }
+  return parseFloat(std::string(text, n), out);
+}
+
 bool parseIntDigits(const std::string& text, std::string* digits)
 {
   const std::string s = strip(text);
@@ -394,6 +426,16 @@ bool validUtf8(const std::string& s, size_t* bad_offset)
   const size_t n = s.size();
   while (i < n)
   {
+    if (i + 8 <= n)  // eight ASCII bytes at once (most of an OSM file)
+    {
+      uint64_t w;
+      std::memcpy(&w, s.data() + i, 8);
+      if ((w & 0x8080808080808080ULL) == 0)
+      {
+        i += 8;
+        continue;
+      }
+    }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     size_t len;
     unsigned v, min;
