@@ -101,17 +101,8 @@ else()
   list(APPEND _osmag_missing "octomap (liboctomap-dev)")
 endif()
 
-# tinyxml2 and GeographicLib ship different (or no) CMake configs on Debian 12 and
-# Ubuntu 20.04, so look for the header and the library directly.
-find_path(OSMAG_TINYXML2_INCLUDE_DIR tinyxml2.h)
-find_library(OSMAG_TINYXML2_LIBRARY NAMES tinyxml2)
-if(OSMAG_TINYXML2_INCLUDE_DIR AND OSMAG_TINYXML2_LIBRARY)
-  set(OSMAG_TINYXML2_INCLUDE_DIRS ${OSMAG_TINYXML2_INCLUDE_DIR})
-  set(OSMAG_TINYXML2_LIBRARIES ${OSMAG_TINYXML2_LIBRARY})
-else()
-  list(APPEND _osmag_missing "tinyxml2 (libtinyxml2-dev)")
-endif()
-
+# GeographicLib ships different (or no) CMake configs on Debian 12 and Ubuntu 20.04, so look for
+# the header and the library directly.
 find_path(OSMAG_GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geodesic.hpp)
 # libGeographicLib (2.x, Debian 12) or libGeographic (1.x, Ubuntu 20.04)
 find_library(OSMAG_GEOGRAPHICLIB_LIBRARY NAMES GeographicLib Geographic)
@@ -168,7 +159,7 @@ catkin_package(
 include_directories(${_osmag_export_include} ${catkin_INCLUDE_DIRS} ${OSMAG_OPTIONAL_INCLUDE_DIRS})
 include_directories(SYSTEM
   ${OSMAG_EIGEN3_INCLUDE_DIRS} ${OSMAG_OPENCV_INCLUDE_DIRS} ${OSMAG_PCL_INCLUDE_DIRS}
-  ${OSMAG_OCTOMAP_INCLUDE_DIRS} ${OSMAG_TINYXML2_INCLUDE_DIRS} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
+  ${OSMAG_OCTOMAP_INCLUDE_DIRS} ${OSMAG_GEOGRAPHICLIB_INCLUDE_DIRS})
 
 # Every C++ target that includes the generated headers should
 #   add_dependencies(<target> ${OSMAG_MSG_DEPS})
@@ -193,7 +184,7 @@ _osmag_yesno(OSMAG_HAVE_NAV_CORE _n)
 _osmag_yesno(OSMAG_HAVE_CONTROL_MSGS _m)
 message(STATUS "osmag_llm: optional costmap_2d=${_c} nav_core=${_n} control_msgs=${_m}; "
   "${_osmag_eigen_status}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, octomap ${octomap_VERSION}, "
-  "tinyxml2 ${OSMAG_TINYXML2_LIBRARY}, GeographicLib ${OSMAG_GEOGRAPHICLIB_LIBRARY}")
+  "GeographicLib ${OSMAG_GEOGRAPHICLIB_LIBRARY}")
 
 ## ---------------------------------------------------------------- build-system smoke tests
 if(CATKIN_ENABLE_TESTING)

@@ -52,7 +52,6 @@
   <depend>libopencv-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>liboctomap-dev</depend>
-  <depend>tinyxml2</depend>
   <depend>zlib</depend>
   <depend>geographiclib</depend>
 
