@@ -3,7 +3,7 @@
 map tools; prints the counts tried / ok / clear error / crash / hang (and key leaks).  Bounded: every tool run has a
 timeout, every chat request a wall-clock watchdog.  Local stand-in servers on 127.0.0.1 only; no network.
 
-    /usr/bin/python3 bench/probe_hostile.py [--maps 24] [--seed 13] [--tools py,cpp] [--quick]
+    .ws/venv/bin/python bench/probe_hostile.py [--maps 24] [--seed 13] [--tools py,cpp] [--quick]
 
 Map tools: `osmag info`, `osmag strip` (Python), `osmag_dump`, `osmag_render --no-write` (C++; skipped when not
 built).  A run is *ok* (exit 0), a *clear error* (exit 1/2 with one stderr line holding "error:"), a *crash*
@@ -123,8 +123,14 @@ def probe_llm(args, counts, worst):
     from osmag_llm.llm import ChatConfig, ChatError, OpenAIChat, NotJSON, extract_json
     from osmag_llm.testing.hostile_llm import HostileLLMServer
     os.environ["OSMAG_PROBE_KEY"] = SENTINEL
+    try:
+        import openai  # noqa: F401  (the chat client's HTTP layer; without it every mode fails alike)
+        modes = LLM_MODES
+    except ImportError:
+        print("  chat client: skipped, this Python has no 'openai' package (run the probe with .ws/venv/bin/python)")
+        modes = ()
     c = counts.setdefault("chat client", {})
-    for mode in LLM_MODES:
+    for mode in modes:
         with HostileLLMServer(mode, size=64 * 1024 * 1024, interval_s=0.2) as srv:
             cfg = ChatConfig(base_url=srv.base_url, model="probe", api_key_env="OSMAG_PROBE_KEY", timeout_s=2.0,
                              max_retries=1, retry_backoff_s=0.05)
