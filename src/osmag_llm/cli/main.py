@@ -35,10 +35,11 @@ def cmd_info(args) -> int:
     print("map: %s" % m.path)
     print("origin: lat %.9f lon %.9f (%s)" % (m.origin_lat, m.origin_lon,
                                                "node name=root" if m.origin_source == "root" else "first node"))
-    print("levels: %d (%s)" % (len(m.levels()), ", ".join(m.levels())))
+    levels = m.levels()
+    print("levels: %d (%s)" % (len(levels), ", ".join(levels)))
     print("bbox: x %.2f .. %.2f m, y %.2f .. %.2f m (%.1f x %.1f m)" % (x0, x1, y0, y1, x1 - x0, y1 - y0))
     print("areas: %d" % len(m.areas))
-    for level in m.levels():
+    for level in levels:
         by_type = {}  # type: dict
         for a in m.areas_on_level(level):
             by_type[a.area_type or "untyped"] = by_type.get(a.area_type or "untyped", 0) + 1
@@ -48,7 +49,7 @@ def cmd_info(args) -> int:
     print("passages: %d (passage graph: %d edges between two areas, %d with one side only, %d unplaced)"
           % (len(m.passages), len(edges), half,
              sum(1 for p in m.passages.values() if p.from_area is None and p.to_area is None)))
-    for level in m.levels():
+    for level in levels:
         print("  level %s: %d passages" % (level, len(m.passages_on_level(level))))
     obj = sum(1 for s in m.semantic_nodes.values() if s.kind == "object")
     print("semantic nodes: %d objects, %d viewpoints; %d rooms described"

@@ -191,11 +191,11 @@ class OsmagMap:
 
     # ---- queries -------------------------------------------------------------------------------------------
     def levels(self) -> List[str]:
-        lv = []  # type: List[str]
+        lv = set()  # type: set
         for a in self.areas.values():
-            lv.extend(a.levels)
+            lv.update(a.levels)
         for p in self.passages.values():
-            lv.extend(p.levels)
+            lv.update(p.levels)
         return sorted_levels(lv)
 
     def areas_on_level(self, level: str) -> List[Area]:
