@@ -60,6 +60,9 @@ def _variants():
         "an nd without ref": base.replace(b"<nd ref=", b"<nd xref=", 1),
         "a node without id": base.replace(b"<node id=", b"<node xid=", 1),
         "not well-formed": base.replace(b"</way>", b"</wayy>", 1),
+        # namespace errors libxml2 logs without raising them (a target parser then finishes the parse)
+        "undeclared prefix": base.replace(b"</osm>", b"<a:b/></osm>"),
+        "bad qualified name": base.replace(b"<osm ", b"<osm a:='1' ", 1),
         "root not osm": base.replace(b"<osm", b"<osmx").replace(b"</osm>", b"</osmx>"),
         "osm inside another root": base.replace(b"<osm", b"<foo><osm").replace(b"</osm>", b"</osm></foo>"),
         # declined by the streaming reader (the whole-tree reader decides):
@@ -81,7 +84,7 @@ def test_streaming_and_whole_tree_readers_agree(name):
 def test_streaming_reader_declines_what_it_cannot_read_exactly():
     v = _variants()
     for name in ("comment", "processing instruction", "namespace", "lone CR", "latin-1", "utf-16", "not well-formed",
-                 "root not osm", "osm inside another root"):
+                 "root not osm", "osm inside another root", "undeclared prefix", "bad qualified name"):
         assert stream_records(v[name], name) is None, name
     for name in ("demo", "crlf", "multi-line start tags", "> and entities in values", "bounds and a relation",
                  "a node inside a way"):

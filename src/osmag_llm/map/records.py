@@ -8,8 +8,8 @@ Two sources give the same records:
   (49 MB) costs ~0.5 GB in all instead of the ~0.93 GB of its tree alone, and is read faster.  It answers ``None``
   for input it cannot read exactly (a comment, CDATA, DOCTYPE or processing instruction after the declaration, a
   namespace, a lone CR, a non-ASCII-compatible encoding) and for input the whole-tree reader must judge (a syntax
-  error, a root that is not ``<osm>``), so every error message stays the one :func:`.xml_io.parse_osm_bytes`
-  gives.
+  error, any error libxml2 logs without raising it, such as an undeclared namespace prefix, a root that is not
+  ``<osm>``), so every error message stays the one :func:`.xml_io.parse_osm_bytes` gives.
 
 Lines are those of the ``>`` that ends each element's start tag, libxml2's ``sourceline``.  Past line 65,535 libxml2
 keeps no line in its tree (16 bits) and reports the line where the element's next text ends; the streaming reader
@@ -197,10 +197,13 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
         lines.append(line)
     opts = parser_options()
     opts["resolve_entities"] = True
+    parser = etree.XMLParser(target=_Target(lines), **opts)
     try:
-        nodes, ways, seen, root_tag = etree.fromstring(data, etree.XMLParser(target=_Target(lines), **opts))
+        nodes, ways, seen, root_tag = etree.fromstring(data, parser)
     except etree.XMLSyntaxError:
         return None
+    if any(e.level >= etree.ErrorLevels.ERROR for e in parser.error_log):
+        return None       # e.g. an undeclared namespace prefix: logged, not raised, by a target parser
     if root_tag != "osm" or seen != len(lines):
         return None
     root_line = 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
