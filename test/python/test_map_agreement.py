@@ -140,8 +140,8 @@ def _cpp_error(path):
     if rc == 0:
         return None
     assert rc == 1, "osmag_dump crashed or misbehaved on %s (exit %d): %s" % (path, rc, err)
-    assert err.startswith("osmag_dump: error: ") and err.endswith("\n"), err
-    return err[len("osmag_dump: error: "):-1]  # one line, unless the culprit's text holds a line break
+    assert err.startswith("osmag_dump: error: ") and err.endswith("\n") and err.count("\n") == 1, err
+    return err[len("osmag_dump: error: "):-1]  # one line (line breaks in quoted values are written \\n)
 
 
 def assert_errors_agree(path, py_err, cc_text):

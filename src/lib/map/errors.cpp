@@ -11,7 +11,21 @@ std::string MapError::format(const std::string& message, const std::string& file
     where += ":" + std::to_string(line);
   if (!element.empty())
     where += ": " + element;
-  return where + ": " + message;
+  // A value quoted from the file may hold a line break (ref='1&#10;x'): written as \n, \r, so the error is one
+  // line (the Python model's MapError does the same).
+  const std::string text = where + ": " + message;
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text)
+  {
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else
+      out += c;
+  }
+  return out;
 }
 
 MapError::MapError(const std::string& message, const std::string& file, int line, const std::string& element)

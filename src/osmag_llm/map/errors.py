@@ -23,7 +23,8 @@ class MapError(Exception):
             where += ":%d" % self.line
         if self.element:
             where += ": " + self.element
-        return "%s: %s" % (where, self.message)
+        # a value quoted from the file may hold a line break (``ref='1&#10;x'``): written as \n, \r, one line
+        return ("%s: %s" % (where, self.message)).replace("\n", "\\n").replace("\r", "\\r")
 
 
 @dataclass
