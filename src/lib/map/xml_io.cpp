@@ -284,7 +284,7 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
   size_t bad = 0;
   if (ascii)
   {
-    for (size_t i = 0; i < s.size(); ++i)
+    for (size_t i = start; i < s.size(); ++i)  // after a UTF-8 BOM (libxml2 reads the rest as declared)
       if (static_cast<unsigned char>(s[i]) >= 0x80)
       {
         int line = 1;
