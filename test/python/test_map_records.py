@@ -1,6 +1,7 @@
 """The Python loader's two readers (osmag_llm.map.records, issue #13 "Scale"): the streaming one (SAX, no tree) and
 the whole-tree one give the same model, warnings and lines; the streaming one declines what it cannot read exactly;
 the tree is parsed only when an editor asks for it."""
+import math
 import os
 import random
 
@@ -8,7 +9,7 @@ import pytest
 
 from osmag_llm.map import MapError, build_map, load_map, load_map_bytes
 from osmag_llm.map.canonical import dump_model
-from osmag_llm.map.geo import LocalTangentPlane
+from osmag_llm.map.geo import LocalTangentPlane, geodetic_to_ecef
 from osmag_llm.map.records import stream_records
 from osmag_llm.map.xml_io import parse_osm_bytes
 from test_map_agreement import DUMP, _cpp_warnings
@@ -145,10 +146,20 @@ def test_the_tree_is_parsed_on_first_use_only():
     assert len(root.findall("way")) == len(m.areas) + len(m.passages) + len(m.furniture)
 
 
-def test_forward_many_is_forward():
+def test_forward_many_is_geodetic_to_ecef_rotated():
+    """forward_many inlines geodetic_to_ecef (the hot loop of a load): the same arithmetic, bit for bit."""
     rng = random.Random(3)
     for lat0, lon0 in ((31.1795, 121.591), (0.0, 0.0), (-89.9, 179.9), (89.99, -180.0)):
         ltp = LocalTangentPlane(lat0, lon0)
+        ox, oy, oz = geodetic_to_ecef(lat0, lon0)
+        sl, cl = math.sin(math.radians(lon0)), math.cos(math.radians(lon0))
+        sp, cp = math.sin(math.radians(lat0)), math.cos(math.radians(lat0))
         pts = [(max(-90.0, min(90.0, lat0 + rng.uniform(-1, 1))), max(-180.0, min(180.0, lon0 + rng.uniform(-1, 1))))
                for _ in range(2000)] + [(90.0, 180.0), (-90.0, -180.0), (0.0, 0.0)]
-        assert ltp.forward_many(pts) == [ltp.forward(*p) for p in pts]
+        want = []
+        for lat, lon in pts:
+            x, y, z = geodetic_to_ecef(lat, lon)
+            dx, dy, dz = x - ox, y - oy, z - oz
+            want.append((-sl * dx + cl * dy, -sp * cl * dx - sp * sl * dy + cp * dz))
+        assert ltp.forward_many(pts) == want
+        assert [ltp.forward(*p) for p in pts[:50]] == want[:50]

@@ -44,20 +44,12 @@ class LocalTangentPlane:
         self._sphi, self._cphi = math.sin(phi), math.cos(phi)
         self._slam, self._clam = math.sin(lam), math.cos(lam)
 
-    def _enu(self, lat: float, lon: float, h: float = 0.0) -> Tuple[float, float, float]:
-        x, y, z = geodetic_to_ecef(lat, lon, h)
-        dx, dy, dz = x - self._origin[0], y - self._origin[1], z - self._origin[2]
-        e = -self._slam * dx + self._clam * dy
-        n = -self._sphi * self._clam * dx - self._sphi * self._slam * dy + self._cphi * dz
-        u = self._cphi * self._clam * dx + self._cphi * self._slam * dy + self._sphi * dz
-        return e, n, u
-
     def forward(self, lat: float, lon: float) -> Tuple[float, float]:
-        e, n, _ = self._enu(lat, lon)
-        return e, n
+        return self.forward_many([(lat, lon)])[0]
 
     def forward_many(self, lat_lon: List[Tuple[float, float]]) -> List[Tuple[float, float]]:
-        """``[forward(lat, lon) for lat, lon in lat_lon]`` with the same arithmetic in one loop (a map's nodes)."""
+        """(east, north) of each (lat, lon): :func:`geodetic_to_ecef` at height 0, inlined for a map's nodes (one
+        loop, no call per point), minus the origin, rotated into the origin's east / north."""
         sin, cos, sqrt, rad = math.sin, math.cos, math.sqrt, math.radians
         ox, oy, oz = self._origin
         sl, cl, sp, cp = self._slam, self._clam, self._sphi, self._cphi

@@ -68,7 +68,8 @@ def _no_gc():
             gc.enable()
 
 
-def _coord(rec: NodeRec, raw: Optional[str], attr: str, lo: float, hi: float, path: str) -> float:
+def _coord(rec: NodeRec, attr: str, lo: float, hi: float, path: str) -> float:
+    raw = rec.lat if attr == "lat" else rec.lon
     if raw is None:
         if rec.lat is None and rec.lon is None and rec.xy:
             raise MapError(PROJECTED_XY, path, rec.line, "node %s" % rec.id)
@@ -103,8 +104,8 @@ def _node_coordinates(recs: List[NodeRec], path: str) -> Tuple[List[str], List[f
         if rec.id in seen:
             raise MapError("duplicate node id", path, rec.line, "node %s" % rec.id)
         seen.add(rec.id)
-        _coord(rec, rec.lat, "lat", -90.0, 90.0, path)
-        _coord(rec, rec.lon, "lon", -180.0, 180.0, path)
+        _coord(rec, "lat", -90.0, 90.0, path)
+        _coord(rec, "lon", -180.0, 180.0, path)
     raise AssertionError("node checks disagree")        # the bulk check failed, so one node fails above
 
 

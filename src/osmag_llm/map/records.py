@@ -32,7 +32,7 @@ class NodeRec(NamedTuple):
     lon: Optional[str]
     tags: dict
     line: Optional[int]
-    xy: bool              # x and y attributes present (read only when lat or lon is missing)
+    xy: bool              # x and y attributes present (projected coordinates, refused with a clear error)
 
 
 class WayRec(NamedTuple):
@@ -62,9 +62,7 @@ def _node_rec(el) -> NodeRec:
             k = t.get("k")
             if k is not None:
                 tags[k] = t.get("v", "")
-    lat, lon = a.get("lat"), a.get("lon")
-    xy = (lat is None or lon is None) and a.get("x") is not None and a.get("y") is not None
-    return NodeRec(a.get("id"), lat, lon, tags, el.sourceline, xy)
+    return NodeRec(a.get("id"), a.get("lat"), a.get("lon"), tags, el.sourceline, "x" in a and "y" in a)
 
 
 def _way_rec(el) -> WayRec:
