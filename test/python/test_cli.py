@@ -89,3 +89,52 @@ def test_map_commands_run_without_the_cyclic_gc(capsys):
     finally:
         gc.enable()
     capsys.readouterr()
+
+
+FAST_EXIT = ("import atexit, sys\n"
+             "atexit.register(lambda: sys.stderr.write('teardown\\n'))\n"
+             "from osmag_llm.cli.main import main\n"
+             "sys.exit(main(sys.argv[1:], fast_exit=True))\n")
+
+
+def _fast_exit(argv, stdout=subprocess.PIPE):
+    env = dict(os.environ, PYTHONPATH=os.path.join(REPO, "src"))
+    return subprocess.run([sys.executable, "-c", FAST_EXIT] + argv, stdout=stdout, stderr=subprocess.PIPE,
+                          universal_newlines=True, timeout=120, env=env)
+
+
+def test_map_commands_exit_without_teardown_and_lose_no_output(capsys):
+    """The osmag script ends a map command with os._exit after flushing (no teardown of a large model): the output
+    is the whole output, the exit code the command's; other commands end normally."""
+    from osmag_llm.cli.main import main
+    big = os.path.join(REPO, "maps", "demo_building.osm")
+    main(["dump", big])
+    whole = capsys.readouterr().out
+    assert len(whole) > 65536                         # more than a pipe holds: written while the reader reads
+    r = _fast_exit(["dump", big])
+    assert r.returncode == 0 and r.stdout == whole and "teardown" not in r.stderr
+    r = _fast_exit(["validate", os.path.join(DATA, "maps", "untidy.osm")])
+    assert r.returncode == 1 and "6 warnings" in r.stdout and "teardown" not in r.stderr
+    r = _fast_exit(["align", "--pair", "0", "0", "1", "1", "--pair", "1", "0", "2", "1"])
+    assert r.returncode == 0 and "teardown" in r.stderr
+    with open("/dev/full", "w") as full:              # output that cannot be written: an error, not exit 0
+        r = _fast_exit(["info", big], stdout=full)
+    assert r.returncode == 1 and "No space left" in r.stderr and "teardown" not in r.stderr
+
+
+def test_fast_exit_reports_output_it_could_not_flush():
+    """Output still buffered at the fast exit that cannot be written (a full disk) gives exit 1 and one error line;
+    a reader that closed the pipe (`osmag strip MAP | head`) does not."""
+    code = ("import io, sys\n"
+            "class Out(io.StringIO):\n"
+            "    def flush(self):\n"
+            "        raise %s\n"
+            "sys.stdout = Out()\n"
+            "from osmag_llm.cli.main import _exit_now\n"
+            "_exit_now(0)\n")
+    env = dict(os.environ, PYTHONPATH=os.path.join(REPO, "src"))
+    for exc, rc in (("OSError(28, 'No space left on device')", 1), ("BrokenPipeError(32, 'Broken pipe')", 0)):
+        r = subprocess.run([sys.executable, "-c", code % exc], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=60, env=env)
+        assert r.returncode == rc, (exc, r.stderr)
+        assert r.stderr == ("osmag: error: writing the output: [Errno 28] No space left on device\n" if rc else "")

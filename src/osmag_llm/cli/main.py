@@ -18,8 +18,17 @@ from .numbers import finite_float, max_mb, mb_to_bytes
 NATIVE = {"render": "osmag_render", "plan": "osmag_plan"}
 
 
+class _Keep:
+    """``on``: ``main(fast_exit=True)`` runs a map command, whose maps stay alive until ``os._exit``."""
+    on = False
+    maps = []  # type: list
+
+
 def _load(path: str, max_mb: float):
-    return load_map(path, max_bytes=mb_to_bytes(max_mb))
+    m = load_map(path, max_bytes=mb_to_bytes(max_mb))
+    if _Keep.on:
+        _Keep.maps.append(m)
+    return m
 
 
 def cmd_info(args) -> int:
@@ -161,7 +170,10 @@ def build_parser(only_map_commands: bool = False) -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def main(argv: Optional[List[str]] = None, fast_exit: bool = False) -> int:
+    """Runs one command and returns its exit code.  ``fast_exit`` (the ``osmag`` script): a map command (info,
+    validate, strip, dump) flushes its output and ends the process with ``os._exit``, so the millions of objects of
+    a large map are not freed one by one (0.15-0.4 s at 50,000 rooms: docs/hardening.md "Scale")."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in NATIVE:
         return run_native(argv[0], NATIVE[argv[0]], argv[1:])
@@ -170,10 +182,36 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not getattr(args, "fn", None):
         parser.print_help()
         return 2
-    if getattr(args, "loads_one_map", False):
+    one_map = getattr(args, "loads_one_map", False)
+    if one_map:
         # One map, one answer, exit: the model holds millions of objects and no cycles, and every collection of
         # the cyclic gc would walk them all again (0.5 s and more at 50,000 rooms; docs/hardening.md "Scale").
         gc.disable()
+    _Keep.on, _Keep.maps = one_map and fast_exit, []
+    rc = _run(args)
+    if _Keep.on:
+        _exit_now(rc)
+    return rc
+
+
+def _exit_now(rc: int) -> None:
+    """Flushes stdout / stderr and ends the process without tearing the kept maps down.  A reader that closed the
+    pipe early is not an error (as in :func:`_run`); output that could not be written (a full disk) is."""
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        pass
+    except OSError as e:
+        sys.stderr.write("osmag: error: writing the output: %s\n" % e)
+        rc = rc or 1
+    try:
+        sys.stderr.flush()
+    except OSError:
+        pass
+    os._exit(rc)
+
+
+def _run(args) -> int:
     try:
         return args.fn(args)
     except MapError as e:
@@ -193,4 +231,4 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(fast_exit=True))
