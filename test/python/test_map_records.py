@@ -10,7 +10,7 @@ import pytest
 from osmag_llm.map import MapError, build_map, load_map, load_map_bytes
 from osmag_llm.map.canonical import dump_model
 from osmag_llm.map.geo import LocalTangentPlane, geodetic_to_ecef
-from osmag_llm.map.records import stream_records
+from osmag_llm.map.records import start_tag_lines, stream_records
 from osmag_llm.map.xml_io import parse_osm_bytes
 from test_map_agreement import DUMP, _cpp_warnings
 
@@ -136,6 +136,17 @@ def test_lines_past_65535_are_the_files_lines(tmp_path):
     p.write_bytes(data)
     if DUMP is not None:
         assert [w["line"] for w in _cpp_warnings(str(p))] == [w.line for w in m.warnings]
+
+
+def test_start_tag_lines_count_to_each_start_tags_end():
+    """The line of each <node> / <way> start tag is that of its closing ">" (the tag may span lines, and values may
+    hold ">" and line breaks); names that only begin with node / way are not start tags of either."""
+    data = (b"<osm>\n<node id='1'\n lat='1' lon='2'/>\n<nodes/>\n<way\nid='w' v='a>\nb'>\n<nd ref='1'/>\n"
+            b"</way><waypoint/><node id='2' lat='1' lon='2'>\n\n</node></osm>\n")
+    assert start_tag_lines(data) == [3, 7, 9]      # node 1: line 3; the way's ">" after "b'": 7; node 2: 9
+    assert start_tag_lines(b"") == [] and start_tag_lines(b"<osm/>") == []
+    demo = open(WARNED, "rb").read()
+    assert len(start_tag_lines(demo)) == demo.count(b"<node ") + demo.count(b"<way ")
 
 
 def test_the_tree_is_parsed_on_first_use_only():

@@ -19,6 +19,7 @@ Records hold raw attribute strings; the loader validates them in its own order (
 first error reported does not depend on the source.
 """
 import re
+from itertools import accumulate, islice, repeat
 from typing import Callable, List, NamedTuple, Optional
 
 from lxml import etree
@@ -95,6 +96,18 @@ _START_TAG = re.compile(rb"<(?:node|way)(?=[\s/>])[^>\"']*(?:(?:\"[^\"]*\"|'[^']
 _DECL = re.compile(rb"^(?:\xef\xbb\xbf)?<\?xml[^>]*?\?>")
 _DECL_ENCODING = re.compile(rb"encoding\s*=\s*[\"']([^\"']*)[\"']")
 _ASCII_SAFE = (b"utf-8", b"utf8", b"us-ascii", b"ascii")
+
+
+_START_TAG_SPLIT = re.compile(b"(" + _START_TAG.pattern + b")")
+
+
+def start_tag_lines(data: bytes) -> List[int]:
+    """The line of each <node> / <way> start tag's ">" (libxml2's line of an element), in file order: the bytes
+    split at the start tags (kept), and the line breaks of the pieces summed, all in C (a loop over 300,000 matches
+    took ~0.1 s more at 50,000 rooms)."""
+    pieces = _START_TAG_SPLIT.split(data)          # before tag 0, tag 0, before tag 1, tag 1, ..., after the last
+    ends = accumulate(map(bytes.count, pieces, repeat(b"\n")))
+    return [1 + n for n in islice(ends, 1, len(pieces) - 1, 2)]
 
 
 _new = tuple.__new__      # a NodeRec / WayRec without NamedTuple's Python-level __new__ (300,000 per 50k rooms)
@@ -186,13 +199,7 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
     interface hands ``&amp;`` over as ``&#38;``)."""
     if not _streamable(data):
         return None
-    lines = []
-    line, last = 1, 0
-    for mo in _START_TAG.finditer(data):        # libxml2's line of an element: that of its start tag's ">"
-        e = mo.end()
-        line += data.count(b"\n", last, e)
-        last = e
-        lines.append(line)
+    lines = start_tag_lines(data)
     opts = parser_options()
     opts["resolve_entities"] = True
     parser = etree.XMLParser(target=_Target(lines), **opts)
