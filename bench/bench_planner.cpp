@@ -2,7 +2,8 @@
 // and warm plans) against full-grid A* (path-cost ratio).
 //
 //   osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M] [--margin M]
-//                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--level L] [--no-full]
+//                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--reopen] [--no-chain]
+//                       [--level L] [--no-full]
 //                       [--wall] [--shortcut] MAP.osm ...
 //
 // Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels only: the
@@ -62,7 +63,7 @@ int usage()
   std::fprintf(stderr,
                "usage: osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M]\n"
                "                           [--margin M] [--weight W] [--slack S] [--coarse R] [--allowance A]\n"
-               "                           [--scale F] [--reopen]\n"
+               "                           [--scale F] [--reopen] [--no-chain]\n"
                "                           [--level L] [--no-full] [--wall] [--shortcut] MAP.osm ...\n");
   return 2;
 }
@@ -79,7 +80,7 @@ int main(int argc, char** argv)
 {
   double res = 0.05, radius = 0.3, margin = 0.25, max_cells = 40e6, weight = 1.03, slack = 0.15, coarse = 0.2;
   double pairs_d = 100, seed_d = 1, allowance = -1, scale = -1;
-  bool full = true, reopen = false;
+  bool full = true, reopen = false, chain = true;
   std::string only_level;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i)
@@ -112,6 +113,8 @@ int main(int argc, char** argv)
       full = false;
     else if (a == "--reopen")
       reopen = true;
+    else if (a == "--no-chain")
+      chain = false;
     else if (a == "--wall")
       g_wall = true;
     else if (a == "--shortcut")
@@ -222,6 +225,7 @@ int main(int argc, char** argv)
       hopt.heuristic_weight = weight;
       hopt.route_slack = slack;
       hopt.reopen = reopen;
+      hopt.chain_fields = chain;
       if (allowance >= 0)
         hopt.field_allowance = allowance;
       if (scale >= 0)

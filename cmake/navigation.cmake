@@ -20,6 +20,7 @@ add_library(osmag_planner STATIC
   ${_nav_dir}/route_graph.cpp
   ${_nav_dir}/door_fields.cpp
   ${_nav_dir}/hierarchical_planner.cpp
+  ${_nav_dir}/route_heuristic.cpp
   ${_nav_dir}/multi_level_planner.cpp
   ${_nav_dir}/level_hops.cpp
   ${_nav_dir}/goal_loop.cpp

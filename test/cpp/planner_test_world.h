@@ -1,6 +1,8 @@
 // A small hand-made two-level building for the planner tests: a RouteGraph and, per level, a grid drawn the way the
 // rasterizer draws one (areas free, outlines as 0.1 m walls, doors carved through the walls, outside unknown).
 //
+// wideDoorGraph / wideDoorGrid: five large open rooms behind wide doors (see there).
+//
 // Level "1" and "2", each: a corridor x 0..20, y 4..6; rooms N1..N4 above it (y 6..10, 5 m wide each) and S1..S4
 // below (y 0..4); every room has a 1 m door onto the corridor at its centre; N1-N2 and N2-N3 have doors between
 // them. A stairs area x 20..23, y 0..10 (levels 1;2, usage stairs) opens onto each corridor at x 20, y 4.5..5.5.
@@ -111,6 +113,45 @@ inline NavGrid buildingGrid(const RouteGraph& g, const std::string& level, doubl
     grid.fillBox(std::min(d.a.x, d.b.x) - ex, std::min(d.a.y, d.b.y) - ey, std::max(d.a.x, d.b.x) + ex,
                  std::max(d.a.y, d.b.y) + ey, osmag::nav::kFreeCell);
   }
+  return grid;
+}
+/// A floor of five 30 x 30 m open rooms in a row (room k: x 30k..30(k+1), y 0..30), each joined to the next by a
+/// 12 m door, alternately at the north end (y 17..29) and the south end (y 1..13) of their wall: the template maps'
+/// case of large rooms behind wide doors. Level "0"; the grid drawn as buildingGrid draws one.
+inline RouteGraph wideDoorGraph()
+{
+  RouteGraph g;
+  for (int k = 0; k < 5; ++k)
+    g.areas.push_back(rect(std::string(1, static_cast<char>('A' + k)), 30.0 * k, 0, 30.0 * (k + 1), 30, {"0"}));
+  for (int k = 0; k < 4; ++k)
+  {
+    const double x = 30.0 * (k + 1);
+    if (k % 2 == 0)
+      addDoor(g, k, k + 1, Vec2(x, 17), Vec2(x, 29), "0");
+    else
+      addDoor(g, k, k + 1, Vec2(x, 1), Vec2(x, 13), "0");
+  }
+  g.finalize();
+  return g;
+}
+
+inline NavGrid wideDoorGrid(const RouteGraph& g, double res = 0.05)
+{
+  NavGrid grid(static_cast<int>(152.0 / res), static_cast<int>(32.0 / res), res, -1.0, -1.0,
+               osmag::nav::kUnknownCell);
+  for (const RouteArea& a : g.areas)
+    grid.fillBox(a.polygon[0].x, a.polygon[0].y, a.polygon[2].x, a.polygon[2].y, osmag::nav::kFreeCell);
+  const double t = 0.05;
+  for (const RouteArea& a : g.areas)
+  {
+    const double x0 = a.polygon[0].x, y0 = a.polygon[0].y, x1 = a.polygon[2].x, y1 = a.polygon[2].y;
+    grid.fillBox(x0 - t, y0 - t, x1 + t, y0 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x0 - t, y1 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x0 - t, y0 - t, x0 + t, y1 + t, osmag::nav::kOccupiedCell);
+    grid.fillBox(x1 - t, y0 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
+  }
+  for (const RouteDoor& d : g.doors)
+    grid.fillBox(d.a.x - 0.12, std::min(d.a.y, d.b.y), d.a.x + 0.12, std::max(d.a.y, d.b.y), osmag::nav::kFreeCell);
   return grid;
 }
 }  // namespace planner_test

@@ -133,6 +133,43 @@ TEST(HierarchicalPlanner, WorstCostRatioToFullAStarAtMost103)
   RecordProperty("worst_cost_ratio", std::to_string(worst));
 }
 
+TEST(HierarchicalPlanner, ChainedHeuristicDoesNotFloodRoomsBehindWideDoors)
+{
+  // Large rooms behind 12 m doors at opposite ends: a door's field plus the door's cost-to-go misses by up to the
+  // door's width per door, and the search floods the rooms (the template maps: 1 M cells for a 4,000-cell path).
+  // Chained through the doors' cells the estimate is about exact: the search expands little more than the path.
+  RouteGraph graph = planner_test::wideDoorGraph();
+  NavGrid grid = planner_test::wideDoorGrid(graph);
+  CostGrid cost(grid, params());
+  HierarchicalPlanner hp;
+  hp.setLevel(&graph, "0", &cost);
+  HierarchicalOptions chained, unchained, full;
+  unchained.chain_fields = false;
+  full.enabled = false;
+  const std::vector<std::pair<Vec2, Vec2>> pairs = {{Vec2(2, 2), Vec2(148, 28)}, {Vec2(2, 28), Vec2(148, 2)},
+                                                    {Vec2(15, 5), Vec2(135, 25)}, {Vec2(28, 3), Vec2(122, 27)},
+                                                    {Vec2(148, 15), Vec2(2, 15)}};
+  size_t exp_c = 0, exp_u = 0, path = 0;
+  for (const std::pair<Vec2, Vec2>& p : pairs)
+  {
+    const HierarchicalResult c = hp.plan(p.first, p.second, PlanOptions(), chained);
+    const HierarchicalResult u = hp.plan(p.first, p.second, PlanOptions(), unchained);
+    const HierarchicalResult f = hp.plan(p.first, p.second, PlanOptions(), full);
+    ASSERT_TRUE(c.plan.ok() && u.plan.ok() && f.plan.ok()) << c.plan.message << u.plan.message << f.plan.message;
+    EXPECT_EQ("route", c.mode);
+    EXPECT_LE(c.plan.cost, 1.03 * f.plan.cost) << p.first.x << "," << p.first.y;
+    EXPECT_LE(u.plan.cost, 1.03 * f.plan.cost);
+    exp_c += c.expanded_total;
+    exp_u += u.expanded_total;
+    path += c.plan.cells.size();
+  }
+  EXPECT_LE(exp_c, 3 * path);   // about the path's cells (measured: 18.5 k for 13.5 k path cells)
+  EXPECT_GE(exp_u, 10 * exp_c);  // the unchained estimate floods a room or more (measured: 537 k)
+  RecordProperty("expanded_chained", std::to_string(exp_c));
+  RecordProperty("expanded_unchained", std::to_string(exp_u));
+  RecordProperty("path_cells", std::to_string(path));
+}
+
 TEST(PathLengths, OneStartManyGoalsMinusOneWhenUnreachable)
 {
   RouteGraph graph = planner_test::buildingGraph();

@@ -11,11 +11,13 @@
 // its route. A door is open when a traversable cell lies on its segment, so closed passages and
 // blocked doors are routed around. The corridor handed to A* is every area on a coarse route at most
 // (1 + route_slack) times the best one (forward + backward Dijkstra), so near-ties are all searched.
-// With route_heuristic, the restricted A* is guided by the coarse cost-to-go: for a cell of area X (not the goal's),
-// the least, over the near-optimal doors out of X into the corridor, of X's field of that door at the cell plus the
-// door's backward cost to the goal, minus a per-door allowance for the coarse grid's discretisation; in the goal's
-// area, a field from the goal over that area. The search takes the larger of that and the octile distance: an
-// almost exact estimate, so the search expands little more than the path's cells.
+// With route_heuristic, the restricted A* is guided by the coarse cost-to-go (src/lib/planner/route_heuristic.h): in
+// the goal's area a field from the goal; in another area of the corridor a field started on its near-optimal exit
+// doors' cells at the next area's estimate there (chained towards the goal, so exact on the coarse grid even through
+// wide doors), else the exit door's field plus the door's cost-to-go, minus a per-door allowance for the coarse
+// grid's discretisation. Each area's estimate is made when the search first reaches it. The search takes the larger
+// of that and the octile distance: an almost exact estimate, so the search expands little more than the path's
+// cells.
 #ifndef OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 #define OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 
@@ -30,6 +32,8 @@ namespace osmag
 {
 namespace nav
 {
+
+class RouteHeuristic;
 
 enum class DoorMetric
 {
@@ -52,6 +56,9 @@ struct HierarchicalOptions
   double field_scale = 1.0;
   double field_allowance = 0.0;
   bool reopen = false;  ///< reopen closed cells reached cheaper (the field estimate is not exactly consistent)
+  /// Chain the route heuristic's fields through the doors' cells (a Dijkstra per corridor area the search enters,
+  /// per plan; bounded, see route_heuristic.h): tight across wide doors.
+  bool chain_fields = true;
   double area_snap = 1.0;    ///< m: a start / goal outside every area takes the label of the nearest area cell
 };
 
@@ -133,6 +140,10 @@ public:
 private:
   HierarchicalResult planImpl(const Vec2& start, const Vec2& goal, const PlanOptions& opt,
                               const HierarchicalOptions& hopt);
+  /// The goal area's estimate: the goal's field, else its doors as landmarks (empty when neither).
+  std::vector<float> goalEstimate(const HierarchicalResult& hr, const Vec2& goal) const;
+  /// Hands the corridor's areas (not the goal's) and their near-optimal exits to the heuristic.
+  void addRouteAreas(const HierarchicalResult& hr, const AreaFilter& filter, RouteHeuristic* heur);
   const RouteGraph* graph_ = nullptr;
   const CostGrid* grid_ = nullptr;
   std::string level_;

@@ -8,6 +8,7 @@
 #include <queue>
 
 #include "osmag_llm/planner/door_fields.h"
+#include "route_heuristic.h"
 
 namespace osmag
 {
@@ -23,71 +24,6 @@ double msSince(Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-/// The coarse cost-to-go as an A* heuristic (see the header): per area of the corridor, the least over its
-/// near-optimal exits of (the area's field of that door + the door's cost-to-go) -- in the goal area, the goal's
-/// field -- combined once per plan; a cell's estimate is that interpolated bilinearly between the four nearest coarse
-/// cell centres (smooth, so nearly consistent), else the value of the cell's own coarse cell.
-class FieldHeuristic : public CellHeuristic
-{
-public:
-  FieldHeuristic(const DoorFields& f, const std::vector<int32_t>& labels, size_t areas)
-    : f_(f), labels_(labels), area_(areas, nullptr), combined_(areas)
-  {
-  }
-  /// Adds an exit of `area` (its cells' costs to reach it: `field`, then `rest` to the goal).
-  void add(int area, const DoorFields::Area* ar, const float* field, double rest, double scale)
-  {
-    std::vector<float>& c = combined_[static_cast<size_t>(area)];
-    if (!area_[static_cast<size_t>(area)])
-    {
-      area_[static_cast<size_t>(area)] = ar;
-      c.assign(ar->cells(), std::numeric_limits<float>::infinity());
-    }
-    const float r = static_cast<float>(rest);
-    const float sc = static_cast<float>(scale);
-    for (size_t i = 0; i < c.size(); ++i)
-      c[i] = std::min(c[i], std::max(0.0f, sc * (field[i] + r)));
-  }
-  double estimate(int index, int x, int y) const override
-  {
-    const int32_t l = labels_[static_cast<size_t>(index)];
-    if (l < 0)
-      return 0.0;
-    const DoorFields::Area* ar = area_[static_cast<size_t>(l)];
-    if (!ar)
-      return 0.0;
-    const int li = f_.localOf(*ar, x, y);
-    if (li < 0)
-      return 0.0;
-    const float* c = combined_[static_cast<size_t>(l)].data();
-    const int k = f_.factorK();
-    const double u = (x + 0.5) / k - 0.5, v = (y + 0.5) / k - 0.5;
-    const int cx = static_cast<int>(std::floor(u)), cy = static_cast<int>(std::floor(v));
-    const double fu = u - cx, fv = v - cy;
-    const CellWindow& w = ar->window;
-    double val = c[li];
-    if (cx >= w.x0 && cy >= w.y0 && cx + 1 <= w.x1 && cy + 1 <= w.y1)
-    {
-      const size_t base = static_cast<size_t>((cy - w.y0) * w.width() + (cx - w.x0));
-      const int q0 = ar->local[base], q1 = ar->local[base + 1];
-      const int q2 = ar->local[base + static_cast<size_t>(w.width())];
-      const int q3 = ar->local[base + static_cast<size_t>(w.width()) + 1];
-      if (q0 >= 0 && q1 >= 0 && q2 >= 0 && q3 >= 0)
-      {
-        const double b = (1 - fu) * (1 - fv) * c[q0] + fu * (1 - fv) * c[q1] + (1 - fu) * fv * c[q2] + fu * fv * c[q3];
-        if (std::isfinite(b))
-          val = b;
-      }
-    }
-    return std::isfinite(val) ? val : 0.0;
-  }
-
-private:
-  const DoorFields& f_;
-  const std::vector<int32_t>& labels_;
-  std::vector<const DoorFields::Area*> area_;
-  std::vector<std::vector<float>> combined_;
-};
 }  // namespace
 
 void HierarchicalPlanner::setLevel(const RouteGraph* graph, const std::string& level, const CostGrid* grid,
@@ -454,60 +390,18 @@ HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& 
               filter.allowed[static_cast<size_t>(o)] = 1;
           }
     }
-    std::unique_ptr<FieldHeuristic> heur;
+    std::unique_ptr<RouteHeuristic> heur;
     if (hopt.route_heuristic && metric_ == DoorMetric::kGrid && !hr.route.to_goal.empty())
     {
       // allowance per door crossed for the coarse grid's discretisation, so the estimate stays about a lower bound
       const double per_door = fields_.coarseResolution() * hopt.field_allowance;
-      heur.reset(new FieldHeuristic(fields_, labels_.labels(), G.areas.size()));
-      for (size_t a = 0; a < G.areas.size(); ++a)
-      {
-        if (!filter.allowed[a] || static_cast<int>(a) == hr.goal_area)
-          continue;
-        const DoorFields::Area* ar = fields_.area(static_cast<int>(a));
-        if (!ar || ar->cells() == 0)
-          continue;
-        for (int d : area_doors_[a])
-        {
-          const RouteDoor& door = G.doors[static_cast<size_t>(d)];
-          const int other = door.other(static_cast<int>(a));
-          if (other < 0 || !filter.allowed[static_cast<size_t>(other)])
-            continue;
-          const size_t s = static_cast<size_t>(2 * d + (door.area_b == other ? 1 : 0));
-          const double rest = hr.route.to_goal[s];
-          const int slot = ar->slot(d);
-          if (!std::isfinite(rest) || !hr.route.near_optimal[s] || slot < 0)
-            continue;
-          heur->add(static_cast<int>(a), ar, &ar->fields[static_cast<size_t>(slot) * ar->cells()],
-                    rest - per_door * (1 + hr.route.to_goal_doors[s]), hopt.field_scale);
-        }
-      }
-      const DoorFields::Area* gar = fields_.cached(hr.goal_area);
-      if (!hr.route.goal_field.empty())
-        heur->add(hr.goal_area, gar, hr.route.goal_field.data(), -per_door, hopt.field_scale);
-      else if (gar && gar->cells() > 0 && !gar->doors.empty())
-      {
-        // a goal area too large for a per-plan field: its doors as landmarks (ALT), |f_d(cell) - f_d(goal)| <= the
-        // cost between them for every door field f_d
-        const int gl = fields_.localOf(*gar, grid_->geometry().worldToCell(goal).x,
-                                       grid_->geometry().worldToCell(goal).y);
-        if (gl >= 0)
-        {
-          const size_t n = gar->cells();
-          std::vector<float> alt(n, 0.0f);
-          for (size_t k = 0; k < gar->doors.size(); ++k)
-          {
-            const float* f = &gar->fields[k * n];
-            const float fg = f[gl];
-            if (!std::isfinite(fg))
-              continue;
-            for (size_t i = 0; i < n; ++i)
-              if (std::isfinite(f[i]))
-                alt[i] = std::max(alt[i], std::abs(f[i] - fg));
-          }
-          heur->add(hr.goal_area, gar, alt.data(), -per_door, hopt.field_scale);
-        }
-      }
+      heur.reset(new RouteHeuristic(&fields_, labels_.labels(), G.areas.size(), per_door, hopt.field_scale,
+                                    hopt.chain_fields));
+      const double cres = fields_.coarseResolution();
+      const GridGeometry& g = grid_->geometry();
+      heur->setGoal(hr.goal_area, fields_.area(hr.goal_area), (goal.x - g.origin_x) / cres,
+                    (goal.y - g.origin_y) / cres, goalEstimate(hr, goal));
+      addRouteAreas(hr, filter, heur.get());
     }
     PlanOptions ropt = opt;
     ropt.heuristic_weight = opt.heuristic_weight * std::max(1.0, hopt.heuristic_weight);
@@ -542,6 +436,66 @@ HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& 
   hr.expanded_total = before + hr.plan.expanded;
   hr.total_ms = msSince(t0);
   return hr;
+}
+
+std::vector<float> HierarchicalPlanner::goalEstimate(const HierarchicalResult& hr, const Vec2& goal) const
+{
+  if (!hr.route.goal_field.empty())
+    return hr.route.goal_field;
+  const DoorFields::Area* gar = fields_.cached(hr.goal_area);
+  if (!gar || gar->cells() == 0 || gar->doors.empty())
+    return std::vector<float>();
+  // a goal area too large for a per-plan field: its doors as landmarks (ALT), |f_d(cell) - f_d(goal)| <= the
+  // cost between them for every door field f_d
+  const Cell gc = grid_->geometry().worldToCell(goal);
+  const int gl = fields_.localOf(*gar, gc.x, gc.y);
+  if (gl < 0)
+    return std::vector<float>();
+  const size_t n = gar->cells();
+  std::vector<float> alt(n, 0.0f);
+  for (size_t k = 0; k < gar->doors.size(); ++k)
+  {
+    const float* f = &gar->fields[k * n];
+    const float fg = f[gl];
+    if (!std::isfinite(fg))
+      continue;
+    for (size_t i = 0; i < n; ++i)
+      if (std::isfinite(f[i]))
+        alt[i] = std::max(alt[i], std::abs(f[i] - fg));
+  }
+  return alt;
+}
+
+void HierarchicalPlanner::addRouteAreas(const HierarchicalResult& hr, const AreaFilter& filter,
+                                        RouteHeuristic* heur)
+{
+  const RouteGraph& G = *graph_;
+  for (size_t a = 0; a < G.areas.size(); ++a)
+  {
+    if (!filter.allowed[a] || static_cast<int>(a) == hr.goal_area)
+      continue;
+    const DoorFields::Area* ar = fields_.area(static_cast<int>(a));
+    if (!ar || ar->cells() == 0)
+      continue;
+    std::vector<RouteHeuristic::Exit> exits;
+    double best = std::numeric_limits<double>::infinity();
+    for (int d : area_doors_[a])
+    {
+      const RouteDoor& door = G.doors[static_cast<size_t>(d)];
+      const int other = door.other(static_cast<int>(a));
+      if (other < 0 || !filter.allowed[static_cast<size_t>(other)])
+        continue;
+      const size_t s = static_cast<size_t>(2 * d + (door.area_b == other ? 1 : 0));
+      const double rest = hr.route.to_goal[s];
+      const int slot = ar->slot(d);
+      if (!std::isfinite(rest) || !hr.route.near_optimal[s] || slot < 0)
+        continue;
+      exits.push_back(RouteHeuristic::Exit{d, other, slot, rest, hr.route.to_goal_doors[s]});
+      best = std::min(best, rest);
+    }
+    if (!exits.empty())
+      heur->addArea(static_cast<int>(a), std::move(exits), best);
+  }
 }
 
 }  // namespace nav

@@ -1,0 +1,208 @@
+// The hierarchical planner's route heuristic: what it estimates and why chained fields, in route_heuristic.h.
+#include "route_heuristic.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace osmag
+{
+namespace nav
+{
+
+namespace
+{
+const float kInf = std::numeric_limits<float>::infinity();
+}  // namespace
+
+RouteHeuristic::RouteHeuristic(const DoorFields* f, const std::vector<int32_t>& labels, size_t areas,
+                               double per_door, double scale, bool chain)
+  : f_(f), labels_(labels), per_door_(per_door), scale_(scale > 0.0 ? scale : 1.0), chain_(chain), exits_(areas),
+    key_(areas, std::numeric_limits<double>::infinity()), ready_(areas, 1), area_(areas, nullptr), combined_(areas),
+    done_(areas), seeds_(areas), loose_(areas)
+{
+}
+
+void RouteHeuristic::setGoal(int area, const DoorFields::Area* ar, double goal_cx, double goal_cy,
+                             const std::vector<float>& estimate)
+{
+  const size_t a = static_cast<size_t>(area);
+  key_[a] = -1.0;
+  ready_[a] = 1;
+  goal_area_ = area;
+  goal_cx_ = goal_cx;
+  goal_cy_ = goal_cy;
+  if (!ar || ar->cells() == 0)
+    return;
+  if (estimate.size() == ar->cells())
+    add(area, ar, estimate.data(), -per_door_);
+  else
+  {
+    area_[a] = ar;
+    combined_[a].assign(ar->cells(), 0.0f);
+  }
+  done_[a].assign(ar->cells(), 0);
+}
+
+void RouteHeuristic::addArea(int area, std::vector<Exit> exits, double best_rest)
+{
+  const size_t a = static_cast<size_t>(area);
+  exits_[a] = std::move(exits);
+  key_[a] = best_rest;
+  ready_[a] = 0;
+}
+
+void RouteHeuristic::add(int area, const DoorFields::Area* ar, const float* field, double rest) const
+{
+  std::vector<float>& c = combined_[static_cast<size_t>(area)];
+  if (!area_[static_cast<size_t>(area)])
+  {
+    area_[static_cast<size_t>(area)] = ar;
+    c.assign(ar->cells(), kInf);
+  }
+  const float r = static_cast<float>(rest);
+  const float sc = static_cast<float>(scale_);
+  for (size_t i = 0; i < c.size(); ++i)
+    c[i] = std::min(c[i], std::max(0.0f, sc * (field[i] + r)));
+}
+
+int RouteHeuristic::sameCell(const DoorFields::Area& ar, const DoorFields::Area& other, int li)
+{
+  const int wi = other.win[static_cast<size_t>(li)];
+  const int cx = other.window.x0 + wi % other.window.width(), cy = other.window.y0 + wi / other.window.width();
+  if (!ar.window.contains(cx, cy))
+    return -1;
+  return ar.local[static_cast<size_t>((cy - ar.window.y0) * ar.window.width() + (cx - ar.window.x0))];
+}
+
+void RouteHeuristic::prepare(int area) const
+{
+  const size_t a = static_cast<size_t>(area);
+  ready_[a] = 1;
+  ++prepared_;
+  const DoorFields::Area* ar = f_->cached(area);
+  if (!ar || ar->cells() == 0)
+    return;
+  for (const Exit& e : exits_[a])
+    add(area, ar, &ar->fields[static_cast<size_t>(e.slot) * ar->cells()], e.rest - per_door_ * (1 + e.doors));
+  if (!area_[a])
+    return;
+  done_[a].assign(ar->cells(), 0);
+  if (!chain_)
+    return;
+  // the chained bound's seeds: the exit doors' cells, at the next area's estimate there (areas nearer the goal
+  // only, so the recursion ends at the goal's area)
+  const double per_door = per_door_ / f_->coarseResolution();
+  for (const Exit& e : exits_[a])
+  {
+    const size_t o = static_cast<size_t>(e.other);
+    if (!(key_[o] < key_[a]))
+    {
+      loose_[a].push_back(&e);
+      continue;
+    }
+    if (!ready_[o])
+      prepare(e.other);
+    const DoorFields::Area* oar = area_[o];
+    size_t added = 0;
+    for (int li : oar ? ar->seeds[static_cast<size_t>(e.slot)] : std::vector<int>())
+    {
+      const int lo = sameCell(*oar, *ar, li);
+      if (lo < 0)
+        continue;
+      const float v = value(e.other, lo);
+      if (!std::isfinite(v))
+        continue;
+      const int wi = ar->win[static_cast<size_t>(li)];
+      seeds_[a].push_back(Seed{static_cast<float>(ar->window.x0 + wi % ar->window.width() + 0.5),
+                               static_cast<float>(ar->window.y0 + wi / ar->window.width() + 0.5),
+                               static_cast<float>(v / scale_ / f_->coarseResolution() - per_door)});
+      ++added;
+    }
+    if (!added)
+      loose_[a].push_back(&e);
+  }
+}
+
+float RouteHeuristic::value(int area, int li) const
+{
+  const size_t a = static_cast<size_t>(area);
+  if (!ready_[a])
+    prepare(area);
+  std::vector<float>& c = combined_[a];
+  if (c.empty())
+    return kInf;
+  std::vector<uint8_t>& done = done_[a];
+  if (done[static_cast<size_t>(li)])
+    return c[static_cast<size_t>(li)];
+  done[static_cast<size_t>(li)] = 1;
+  if (!chain_)
+    return c[static_cast<size_t>(li)];
+  const DoorFields::Area* ar = area_[a];
+  const int wi = ar->win[static_cast<size_t>(li)];
+  const double x = ar->window.x0 + wi % ar->window.width() + 0.5, y = ar->window.y0 + wi / ar->window.width() + 0.5;
+  const double k = std::sqrt(2.0) - 1.0;
+  double best = std::numeric_limits<double>::infinity();
+  if (area == goal_area_)
+  {
+    const double dx = std::abs(x - goal_cx_), dy = std::abs(y - goal_cy_);
+    best = std::max(dx, dy) + k * std::min(dx, dy);
+  }
+  for (const Seed& s : seeds_[a])
+  {
+    const double dx = std::abs(x - s.cx), dy = std::abs(y - s.cy);
+    best = std::min(best, s.value + std::max(dx, dy) + k * std::min(dx, dy));
+  }
+  best *= f_->coarseResolution();
+  for (const Exit* e : loose_[a])  // exits not chained: the path may leave through them
+    best = std::min(best, ar->fields[static_cast<size_t>(e->slot) * ar->cells() + static_cast<size_t>(li)] +
+                              e->rest - per_door_ * (1 + e->doors));
+  ++chained_cells_;
+  if (std::isfinite(best))
+  {
+    const float chained = static_cast<float>(std::max(0.0, scale_ * best));
+    if (!(c[static_cast<size_t>(li)] >= chained))
+      c[static_cast<size_t>(li)] = chained;
+  }
+  return c[static_cast<size_t>(li)];
+}
+
+double RouteHeuristic::estimate(int index, int x, int y) const
+{
+  const int32_t l = labels_[static_cast<size_t>(index)];
+  if (l < 0)
+    return 0.0;
+  if (!ready_[static_cast<size_t>(l)])
+    prepare(l);
+  const DoorFields::Area* ar = area_[static_cast<size_t>(l)];
+  if (!ar)
+    return 0.0;
+  const int li = f_->localOf(*ar, x, y);
+  if (li < 0)
+    return 0.0;
+  const int k = f_->factorK();
+  const double u = (x + 0.5) / k - 0.5, v = (y + 0.5) / k - 0.5;
+  const int cx = static_cast<int>(std::floor(u)), cy = static_cast<int>(std::floor(v));
+  const double fu = u - cx, fv = v - cy;
+  const CellWindow& w = ar->window;
+  double val = value(l, li);
+  if (cx >= w.x0 && cy >= w.y0 && cx + 1 <= w.x1 && cy + 1 <= w.y1)
+  {
+    const size_t base = static_cast<size_t>((cy - w.y0) * w.width() + (cx - w.x0));
+    const int q0 = ar->local[base], q1 = ar->local[base + 1];
+    const int q2 = ar->local[base + static_cast<size_t>(w.width())];
+    const int q3 = ar->local[base + static_cast<size_t>(w.width()) + 1];
+    if (q0 >= 0 && q1 >= 0 && q2 >= 0 && q3 >= 0)
+    {
+      const double b = (1 - fu) * (1 - fv) * value(l, q0) + fu * (1 - fv) * value(l, q1) +
+                       (1 - fu) * fv * value(l, q2) + fu * fv * value(l, q3);
+      if (std::isfinite(b))
+        val = b;
+    }
+  }
+  return std::isfinite(val) ? val : 0.0;
+}
+
+}  // namespace nav
+}  // namespace osmag
