@@ -263,9 +263,11 @@ int main(int argc, char** argv)
         expanded.push_back(static_cast<double>(w.expanded_total));
         fallbacks += w.mode == "fallback";
         if (getenv("OSMAG_BENCH_VERBOSE"))
-          std::fprintf(stderr, "pair %zu: %s %.2f ms, %zu expanded, %zu cells, areas %d -> %d, corridor %zu\n", k,
-                       w.mode.c_str(), w.total_ms, w.expanded_total, w.plan.cells.size(), w.start_area, w.goal_area,
-                       w.route.corridor.size());
+          std::fprintf(stderr,
+                       "pair %zu: %s %.2f ms, %zu expanded, %zu cells, areas %d -> %d, corridor %zu, %.2f,%.2f -> "
+                       "%.2f,%.2f\n",
+                       k, w.mode.c_str(), w.total_ms, w.expanded_total, w.plan.cells.size(), w.start_area, w.goal_area,
+                       w.route.corridor.size(), s.x, s.y, g.x, g.y);
         if (full)
         {
           const double tf0 = nowMs();
