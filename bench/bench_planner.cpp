@@ -3,7 +3,7 @@
 //
 //   osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M] [--margin M]
 //                       [--weight W] [--slack S] [--coarse R] [--allowance A] [--scale F] [--reopen] [--no-chain]
-//                       [--level L] [--no-full]
+//                       [--chain-dijkstra N] [--level L] [--no-full]
 //                       [--wall] [--shortcut] MAP.osm ...
 //
 // Per map and level: render (the project's rasterizer), CostGrid, HierarchicalPlanner set-up (area labels only: the
@@ -63,7 +63,7 @@ int usage()
   std::fprintf(stderr,
                "usage: osmag_bench_planner [--resolution R] [--max-cells N] [--pairs K] [--seed S] [--robot-radius M]\n"
                "                           [--margin M] [--weight W] [--slack S] [--coarse R] [--allowance A]\n"
-               "                           [--scale F] [--reopen] [--no-chain]\n"
+               "                           [--scale F] [--reopen] [--no-chain] [--chain-dijkstra N]\n"
                "                           [--level L] [--no-full] [--wall] [--shortcut] MAP.osm ...\n");
   return 2;
 }
@@ -81,6 +81,7 @@ int main(int argc, char** argv)
   double res = 0.05, radius = 0.3, margin = 0.25, max_cells = 40e6, weight = 1.03, slack = 0.15, coarse = 0.2;
   double pairs_d = 100, seed_d = 1, allowance = -1, scale = -1;
   bool full = true, reopen = false, chain = true;
+  double chain_dijkstra = -1;
   std::string only_level;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i)
@@ -115,6 +116,8 @@ int main(int argc, char** argv)
       reopen = true;
     else if (a == "--no-chain")
       chain = false;
+    else if (a == "--chain-dijkstra")
+      target = &chain_dijkstra;
     else if (a == "--wall")
       g_wall = true;
     else if (a == "--shortcut")
@@ -137,9 +140,10 @@ int main(int argc, char** argv)
   }
   if (files.empty())
     return usage();
-  if (!(res > 0) || pairs_d < 1 || max_cells < 1 || weight < 1 || slack < 0)
+  if (!(res > 0) || pairs_d < 1 || max_cells < 1 || weight < 1 || slack < 0 || chain_dijkstra > 1e9)
   {
-    std::fprintf(stderr, "osmag_bench_planner: --resolution > 0, --pairs >= 1, --weight >= 1, --slack >= 0\n");
+    std::fprintf(stderr, "osmag_bench_planner: --resolution > 0, --pairs >= 1, --weight >= 1, --slack >= 0, "
+                         "--chain-dijkstra <= 1e9\n");
     return 2;
   }
   const size_t pairs = static_cast<size_t>(pairs_d);
@@ -226,6 +230,8 @@ int main(int argc, char** argv)
       hopt.route_slack = slack;
       hopt.reopen = reopen;
       hopt.chain_fields = chain;
+      if (chain_dijkstra >= 0)
+        hopt.chain_dijkstra_cells = static_cast<size_t>(chain_dijkstra);
       if (allowance >= 0)
         hopt.field_allowance = allowance;
       if (scale >= 0)

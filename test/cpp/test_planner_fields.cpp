@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <random>
 #include <stdexcept>
 
@@ -46,6 +47,84 @@ double fineDoorCost(const RouteGraph& G, const AreaLabels& L, const CostGrid& co
   return r.ok() ? r.cost : std::numeric_limits<double>::infinity();
 }
 }  // namespace
+
+/// The plain binary-heap Dijkstra over an area's coarse cells from door `slot` (the reference for DoorFields' buckets).
+std::vector<float> heapField(const DoorFields::Area& ar, size_t slot, double cres)
+{
+  std::vector<float> d(ar.cells(), std::numeric_limits<float>::infinity());
+  using QE = std::pair<double, int>;
+  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
+  for (int s : ar.seeds[slot])
+  {
+    d[static_cast<size_t>(s)] = 0.0f;
+    pq.push(QE(0.0, s));
+  }
+  const int ww = ar.window.width(), wh = ar.window.height();
+  while (!pq.empty())
+  {
+    const QE t = pq.top();
+    pq.pop();
+    if (t.first > d[static_cast<size_t>(t.second)])
+      continue;
+    const int wi = ar.win[static_cast<size_t>(t.second)];
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        const int nx = wi % ww + dx, ny = wi / ww + dy;
+        if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= ww || ny >= wh)
+          continue;
+        const int nl = ar.local[static_cast<size_t>(ny * ww + nx)];
+        if (nl < 0)
+          continue;
+        const float step = static_cast<float>(dx && dy ? cres * std::sqrt(2.0) : cres);
+        const float nd = static_cast<float>(t.first) + step * ar.factor[static_cast<size_t>(nl)];
+        if (nd < d[static_cast<size_t>(nl)])
+        {
+          d[static_cast<size_t>(nl)] = nd;
+          pq.push(QE(nd, nl));
+        }
+      }
+  }
+  return d;
+}
+
+TEST(DoorFields, BucketDijkstraGivesTheHeapDijkstrasFields)
+{
+  // DoorFields runs Dial's buckets (every step costs at least a bucket's width): the same field as a binary heap,
+  // on every area of the test building and of the wide-door floor (inflated walls: factors 1 .. 4)
+  for (int world = 0; world < 2; ++world)
+  {
+    RouteGraph graph = world == 0 ? planner_test::buildingGraph() : planner_test::wideDoorGraph();
+    NavGrid grid = world == 0 ? planner_test::buildingGrid(graph, "1") : planner_test::wideDoorGrid(graph);
+    CostGrid cost(grid, params());
+    const std::string level = world == 0 ? "1" : "0";
+    AreaLabels labels;
+    labels.build(graph, level, cost.geometry());
+    DoorFields f;
+    f.bind(&graph, level, &cost, &labels, 0.2);
+    size_t compared = 0;
+    for (size_t a = 0; a < graph.areas.size(); ++a)
+    {
+      const DoorFields::Area* ar = f.area(static_cast<int>(a));
+      if (!ar || ar->cells() == 0)
+        continue;
+      for (size_t k = 0; k < ar->doors.size(); ++k)
+      {
+        const std::vector<float> ref = heapField(*ar, k, f.coarseResolution());
+        for (size_t i = 0; i < ar->cells(); ++i)
+        {
+          const float got = ar->fields[k * ar->cells() + i];
+          if (std::isinf(ref[i]))
+            EXPECT_TRUE(std::isinf(got)) << world << " area " << a << " door " << k << " cell " << i;
+          else
+            EXPECT_NEAR(ref[i], got, 1e-4 * (1.0 + ref[i])) << world << " area " << a << " door " << k;
+        }
+        ++compared;
+      }
+    }
+    EXPECT_GE(compared, world == 0 ? 20u : 8u);
+  }
+}
 
 TEST(DoorFields, ComputedOnlyWhenAPlanNeedsThem)
 {
@@ -168,6 +247,66 @@ TEST(HierarchicalPlanner, ChainedHeuristicDoesNotFloodRoomsBehindWideDoors)
   RecordProperty("expanded_chained", std::to_string(exp_c));
   RecordProperty("expanded_unchained", std::to_string(exp_u));
   RecordProperty("path_cells", std::to_string(path));
+}
+
+TEST(HierarchicalPlanner, ChainedHeuristicFollowsAUShapedRoomByDijkstra)
+{
+  // Room A (x 0..30, y 0..30) opens by a 12 m door (y 17..29) onto a U-shaped room B: a base x 30..90, y 0..12 and
+  // two arms up to y 30, x 30..45 (the door's) and x 75..90. From the top of the east arm the way to the door runs
+  // south, west, then north again: the octile distance to the door cuts straight across the U's gap (no octile
+  // path is monotone here), so B (70 % of its hull) is chained by a Dijkstra over its cells.
+  RouteGraph g;
+  g.areas.push_back(planner_test::rect("A", 0, 0, 30, 30, {"0"}));
+  RouteArea b = planner_test::rect("B", 30, 0, 90, 30, {"0"});
+  b.polygon = {Vec2(30, 0),  Vec2(90, 0),  Vec2(90, 30), Vec2(75, 30),
+               Vec2(75, 12), Vec2(45, 12), Vec2(45, 30), Vec2(30, 30)};
+  g.areas.push_back(b);
+  planner_test::addDoor(g, 0, 1, Vec2(30, 17), Vec2(30, 29), "0");
+  g.finalize();
+  EXPECT_NEAR(1.0, g.areas[0].hull_fill, 1e-9);
+  EXPECT_NEAR(0.7, g.areas[1].hull_fill, 1e-9);
+  NavGrid grid(static_cast<int>(92.0 / 0.05), static_cast<int>(32.0 / 0.05), 0.05, -1.0, -1.0, kUnknownCell);
+  grid.fillBox(0, 0, 30, 30, kFreeCell);
+  grid.fillBox(30, 0, 90, 12, kFreeCell);
+  grid.fillBox(30, 12, 45, 30, kFreeCell);
+  grid.fillBox(75, 12, 90, 30, kFreeCell);
+  const double t = 0.05;
+  for (size_t a = 0; a < g.areas.size(); ++a)  // every edge of both outlines as a 0.1 m wall
+  {
+    const std::vector<Vec2>& poly = g.areas[a].polygon;
+    for (size_t i = 0; i < poly.size(); ++i)
+    {
+      const Vec2& p = poly[i];
+      const Vec2& q = poly[(i + 1) % poly.size()];
+      grid.fillBox(std::min(p.x, q.x) - t, std::min(p.y, q.y) - t, std::max(p.x, q.x) + t, std::max(p.y, q.y) + t,
+                   kOccupiedCell);
+    }
+  }
+  grid.fillBox(29.88, 17, 30.12, 29, kFreeCell);  // the door
+  CostGrid cost(grid, params());
+  HierarchicalPlanner hp;
+  hp.setLevel(&g, "0", &cost);
+  HierarchicalOptions dijkstra, octile, full;
+  octile.chain_dijkstra_cells = 0;
+  full.enabled = false;
+  size_t exp_d = 0, exp_o = 0, path = 0;
+  for (const std::pair<Vec2, Vec2>& p :
+       std::vector<std::pair<Vec2, Vec2>>{{Vec2(88, 28), Vec2(2, 2)}, {Vec2(80, 25), Vec2(10, 25)}})
+  {
+    const HierarchicalResult d = hp.plan(p.first, p.second, PlanOptions(), dijkstra);
+    const HierarchicalResult o = hp.plan(p.first, p.second, PlanOptions(), octile);
+    const HierarchicalResult f = hp.plan(p.first, p.second, PlanOptions(), full);
+    ASSERT_TRUE(d.plan.ok() && o.plan.ok() && f.plan.ok());
+    EXPECT_LE(d.plan.cost, 1.03 * f.plan.cost);
+    EXPECT_LE(o.plan.cost, 1.03 * f.plan.cost);
+    exp_d += d.expanded_total;
+    exp_o += o.expanded_total;
+    path += d.plan.cells.size();
+  }
+  EXPECT_LE(exp_d, 3 * path);
+  EXPECT_GE(exp_o, 3 * exp_d);
+  RecordProperty("expanded_dijkstra", std::to_string(exp_d));
+  RecordProperty("expanded_octile", std::to_string(exp_o));
 }
 
 TEST(PathLengths, OneStartManyGoalsMinusOneWhenUnreachable)

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "osmag_llm/planner/cost_grid.h"
@@ -67,6 +68,9 @@ public:
   /// Cost field from a point (grid frame) over area `a`'s cells: a Dijkstra from the coarse cell of `p` (or the
   /// nearest area cell within 2 coarse cells). Empty when the area has no cell there.
   std::vector<float> fieldFrom(int a, const Vec2& p);
+  /// Cost field over area `a`'s cells (already computed) from seed cells with start costs (local index, cost): a
+  /// multi-source Dijkstra. Empty when the area is not computed or has no cells.
+  std::vector<float> fieldFromSeeds(int a, const std::vector<std::pair<int, float>>& seeds) const;
 
   int factorK() const { return k_; }
   double coarseResolution() const { return k_ * (grid_ ? grid_->geometry().resolution : 0.0); }
@@ -77,6 +81,8 @@ public:
 private:
   void compute(int a, Area* out) const;
   void dijkstra(const Area& ar, const std::vector<int>& seeds, float* out) const;
+  /// Dijkstra from `seeds` whose costs are already in `dist` (every other cell infinity).
+  void dijkstraFrom(const Area& ar, const std::vector<int>& seeds, float* dist) const;
 
   const RouteGraph* graph_ = nullptr;
   const CostGrid* grid_ = nullptr;

@@ -59,6 +59,9 @@ struct HierarchicalOptions
   /// Chain the route heuristic's fields through the doors' cells (a Dijkstra per corridor area the search enters,
   /// per plan; bounded, see route_heuristic.h): tight across wide doors.
   bool chain_fields = true;
+  /// Largest non-convex area (coarse cells) whose chained bound is a per-plan Dijkstra (0: the octile distance in
+  /// every area).
+  size_t chain_dijkstra_cells = 120000;
   double area_snap = 1.0;    ///< m: a start / goal outside every area takes the label of the nearest area cell
 };
 
@@ -154,6 +157,7 @@ private:
   double coarse_resolution_ = 0.2;
   mutable DoorFields fields_;  ///< a cache: filled by the (logically const) route queries
   std::vector<std::vector<int>> area_doors_;
+  std::vector<uint8_t> convex_;  ///< per area: convex outline and not a structure (the route heuristic's octile case)
   double setup_ms_ = 0.0;
 };
 

@@ -40,6 +40,7 @@ struct RouteArea
   std::vector<std::string> levels;
   std::vector<Vec2> polygon;  ///< open ring, metres, osmag frame
   double area_m2 = 0.0;       ///< filled by RouteGraph::finalize()
+  double hull_fill = 0.0;     ///< area_m2 / the area of the polygon's convex hull (1 = convex); filled by finalize()
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
 
   bool isStructure() const { return area_type == "structure"; }

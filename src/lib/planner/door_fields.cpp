@@ -220,44 +220,81 @@ void DoorFields::compute(int a, Area* out) const
 
 void DoorFields::dijkstra(const Area& ar, const std::vector<int>& seeds, float* dist) const
 {
+  for (int s : seeds)
+    dist[s] = 0.0f;
+  dijkstraFrom(ar, seeds, dist);
+}
+
+void DoorFields::dijkstraFrom(const Area& ar, const std::vector<int>& seeds, float* dist) const
+{
+  // Dial's buckets: every step costs at least w = cres x the area's least factor, so a bucket of width w holds only
+  // labels that are final once it is reached (a label set from it lands in a later bucket); the buckets are a ring
+  // as long as the dearest step. Seeds, whatever their spread of start costs, join in cost order.
   const int ww = ar.window.width(), wh = ar.window.height();
   const double cres = coarse_.resolution;
+  float fmin = std::numeric_limits<float>::infinity(), fmax = 0.0f;
+  for (float f : ar.factor)
+  {
+    fmin = std::min(fmin, f);
+    fmax = std::max(fmax, f);
+  }
+  if (seeds.empty() || !(fmin > 0.0f) || !std::isfinite(fmax))
+    return;
   const float steps[8] = {static_cast<float>(cres), static_cast<float>(cres), static_cast<float>(cres),
                           static_cast<float>(cres), static_cast<float>(cres * std::sqrt(2.0)),
                           static_cast<float>(cres * std::sqrt(2.0)), static_cast<float>(cres * std::sqrt(2.0)),
                           static_cast<float>(cres * std::sqrt(2.0))};
   static const int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static const int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  using QE = std::pair<float, int>;
-  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
-  for (int s : seeds)
+  const double w = cres * fmin;
+  const size_t ring = static_cast<size_t>(std::ceil(cres * std::sqrt(2.0) * fmax / w)) + 2;
+  auto bucketOf = [w](float d) { return static_cast<long long>(std::floor(d / w)); };
+  std::vector<int> order(seeds);
+  std::sort(order.begin(), order.end(), [dist](int a, int b) { return dist[a] < dist[b]; });
+  std::vector<std::vector<int>> buckets(ring);
+  std::vector<uint8_t> settled(ar.cells(), 0);
+  size_t next_seed = 0, queued = 0;
+  long long cur = bucketOf(dist[order[0]]);
+  while (queued > 0 || next_seed < order.size())
   {
-    dist[s] = 0.0f;
-    pq.push(QE(0.0f, s));
-  }
-  while (!pq.empty())
-  {
-    const QE top = pq.top();
-    pq.pop();
-    if (top.first > dist[top.second])
-      continue;
-    const int wi = ar.win[static_cast<size_t>(top.second)];
-    const int x = wi % ww, y = wi / ww;
-    for (int q = 0; q < 8; ++q)
+    if (queued == 0)
+      cur = std::max(cur, bucketOf(dist[order[next_seed]]));
+    for (; next_seed < order.size() && bucketOf(dist[order[next_seed]]) <= cur; ++next_seed)
     {
-      const int nx = x + dxs[q], ny = y + dys[q];
-      if (nx < 0 || ny < 0 || nx >= ww || ny >= wh)
-        continue;
-      const int nl = ar.local[static_cast<size_t>(ny * ww + nx)];
-      if (nl < 0)
-        continue;
-      const float nd = top.first + steps[q] * ar.factor[static_cast<size_t>(nl)];
-      if (nd < dist[nl])
+      buckets[static_cast<size_t>(cur % static_cast<long long>(ring))].push_back(order[next_seed]);
+      ++queued;
+    }
+    std::vector<int>& b = buckets[static_cast<size_t>(cur % static_cast<long long>(ring))];
+    for (size_t k = 0; k < b.size(); ++k)  // by index: a rounding step may append to this very bucket
+    {
+      const int u = b[k];
+      --queued;
+      if (settled[static_cast<size_t>(u)])
+        continue;  // an older entry: the cell was lowered and settled in an earlier bucket
+      settled[static_cast<size_t>(u)] = 1;
+      const float du = dist[u];
+      const int wi = ar.win[static_cast<size_t>(u)];
+      const int x = wi % ww, y = wi / ww;
+      for (int q = 0; q < 8; ++q)
       {
-        dist[nl] = nd;
-        pq.push(QE(nd, nl));
+        const int nx = x + dxs[q], ny = y + dys[q];
+        if (nx < 0 || ny < 0 || nx >= ww || ny >= wh)
+          continue;
+        const int nl = ar.local[static_cast<size_t>(ny * ww + nx)];
+        if (nl < 0)
+          continue;
+        const float nd = du + steps[q] * ar.factor[static_cast<size_t>(nl)];
+        if (nd < dist[nl])
+        {
+          dist[nl] = nd;
+          const long long nb = std::max(cur, bucketOf(nd));
+          buckets[static_cast<size_t>(nb % static_cast<long long>(ring))].push_back(nl);
+          ++queued;
+        }
       }
     }
+    b.clear();
+    ++cur;
   }
 }
 
@@ -308,6 +345,26 @@ std::vector<float> DoorFields::fieldFrom(int a, const Vec2& p)
     return out;
   out.assign(ar->cells(), kInf);
   dijkstra(*ar, std::vector<int>(1, best), out.data());
+  return out;
+}
+
+std::vector<float> DoorFields::fieldFromSeeds(int a, const std::vector<std::pair<int, float>>& seeds) const
+{
+  std::vector<float> out;
+  const Area* ar = cached(a);
+  if (!ar || ar->cells() == 0)
+    return out;
+  out.assign(ar->cells(), kInf);
+  std::vector<int> from;
+  from.reserve(seeds.size());
+  for (const std::pair<int, float>& s : seeds)
+  {
+    if (s.first < 0 || static_cast<size_t>(s.first) >= ar->cells() || !(s.second < out[static_cast<size_t>(s.first)]))
+      continue;
+    out[static_cast<size_t>(s.first)] = s.second;
+    from.push_back(s.first);
+  }
+  dijkstraFrom(*ar, from, out.data());
   return out;
 }
 

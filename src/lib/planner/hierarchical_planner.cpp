@@ -49,12 +49,19 @@ void HierarchicalPlanner::relabel()
 {
   const auto t0 = Clock::now();
   area_doors_.clear();
+  convex_.clear();
   if (graph_ && grid_ && grid_->valid())
   {
     labels_.build(*graph_, level_, grid_->geometry());
     area_doors_.resize(graph_->areas.size());
+    convex_.assign(graph_->areas.size(), 0);
     for (size_t a = 0; a < graph_->areas.size(); ++a)
+    {
       area_doors_[a] = graph_->doorsOf(static_cast<int>(a), level_);
+      // about convex: within 5 % of its convex hull's area (a structure's cells are what its rooms leave of it:
+      // not convex whatever its outline)
+      convex_[a] = graph_->areas[a].hull_fill >= 0.95 && !graph_->areas[a].isStructure();
+    }
   }
   else
   {
@@ -396,7 +403,7 @@ HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& 
       // allowance per door crossed for the coarse grid's discretisation, so the estimate stays about a lower bound
       const double per_door = fields_.coarseResolution() * hopt.field_allowance;
       heur.reset(new RouteHeuristic(&fields_, labels_.labels(), G.areas.size(), per_door, hopt.field_scale,
-                                    hopt.chain_fields));
+                                    hopt.chain_fields, convex_, hopt.chain_dijkstra_cells));
       const double cres = fields_.coarseResolution();
       const GridGeometry& g = grid_->geometry();
       heur->setGoal(hr.goal_area, fields_.area(hr.goal_area), (goal.x - g.origin_x) / cres,

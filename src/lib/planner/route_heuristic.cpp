@@ -17,8 +17,10 @@ const float kInf = std::numeric_limits<float>::infinity();
 }  // namespace
 
 RouteHeuristic::RouteHeuristic(const DoorFields* f, const std::vector<int32_t>& labels, size_t areas,
-                               double per_door, double scale, bool chain)
-  : f_(f), labels_(labels), per_door_(per_door), scale_(scale > 0.0 ? scale : 1.0), chain_(chain), exits_(areas),
+                               double per_door, double scale, bool chain, const std::vector<uint8_t>& convex,
+                               size_t dijkstra_cells)
+  : f_(f), labels_(labels), per_door_(per_door), scale_(scale > 0.0 ? scale : 1.0), chain_(chain), convex_(convex),
+    dijkstra_cells_(dijkstra_cells), exits_(areas),
     key_(areas, std::numeric_limits<double>::infinity()), ready_(areas, 1), area_(areas, nullptr), combined_(areas),
     done_(areas), seeds_(areas), loose_(areas)
 {
@@ -123,6 +125,38 @@ void RouteHeuristic::prepare(int area) const
     if (!added)
       loose_[a].push_back(&e);
   }
+  if (!seeds_[a].empty() && !(a < convex_.size() && convex_[a]) && ar->cells() <= dijkstra_cells_)
+    chainByDijkstra(area, *ar);
+}
+
+void RouteHeuristic::chainByDijkstra(int area, const DoorFields::Area& ar) const
+{
+  const size_t a = static_cast<size_t>(area);
+  const double cres = f_->coarseResolution();
+  std::vector<std::pair<int, float>> from;
+  from.reserve(seeds_[a].size());
+  for (const Seed& s : seeds_[a])
+  {
+    const int li = ar.local[static_cast<size_t>((static_cast<int>(s.cy) - ar.window.y0) * ar.window.width() +
+                                                (static_cast<int>(s.cx) - ar.window.x0))];
+    from.push_back(std::make_pair(li, static_cast<float>(s.value * cres)));
+  }
+  const std::vector<float> d = f_->fieldFromSeeds(area, from);
+  if (d.size() != ar.cells())
+    return;
+  std::vector<float>& c = combined_[a];
+  const float sc = static_cast<float>(scale_);
+  for (size_t i = 0; i < c.size(); ++i)
+  {
+    float best = d[i];
+    for (const Exit* e : loose_[a])
+      best = std::min(best, static_cast<float>(ar.fields[static_cast<size_t>(e->slot) * ar.cells() + i] + e->rest -
+                                               per_door_ * (1 + e->doors)));
+    if (std::isfinite(best))
+      c[i] = std::max(c[i], std::max(0.0f, sc * best));
+  }
+  done_[a].assign(ar.cells(), 1);
+  chained_cells_ += ar.cells();
 }
 
 float RouteHeuristic::value(int area, int li) const

@@ -10,8 +10,11 @@
 //  - chained through the doors' cells: the least, over the coarse cells of the exit doors into areas nearer the goal
 //    (their best exit's cost-to-go is smaller), of the octile distance to that door cell plus the next area's
 //    estimate there (recursively; in the goal's area, the octile distance to the goal), and over the other exits of
-//    their field plus their cost-to-go (the path may leave through any of them). Exact in open rooms whatever the
-//    doors' width; a room's walls and furniture only make it lower, where the fields take over.
+//    their field plus their cost-to-go (the path may leave through any of them). Exact in open convex rooms whatever
+//    the doors' width (and along any path that runs monotone in x and y). In an area that is far from convex (under
+//    95 % of its convex hull: a U-shaped room; a structure around rooms) the octile distance cuts across the gaps, so
+//    there the chained bound is a Dijkstra over the area's coarse cells from those door cells at those values (up
+//    to HierarchicalOptions::chain_dijkstra_cells coarse cells; larger areas keep the octile distance).
 // An area's fields are combined the first time the search asks for one of its cells, and the chained bound of a
 // coarse cell is computed when first needed, so a plan pays only for the cells it reaches. A cell's estimate is the
 // area's estimate interpolated bilinearly between the four nearest coarse cell centres (smooth, so nearly
@@ -43,9 +46,11 @@ public:
   };
 
   /// `per_door`: allowance (m) taken off per door crossed; `scale`: the estimate's factor; `chain`: the chained
-  /// bound too.
+  /// bound too; `convex` (per area, may be empty): the area is about convex, the octile distance is its chained
+  /// bound;
+  /// `dijkstra_cells`: the largest non-convex area (coarse cells) chained by a Dijkstra instead (0: none).
   RouteHeuristic(const DoorFields* f, const std::vector<int32_t>& labels, size_t areas, double per_door,
-                 double scale, bool chain);
+                 double scale, bool chain, const std::vector<uint8_t>& convex, size_t dijkstra_cells);
   /// The goal's area, the goal (coarse cell coordinates, fractional) and its estimate per cell (the goal's field,
   /// or a landmark bound; may be empty).
   void setGoal(int area, const DoorFields::Area* ar, double goal_cx, double goal_cy,
@@ -67,6 +72,8 @@ private:
   };
   void prepare(int area) const;
   void add(int area, const DoorFields::Area* ar, const float* field, double rest) const;
+  /// The chained bound of a non-convex area for all its cells at once (a Dijkstra from its seeds).
+  void chainByDijkstra(int area, const DoorFields::Area& ar) const;
   /// The estimate of area `area`'s coarse cell `li` (prepares the area; memoised).
   float value(int area, int li) const;
   static int sameCell(const DoorFields::Area& ar, const DoorFields::Area& other, int li);
@@ -75,6 +82,8 @@ private:
   const std::vector<int32_t>& labels_;
   double per_door_, scale_;
   bool chain_;
+  const std::vector<uint8_t>& convex_;
+  size_t dijkstra_cells_;
   std::vector<std::vector<Exit>> exits_;
   std::vector<double> key_;                         ///< per area: its best exit's cost-to-go (goal area: -1)
   int goal_area_ = -1;
