@@ -106,9 +106,13 @@ def _fast_exit(argv, stdout=subprocess.PIPE):
 def test_map_commands_exit_without_teardown_and_lose_no_output(capsys):
     """The osmag script ends a map command with os._exit after flushing (no teardown of a large model): the output
     is the whole output, the exit code the command's; other commands end normally."""
+    import gc
     from osmag_llm.cli.main import main
     big = os.path.join(REPO, "maps", "demo_building.osm")
-    main(["dump", big])
+    try:
+        main(["dump", big])                           # in process: returns (and turns the gc off, as the CLI does)
+    finally:
+        gc.enable()
     whole = capsys.readouterr().out
     assert len(whole) > 65536                         # more than a pipe holds: written while the reader reads
     r = _fast_exit(["dump", big])
