@@ -108,20 +108,21 @@ void RouteHeuristic::prepare(int area) const
       prepare(e.other);
     const DoorFields::Area* oar = area_[o];
     size_t added = 0;
-    for (int li : oar ? ar->seeds[static_cast<size_t>(e.slot)] : std::vector<int>())
-    {
-      const int lo = sameCell(*oar, *ar, li);
-      if (lo < 0)
-        continue;
-      const float v = value(e.other, lo);
-      if (!std::isfinite(v))
-        continue;
-      const int wi = ar->win[static_cast<size_t>(li)];
-      seeds_[a].push_back(Seed{static_cast<float>(ar->window.x0 + wi % ar->window.width() + 0.5),
-                               static_cast<float>(ar->window.y0 + wi / ar->window.width() + 0.5),
-                               static_cast<float>(v / scale_ / f_->coarseResolution() - per_door)});
-      ++added;
-    }
+    if (oar)
+      for (int li : ar->seeds[static_cast<size_t>(e.slot)])
+      {
+        const int lo = sameCell(*oar, *ar, li);
+        if (lo < 0)
+          continue;
+        const float v = value(e.other, lo);
+        if (!std::isfinite(v))
+          continue;
+        const int wi = ar->win[static_cast<size_t>(li)];
+        seeds_[a].push_back(Seed{li, static_cast<float>(ar->window.x0 + wi % ar->window.width() + 0.5),
+                                 static_cast<float>(ar->window.y0 + wi / ar->window.width() + 0.5),
+                                 static_cast<float>(v / scale_ / f_->coarseResolution() - per_door)});
+        ++added;
+      }
     if (!added)
       loose_[a].push_back(&e);
   }
@@ -136,11 +137,7 @@ void RouteHeuristic::chainByDijkstra(int area, const DoorFields::Area& ar) const
   std::vector<std::pair<int, float>> from;
   from.reserve(seeds_[a].size());
   for (const Seed& s : seeds_[a])
-  {
-    const int li = ar.local[static_cast<size_t>((static_cast<int>(s.cy) - ar.window.y0) * ar.window.width() +
-                                                (static_cast<int>(s.cx) - ar.window.x0))];
-    from.push_back(std::make_pair(li, static_cast<float>(s.value * cres)));
-  }
+    from.push_back(std::make_pair(s.li, static_cast<float>(s.value * cres)));
   const std::vector<float> d = f_->fieldFromSeeds(area, from);
   if (d.size() != ar.cells())
     return;

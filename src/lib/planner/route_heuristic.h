@@ -67,7 +67,8 @@ public:
 private:
   struct Seed
   {
-    float cx, cy;  ///< coarse cell centre (coarse cell units)
+    int li;        ///< the area's cell
+    float cx, cy;  ///< its centre (coarse cell units)
     float value;   ///< the next area's estimate there (coarse cell units)
   };
   void prepare(int area) const;
