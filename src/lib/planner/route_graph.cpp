@@ -13,6 +13,34 @@ namespace nav
 
 namespace
 {
+/// Area of the convex hull of the points (Andrew's monotone chain).
+double hullArea(std::vector<Vec2> pts)
+{
+  std::sort(pts.begin(), pts.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (pts.size() < 3)
+    return 0.0;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<Vec2> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i)
+  {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0)
+      --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i)
+  {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0)
+      --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k > 0 ? k - 1 : 0);
+  return polygonArea(h);
+}
+
 std::string lower(const std::string& s)
 {
   std::string o(s);
@@ -62,36 +90,6 @@ void RouteGraph::transform(double tx, double ty, double yaw)
   }
   finalize();
 }
-
-namespace
-{
-/// Area of the convex hull of the points (Andrew's monotone chain).
-double hullArea(std::vector<Vec2> pts)
-{
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  if (pts.size() < 3)
-    return 0.0;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<Vec2> h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i)
-  {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0)
-      --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i)
-  {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0)
-      --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k > 0 ? k - 1 : 0);
-  return polygonArea(h);
-}
-}  // namespace
 
 void RouteGraph::finalize()
 {
