@@ -1,7 +1,7 @@
 // A small hand-made two-level building for the planner tests: a RouteGraph and, per level, a grid drawn the way the
 // rasterizer draws one (areas free, outlines as 0.1 m walls, doors carved through the walls, outside unknown).
 //
-// wideDoorGraph / wideDoorGrid: five large open rooms behind wide doors (see there).
+// wideDoorGraph / wideDoorGrid: five large open rooms behind wide doors (see there); drawWalls draws any outline.
 //
 // Level "1" and "2", each: a corridor x 0..20, y 4..6; rooms N1..N4 above it (y 6..10, 5 m wide each) and S1..S4
 // below (y 0..4); every room has a 1 m door onto the corridor at its centre; N1-N2 and N2-N3 have doors between
@@ -85,24 +85,22 @@ inline RouteGraph buildingGraph()
   return g;
 }
 
-/// The grid of one level: unknown outside, areas free, 0.1 m walls on every outline, doors carved.
-inline NavGrid buildingGrid(const RouteGraph& g, const std::string& level, double res = 0.05)
+/// Draws the rasterizer's way on `grid`: every outline edge of the areas on `level` a 0.1 m wall, then each door
+/// of the level carved across its wall (any outline, not only rectangles; the areas' insides are the caller's).
+inline void drawWalls(NavGrid& grid, const RouteGraph& g, const std::string& level)
 {
-  const double ox = -1.0, oy = -1.0;
-  NavGrid grid(static_cast<int>(25.0 / res), static_cast<int>(12.0 / res), res, ox, oy, osmag::nav::kUnknownCell);
-  for (const RouteArea& a : g.areas)
-    if (osmag::nav::onLevel(a.levels, level))
-      grid.fillBox(a.polygon[0].x, a.polygon[0].y, a.polygon[2].x, a.polygon[2].y, osmag::nav::kFreeCell);
   const double t = 0.05;  // half wall thickness
   for (const RouteArea& a : g.areas)
   {
     if (!osmag::nav::onLevel(a.levels, level))
       continue;
-    const double x0 = a.polygon[0].x, y0 = a.polygon[0].y, x1 = a.polygon[2].x, y1 = a.polygon[2].y;
-    grid.fillBox(x0 - t, y0 - t, x1 + t, y0 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x0 - t, y1 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x0 - t, y0 - t, x0 + t, y1 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x1 - t, y0 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
+    for (size_t i = 0; i < a.polygon.size(); ++i)
+    {
+      const Vec2& p = a.polygon[i];
+      const Vec2& q = a.polygon[(i + 1) % a.polygon.size()];
+      grid.fillBox(std::min(p.x, q.x) - t, std::min(p.y, q.y) - t, std::max(p.x, q.x) + t, std::max(p.y, q.y) + t,
+                   osmag::nav::kOccupiedCell);
+    }
   }
   for (const RouteDoor& d : g.doors)
   {
@@ -113,8 +111,27 @@ inline NavGrid buildingGrid(const RouteGraph& g, const std::string& level, doubl
     grid.fillBox(std::min(d.a.x, d.b.x) - ex, std::min(d.a.y, d.b.y) - ey, std::max(d.a.x, d.b.x) + ex,
                  std::max(d.a.y, d.b.y) + ey, osmag::nav::kFreeCell);
   }
+}
+
+/// A grid of `width` x `height` m from (-1, -1): unknown outside, the (rectangular) areas of `level` free, walls and
+/// doors by drawWalls.
+inline NavGrid rectangleGrid(const RouteGraph& g, const std::string& level, double width, double height, double res)
+{
+  NavGrid grid(static_cast<int>(width / res), static_cast<int>(height / res), res, -1.0, -1.0,
+               osmag::nav::kUnknownCell);
+  for (const RouteArea& a : g.areas)
+    if (osmag::nav::onLevel(a.levels, level))
+      grid.fillBox(a.polygon[0].x, a.polygon[0].y, a.polygon[2].x, a.polygon[2].y, osmag::nav::kFreeCell);
+  drawWalls(grid, g, level);
   return grid;
 }
+
+/// The grid of one level: unknown outside, areas free, 0.1 m walls on every outline, doors carved.
+inline NavGrid buildingGrid(const RouteGraph& g, const std::string& level, double res = 0.05)
+{
+  return rectangleGrid(g, level, 25.0, 12.0, res);
+}
+
 /// A floor of five 30 x 30 m open rooms in a row (room k: x 30k..30(k+1), y 0..30), each joined to the next by a
 /// 12 m door, alternately at the north end (y 17..29) and the south end (y 1..13) of their wall: the template maps'
 /// case of large rooms behind wide doors. Level "0"; the grid drawn as buildingGrid draws one.
@@ -137,22 +154,7 @@ inline RouteGraph wideDoorGraph()
 
 inline NavGrid wideDoorGrid(const RouteGraph& g, double res = 0.05)
 {
-  NavGrid grid(static_cast<int>(152.0 / res), static_cast<int>(32.0 / res), res, -1.0, -1.0,
-               osmag::nav::kUnknownCell);
-  for (const RouteArea& a : g.areas)
-    grid.fillBox(a.polygon[0].x, a.polygon[0].y, a.polygon[2].x, a.polygon[2].y, osmag::nav::kFreeCell);
-  const double t = 0.05;
-  for (const RouteArea& a : g.areas)
-  {
-    const double x0 = a.polygon[0].x, y0 = a.polygon[0].y, x1 = a.polygon[2].x, y1 = a.polygon[2].y;
-    grid.fillBox(x0 - t, y0 - t, x1 + t, y0 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x0 - t, y1 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x0 - t, y0 - t, x0 + t, y1 + t, osmag::nav::kOccupiedCell);
-    grid.fillBox(x1 - t, y0 - t, x1 + t, y1 + t, osmag::nav::kOccupiedCell);
-  }
-  for (const RouteDoor& d : g.doors)
-    grid.fillBox(d.a.x - 0.12, std::min(d.a.y, d.b.y), d.a.x + 0.12, std::max(d.a.y, d.b.y), osmag::nav::kFreeCell);
-  return grid;
+  return rectangleGrid(g, "0", 152.0, 32.0, res);
 }
 }  // namespace planner_test
 

@@ -270,19 +270,7 @@ TEST(HierarchicalPlanner, ChainedHeuristicFollowsAUShapedRoomByDijkstra)
   grid.fillBox(30, 0, 90, 12, kFreeCell);
   grid.fillBox(30, 12, 45, 30, kFreeCell);
   grid.fillBox(75, 12, 90, 30, kFreeCell);
-  const double t = 0.05;
-  for (size_t a = 0; a < g.areas.size(); ++a)  // every edge of both outlines as a 0.1 m wall
-  {
-    const std::vector<Vec2>& poly = g.areas[a].polygon;
-    for (size_t i = 0; i < poly.size(); ++i)
-    {
-      const Vec2& p = poly[i];
-      const Vec2& q = poly[(i + 1) % poly.size()];
-      grid.fillBox(std::min(p.x, q.x) - t, std::min(p.y, q.y) - t, std::max(p.x, q.x) + t, std::max(p.y, q.y) + t,
-                   kOccupiedCell);
-    }
-  }
-  grid.fillBox(29.88, 17, 30.12, 29, kFreeCell);  // the door
+  planner_test::drawWalls(grid, g, "0");  // every edge of both outlines a 0.1 m wall, the door carved
   CostGrid cost(grid, params());
   HierarchicalPlanner hp;
   hp.setLevel(&g, "0", &cost);
