@@ -11,13 +11,13 @@
 // its route. A door is open when a traversable cell lies on its segment, so closed passages and
 // blocked doors are routed around. The corridor handed to A* is every area on a coarse route at most
 // (1 + route_slack) times the best one (forward + backward Dijkstra), so near-ties are all searched.
-// With route_heuristic, the restricted A* is guided by the coarse cost-to-go (src/lib/planner/route_heuristic.h): in
-// the goal's area a field from the goal; in another area of the corridor a field started on its near-optimal exit
-// doors' cells at the next area's estimate there (chained towards the goal, so exact on the coarse grid even through
-// wide doors), else the exit door's field plus the door's cost-to-go, minus a per-door allowance for the coarse
-// grid's discretisation. Each area's estimate is made when the search first reaches it. The search takes the larger
-// of that and the octile distance: an almost exact estimate, so the search expands little more than the path's
-// cells.
+// With route_heuristic, the restricted A* is guided by the coarse cost-to-go (src/lib/planner/route_heuristic.h): the
+// larger of the door fields (an exit door's field plus the door's cost-to-go, minus a per-door allowance for the
+// coarse grid's discretisation; in the goal's area a field from the goal) and a bound chained towards the goal
+// through the exit doors' cells (the octile distance to them, or a Dijkstra in areas far from convex, plus the next
+// area's estimate there), tight even through wide doors. Each area's estimate is made when the search first reaches
+// it. The search takes the larger of that and the octile distance: an almost exact estimate, so the search expands
+// little more than the path's cells.
 #ifndef OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 #define OSMAG_LLM_PLANNER_HIERARCHICAL_PLANNER_H
 
@@ -56,8 +56,7 @@ struct HierarchicalOptions
   double field_scale = 1.0;
   double field_allowance = 0.0;
   bool reopen = false;  ///< reopen closed cells reached cheaper (the field estimate is not exactly consistent)
-  /// Chain the route heuristic's fields through the doors' cells (a Dijkstra per corridor area the search enters,
-  /// per plan; bounded, see route_heuristic.h): tight across wide doors.
+  /// Chain the route heuristic through the exit doors' cells (route_heuristic.h): tight across wide doors.
   bool chain_fields = true;
   /// Largest non-convex area (coarse cells) whose chained bound is a per-plan Dijkstra (0: the octile distance in
   /// every area).
@@ -157,7 +156,7 @@ private:
   double coarse_resolution_ = 0.2;
   mutable DoorFields fields_;  ///< a cache: filled by the (logically const) route queries
   std::vector<std::vector<int>> area_doors_;
-  std::vector<uint8_t> convex_;  ///< per area: convex outline and not a structure (the route heuristic's octile case)
+  std::vector<uint8_t> convex_;  ///< per area: >= 95 % of its hull, not a structure (the heuristic's octile case)
   double setup_ms_ = 0.0;
 };
 

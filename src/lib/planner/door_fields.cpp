@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <utility>
 
 namespace osmag

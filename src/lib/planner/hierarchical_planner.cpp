@@ -406,8 +406,9 @@ HierarchicalResult HierarchicalPlanner::planImpl(const Vec2& start, const Vec2& 
                                     hopt.chain_fields, convex_, hopt.chain_dijkstra_cells));
       const double cres = fields_.coarseResolution();
       const GridGeometry& g = grid_->geometry();
-      heur->setGoal(hr.goal_area, fields_.area(hr.goal_area), (goal.x - g.origin_x) / cres,
-                    (goal.y - g.origin_y) / cres, goalEstimate(hr, goal));
+      const DoorFields::Area* gar = fields_.area(hr.goal_area);  // before goalEstimate, which reads it
+      heur->setGoal(hr.goal_area, gar, (goal.x - g.origin_x) / cres, (goal.y - g.origin_y) / cres,
+                    goalEstimate(hr, goal));
       addRouteAreas(hr, filter, heur.get());
     }
     PlanOptions ropt = opt;

@@ -82,7 +82,6 @@ void RouteHeuristic::prepare(int area) const
 {
   const size_t a = static_cast<size_t>(area);
   ready_[a] = 1;
-  ++prepared_;
   const DoorFields::Area* ar = f_->cached(area);
   if (!ar || ar->cells() == 0)
     return;
@@ -153,7 +152,6 @@ void RouteHeuristic::chainByDijkstra(int area, const DoorFields::Area& ar) const
       c[i] = std::max(c[i], std::max(0.0f, sc * best));
   }
   done_[a].assign(ar.cells(), 1);
-  chained_cells_ += ar.cells();
 }
 
 float RouteHeuristic::value(int area, int li) const
@@ -189,7 +187,6 @@ float RouteHeuristic::value(int area, int li) const
   for (const Exit* e : loose_[a])  // exits not chained: the path may leave through them
     best = std::min(best, ar->fields[static_cast<size_t>(e->slot) * ar->cells() + static_cast<size_t>(li)] +
                               e->rest - per_door_ * (1 + e->doors));
-  ++chained_cells_;
   if (std::isfinite(best))
   {
     const float chained = static_cast<float>(std::max(0.0, scale_ * best));

@@ -47,8 +47,7 @@ public:
 
   /// `per_door`: allowance (m) taken off per door crossed; `scale`: the estimate's factor; `chain`: the chained
   /// bound too; `convex` (per area, may be empty): the area is about convex, the octile distance is its chained
-  /// bound;
-  /// `dijkstra_cells`: the largest non-convex area (coarse cells) chained by a Dijkstra instead (0: none).
+  /// bound; `dijkstra_cells`: the largest other area (coarse cells) chained by a Dijkstra instead (0: none).
   RouteHeuristic(const DoorFields* f, const std::vector<int32_t>& labels, size_t areas, double per_door,
                  double scale, bool chain, const std::vector<uint8_t>& convex, size_t dijkstra_cells);
   /// The goal's area, the goal (coarse cell coordinates, fractional) and its estimate per cell (the goal's field,
@@ -59,10 +58,6 @@ public:
   void addArea(int area, std::vector<Exit> exits, double best_rest);
 
   double estimate(int index, int x, int y) const override;
-
-  /// Areas whose fields were combined, and coarse cells whose chained bound was computed (since construction).
-  size_t prepared() const { return prepared_; }
-  size_t chainedCells() const { return chained_cells_; }
 
 private:
   struct Seed
@@ -96,7 +91,6 @@ private:
   mutable std::vector<std::vector<uint8_t>> done_;    ///< per area cell: the estimate is final (chained bound in)
   mutable std::vector<std::vector<Seed>> seeds_;      ///< per area: the chained bound's door cells
   mutable std::vector<std::vector<const Exit*>> loose_;  ///< per area: exits not chained (their field + rest)
-  mutable size_t chained_cells_ = 0, prepared_ = 0;
 };
 
 }  // namespace nav
