@@ -91,21 +91,19 @@ def records_from_tree(tree) -> Records:
                    root.sourceline, nd_line)
 
 
-# The start tag of a <node> or <way>, to its closing ">" (attribute values may hold ">"; never "<").
-_START_TAG = re.compile(rb"<(?:node|way)(?=[\s/>])[^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>")
+# The start tag of a <node> or <way>, to its closing ">" (attribute values may hold ">"; never "<"), as a group: a
+# split keeps the tags.
+_START_TAG = re.compile(rb"(<(?:node|way)(?=[\s/>])[^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>)")
 _DECL = re.compile(rb"^(?:\xef\xbb\xbf)?<\?xml[^>]*?\?>")
 _DECL_ENCODING = re.compile(rb"encoding\s*=\s*[\"']([^\"']*)[\"']")
 _ASCII_SAFE = (b"utf-8", b"utf8", b"us-ascii", b"ascii")
-
-
-_START_TAG_SPLIT = re.compile(b"(" + _START_TAG.pattern + b")")
 
 
 def start_tag_lines(data: bytes) -> List[int]:
     """The line of each <node> / <way> start tag's ">" (libxml2's line of an element), in file order: the bytes
     split at the start tags (kept), and the line breaks of the pieces summed, all in C (a loop over 300,000 matches
     took ~0.1 s more at 50,000 rooms)."""
-    pieces = _START_TAG_SPLIT.split(data)          # before tag 0, tag 0, before tag 1, tag 1, ..., after the last
+    pieces = _START_TAG.split(data)          # before tag 0, tag 0, before tag 1, tag 1, ..., after the last
     ends = accumulate(map(bytes.count, pieces, repeat(b"\n")))
     return [1 + n for n in islice(ends, 1, len(pieces) - 1, 2)]
 
