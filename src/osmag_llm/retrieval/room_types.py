@@ -122,6 +122,64 @@ ROOM_TYPES = {
     },
 }
 
+# Concrete things commonly found in each type, from general knowledge (written without reading any benchmark's
+# tables): an object's plausibility in a type is its best similarity to the type's ``typical`` phrases and these,
+# so "toaster" lands on the kitchen's "toaster" rather than on whichever category sentence it happens to resemble.
+OBJECTS = {
+    "kitchen": ["kettle", "toaster", "microwave", "fridge", "coffee machine", "dishwasher", "oven", "stove", "blender",
+                "kitchen sink", "cutting board", "frying pan", "saucepan", "mug", "plate", "bowl", "knife block",
+                "spatula", "measuring cup", "mixing bowl", "oven mitt", "dish rack", "kitchen scale", "rice cooker",
+                "can opener", "colander", "tea towel", "water jug"],
+    "pantry": ["canned food", "cereal box", "pasta", "bag of rice", "flour", "sugar", "snacks", "crackers", "jam jar",
+               "bottled water", "soda cans", "spices", "olive oil", "potatoes", "onions", "food containers"],
+    "dining room": ["dining table", "dining chair", "tablecloth", "napkins", "placemat", "wine glass", "candles",
+                    "serving dish", "salt shaker", "fruit bowl", "sideboard", "serving tray"],
+    "restroom": ["toilet", "urinal", "washbasin", "soap dispenser", "hand dryer", "paper towel dispenser",
+                 "toilet paper", "toilet brush", "mirror", "toothbrush", "toothpaste", "shampoo", "hairdryer",
+                 "bath mat", "plunger", "air freshener", "shower", "bathtub", "razor"],
+    "office": ["desk", "office chair", "computer", "laptop", "monitor", "keyboard", "computer mouse", "desk lamp",
+               "stapler", "pen", "notebook", "filing cabinet", "folders", "calculator", "sticky notes", "scissors",
+               "tape dispenser", "desk phone", "headset", "paper clips", "hole punch", "backpack", "charger",
+               "usb stick"],
+    "meeting room": ["conference table", "projector", "projection screen", "whiteboard", "whiteboard markers",
+                     "whiteboard eraser", "conference phone", "webcam", "tv screen", "hdmi cable", "flip chart",
+                     "laser pointer", "notepads"],
+    "seminar room": ["lectern", "podium", "microphone", "rows of chairs", "student desks", "blackboard", "chalk",
+                     "presenter remote", "loudspeaker"],
+    "lounge": ["sofa", "couch", "armchair", "cushion", "blanket", "television", "tv remote", "coffee table",
+               "magazines", "board games", "bean bag", "rug", "floor lamp", "foosball table", "game console",
+               "newspaper"],
+    "bedroom": ["bed", "pillow", "duvet", "wardrobe", "nightstand", "alarm clock", "bedside lamp", "pajamas",
+                "slippers", "dresser", "clothes hangers", "suitcase"],
+    "lobby": ["reception desk", "visitor sofa", "sign-in sheet", "umbrella stand", "coat rack", "information board",
+              "building directory", "mailbox", "parcels", "security desk", "turnstile", "visitor badges",
+              "brochures"],
+    "corridor": ["fire extinguisher", "fire alarm", "emergency exit sign", "notice board", "water fountain",
+                 "vending machine", "defibrillator", "recycling bins"],
+    "storage": ["cardboard boxes", "shelves", "ladder", "step stool", "mop", "bucket", "broom", "vacuum cleaner",
+                "toolbox", "stacked spare chairs", "reams of paper", "cleaning supplies", "extension cord",
+                "light bulbs", "storage bins", "hand truck", "folding tables"],
+    "copy room": ["photocopier", "printer", "scanner", "toner cartridge", "paper shredder", "laminator",
+                  "paper cutter", "binding machine", "envelopes", "label maker", "mail slots", "fax machine"],
+    "lab": ["oscilloscope", "multimeter", "soldering iron", "bench power supply", "screwdriver set", "allen keys",
+            "pliers", "wire cutters", "3d printer", "robot arm", "mobile robot", "lidar", "breadboard",
+            "arduino", "raspberry pi", "battery pack", "power drill", "vise", "safety goggles", "microscope",
+            "lab coat"],
+    "server room": ["server rack", "network switch", "router", "patch panel", "ethernet cables", "ups battery",
+                    "hard drives", "backup tapes", "kvm console", "cooling unit", "fiber cables"],
+    "library": ["books", "bookshelves", "encyclopedia", "dictionary", "journals", "reading lamp", "study desk",
+                "globe", "atlas", "book cart", "catalog computer", "reading chair"],
+    "laundry": ["washing machine", "tumble dryer", "laundry basket", "detergent", "fabric softener", "iron",
+                "ironing board", "drying rack", "clothespins", "bleach"],
+    "garage": ["car", "bicycle", "motorcycle", "car jack", "tire pump", "spare tire", "lawn mower", "wheelbarrow",
+               "garden hose", "shovel", "rake", "motor oil", "jumper cables", "paint cans"],
+    "stairs": ["handrail", "stair steps", "stair landing"],
+    "elevator": ["elevator buttons", "elevator door", "floor indicator"],
+    "outside": ["bench", "bicycle rack", "planters", "picnic table", "parasol", "smoking shelter", "trees",
+                "garden chairs", "barbecue grill"],
+}
+
+
 # Room types that are almost never where a searched object is kept (the retriever down-weights them a little).
 TRANSIT_TYPES = ("corridor", "stairs", "elevator", "outside")
 
@@ -136,8 +194,13 @@ def type_description(t: str) -> str:
     return "a %s with %s" % (t, ", ".join(e["typical"][:4]))
 
 
+def type_phrases(t: str) -> List[str]:
+    """What type ``t`` is known to hold: its typical phrases, then its objects."""
+    return list(ROOM_TYPES[t]["typical"]) + list(OBJECTS.get(t, ()))
+
+
 def table_hash() -> str:
-    return hashlib.sha256(json.dumps(ROOM_TYPES, sort_keys=True).encode()).hexdigest()[:12]
+    return hashlib.sha256(json.dumps([ROOM_TYPES, OBJECTS], sort_keys=True).encode()).hexdigest()[:12]
 
 
 def synonym_index() -> Dict[str, str]:
