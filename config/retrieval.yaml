@@ -25,12 +25,12 @@ chat:                       # any OpenAI-compatible server (recipes in docs/retr
 offline:                    # offline retriever weights (see osmag_llm/retrieval/backends/offline_embedding.py)
   lexical_weight: 0.25
   desc_weight: 0.35
-  prior_weight: 1.2
+  prior_weight: 1.6
   transit_penalty: 0.15
   room_phrase_min_sim: 0.6
   room_boost: 2.0
   viewpoint_discount: 0.05
-  gate_low: 0.6
+  gate_low: 0.75
   gate_high: 0.95
   gate_floor: 0.25
   described_weight: 0.5     # rooms whose description names the query's room phrase as their type
@@ -38,5 +38,8 @@ offline:                    # offline retriever weights (see osmag_llm/retrieval
   type_note_below: 0.35     # a named room type no room has with this probability -> a note
   purpose_weight: 0.4       # purpose phrasings: times P(purpose types | room)
   specificity_weight: 0.03  # viewpoints listing the object late / among many items rank lower
-  searched_penalty: 0.6     # rooms already searched (searched_room_ids)
+  searched_penalty: 1.5     # rooms already searched (searched_room_ids)
   level_bonus: 0.1          # rooms on the robot's level (no floor in the query)
+  kin_min_score: 1.0        # a node scoring this is the object itself (a moved object's stale node too) ...
+  kin_weight: 0.5           # ... and rooms of its room's type gain this times P(that type)
+  kin_share: 0.5            # the sweep's object -> type distribution: this share from those rooms' types

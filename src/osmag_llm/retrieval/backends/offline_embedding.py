@@ -44,7 +44,7 @@ from ..result import BAD_QUERY, NO_MATCH, SUCCESS, RetrievalResult
 
 log = logging.getLogger("osmag_llm.retrieval")
 
-ALGO_VERSION = "3"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
+ALGO_VERSION = "4"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
 _WORD = re.compile(r"[a-z0-9]+")
 
 
@@ -52,12 +52,12 @@ _WORD = re.compile(r"[a-z0-9]+")
 class OfflineParams:
     lexical_weight: float = 0.25
     desc_weight: float = 0.35
-    prior_weight: float = 1.2
+    prior_weight: float = 1.6
     transit_penalty: float = 0.15
     room_phrase_min_sim: float = 0.6
     room_boost: float = 2.0        # added to rooms named by the query (times the match weight)
     viewpoint_discount: float = 0.05   # a viewpoint item (VLM list) counts a little less than an object node
-    gate_low: float = 0.6          # best node score at or below which description + prior weigh fully ...
+    gate_low: float = 0.75         # best node score at or below which description + prior weigh fully ...
     gate_high: float = 0.95        # ... and at or above which they weigh gate_floor of that
     gate_floor: float = 0.25
     described_weight: float = 0.5  # match weight of rooms whose description names the query's room subtype
@@ -65,8 +65,11 @@ class OfflineParams:
     type_note_below: float = 0.35  # a named room type that no room has with at least this probability -> a note
     purpose_weight: float = 0.4    # times P(purpose types | room) for a purpose phrasing ("I want to toast ...")
     specificity_weight: float = 0.03   # malus of a viewpoint listing the object late or among many items
-    searched_penalty: float = 0.6  # malus of rooms already searched (searched_room_ids)
+    searched_penalty: float = 1.5  # malus of rooms already searched (searched_room_ids)
     level_bonus: float = 0.1       # bonus of rooms on the robot's level (when the query names no floor)
+    kin_min_score: float = 1.0     # node score at or above which a node is taken to be the object itself ...
+    kin_weight: float = 0.5        # ... and rooms of the types of those nodes' rooms gain this times P(same type)
+    kin_share: float = 0.5         # the sweep's type distribution: this share from those rooms' types
 
 
 def _stem(w: str) -> str:
@@ -167,7 +170,7 @@ class OfflineRetriever:
         self.type_rows = []  # type: List[List[int]]
         self.type_desc_row = []  # type: List[int]
         for t in self.types:
-            self.type_rows.append([rid(x) for x in RT.ROOM_TYPES[t]["typical"]])
+            self.type_rows.append([rid(x) for x in RT.type_phrases(t)])
             self.type_desc_row.append(rid(RT.type_description(t)))
         self.texts = texts
         self.node_rows = node_rows
@@ -244,6 +247,7 @@ class OfflineRetriever:
                                 self.type_desc_row, self.type_rows)
         self.ptype = P = self.typing.P
         self.room_type_named = self.typing.named
+        self._kept_types = np.array([0.0 if t in RT.TRANSIT_TYPES else 1.0 for t in self.types], dtype=np.float32)
         self.transit = np.array([sum(P[i, self.types.index(t)] for t in RT.TRANSIT_TYPES)
                                  for i in range(len(self.rooms))], dtype=np.float32)
         self.room_levels = room_levels(self.ix)
@@ -364,7 +368,21 @@ class OfflineRetriever:
             out["searched"] = -p.searched_penalty * ctx.searched
         if ctx.robot_level is not None:
             out["robot_level"] = p.level_bonus * self._on_level(ctx.robot_level)[0]
+        if ctx.kin is not None:
+            out["kin"] = p.kin_weight * (self.ptype @ ctx.kin)
         return out
+
+    def _kin(self, node_raw):
+        """The type distribution of the rooms whose nodes are the object itself (score >= ``kin_min_score``,
+        excluded and missed nodes included: a moved object's stale node says which kind of room holds such
+        things in this building), or None when no node is.  Transit types are left out (a thing in a corridor
+        says nothing about where such things are kept)."""
+        hit = node_raw >= self.p.kin_min_score
+        if not hit.any():
+            return None
+        kin = self.ptype[self._node_room[hit]].mean(axis=0) * self._kept_types
+        total = float(kin.sum())
+        return kin / total if total > 1e-6 else None
 
     def node_terms(self, ctx: "QueryContext") -> Dict[str, object]:
         """Named additive terms of the node score (arrays over nodes)."""
@@ -418,6 +436,7 @@ class OfflineRetriever:
             pos = np.arange(len(per_row)) - np.repeat(self._node_starts, self._node_len.astype(np.int64))
             ctx.item_best = np.minimum.reduceat(np.where(is_best, pos, 10 ** 6), self._node_starts).astype(np.float32)
             node_s = node_raw + sum(self.node_terms(ctx).values())
+            ctx.kin = self._kin(node_raw)
         else:
             node_s = np.zeros(0, dtype=np.float32)
         node_ok = np.ones(nN, dtype=bool)
@@ -490,7 +509,14 @@ class OfflineRetriever:
             sims = self.vecs @ self.emb.encode_one(pq.object)
             plaus = np.array([float(sims[rows].max()) for rows in self.type_rows], dtype=np.float32)
             q = np.exp((plaus - plaus.max()) / 0.05)
-            col = self.ptype @ (q / q.sum())
+            q = q / q.sum()
+            kin = None
+            if len(self.nodes):
+                tscore = sims + self.p.lexical_weight * self._lexical(words(pq.object))
+                kin = self._kin(np.maximum.reduceat(tscore[self._node_flat], self._node_starts))
+            if kin is not None:
+                q = (1.0 - self.p.kin_share) * q + self.p.kin_share * kin
+            col = self.ptype @ q
         return {a.sid: float(col[i]) for i, a in enumerate(self.rooms)}
 
     def _explain(self, pq, level, room_hits, room_type, order, by_room) -> str:
@@ -527,6 +553,7 @@ class QueryContext:
     purpose_p: object = None                     # [rooms] P(purpose types | room), or None
     searched: object = None                      # [rooms] 1.0 for rooms already searched
     item_best: object = None                     # [nodes] index of the best-matching item in a node's list
+    kin: object = None                           # [types] the types of the rooms holding the object, or None
 
 
 _DET = {"the", "a", "an", "my", "our", "some", "any"}
