@@ -44,11 +44,13 @@ hint_height_m: 0.75
 object_look_hint: true
 
 # search past the first answer (docs/executive.md, "Rounds, budget, cost order")
-budget_rooms: 12                  # rooms a search may visit (a goal's 0 = this; 0 here = no limit)
+budget_rooms: 15                  # rooms a search may visit (a goal's 0 = this; 0 here = no limit)
 budget_distance_m: 0.0            # metres a search may drive (a goal's 0 = this; 0 here = no limit)
 max_rounds: 2                     # retrieval rounds before the sweep (bench/bench_search.py: more rounds do not pay)
 later_round_rooms: 3              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
 sweep: true                       # last round: the remaining rooms by room-type probability
+sweep_points_per_room: 4          # stops that search a swept room, a grid over it (docs/executive.md; 1 = centre)
+sweep_view_radius_m: 3.5          # a stop sees this far around it (the grid's spacing: this x sqrt 2)
 order: cost                       # cost: likelihood against travel cost | rank: the answer's order
 rank_decay: 0.6                   # likelihood of the answer's k-th room ~ rank_decay^(k-1)
 room_search_cost_m: 8.0           # searching a room costs this many metres of travel (cost order)

@@ -385,3 +385,31 @@ def test_the_sweep_takes_the_most_probable_rooms_the_budget_can_visit():
     res = ex.run('find the cup holder', budget_rooms=4)
     assert res.found and res.node.room_id == 'r15' and res.rooms_visited == 4
     assert 5 not in [int(round(x / 10)) for x, _ in nav.goals]     # the near improbable room was left out
+
+
+def test_a_swept_room_is_searched_from_each_of_its_views_within_one_room_of_budget():
+    class ViewSweep(RankRetriever):
+        def room_views(self, node, radius_m, per_room):     # three stops 0.9 m apart along the room
+            self.asked = (radius_m, per_room)
+            return [t.ResponseNode(node.room_id, node.room_name, node.level,
+                                   node.node_id if k == 0 else '%s/%d' % (node.node_id, k + 1), 'room', node.label,
+                                   node.x + 0.9 * k, node.y) for k in range(3)]
+    b = Building(object_room='r11')
+    rt = ViewSweep(b, ['r2', 'r3', 'r4'])
+    nav = LineNav(b)
+
+    class FarCorner(RoomDetector):       # the object is seen from the room's third view only
+        def detect(self, object_name, hint, timeout_s, should_stop):
+            self.calls += 1
+            if abs(self.b.robot[0] - 112.3) < 0.05:     # r11's node is at x = 110.5
+                return DetectResult(True, True, 'SUCCESS', 'seen', (112.0, 0.5, 0.8), 'osmag', 0.9, 1)
+            return DetectResult(False, True, 'NOT_FOUND', '')
+    ex = SearchExecutive(rt, Approach(), nav, FarCorner(b), ExecutiveConfig(max_rounds=1, budget_rooms=15),
+                         odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now)
+    res = ex.run('find the cup holder')
+    assert rt.asked == (3.5, 4)                           # the config's sweep_view_radius_m, sweep_points_per_room
+    assert res.found and res.node.node_id == 'r11/3' and res.node.room_id == 'r11'
+    sweep = res.rounds[-1]
+    assert sweep.source == 'sweep' and sweep.node_ids.count('r11') == 1 and 'r11/2' in sweep.node_ids
+    # three views of each swept room, budget counted in rooms: 3 answer rooms + r0, r1, r5.. r11 swept = 15 at most
+    assert res.rooms_visited <= 15 and len(sweep.node_ids) == 3 * len(sweep.room_ids)

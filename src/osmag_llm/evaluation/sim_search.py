@@ -44,6 +44,7 @@ class EpisodeResult(object):
         self.path_m = 0.0
         self.nodes_visited = 0
         self.rooms_visited = 0
+        self.room_names = []   # type: List[str]   # the rooms searched (executive runs; by round)
         self.outcome = ""
         self.top_miss = None   # type: Optional[bool]   # DIR: the top-5 nodes all > 1 m from every goal
         self.on_the_way = False
@@ -68,6 +69,8 @@ class EpisodeResult(object):
                   "on_the_way": self.on_the_way, "start": list(self.start) if self.start else None,
                   "seconds": round(self.seconds, 3), "planner_ms": round(self.planner_ms, 1),
                   "message": self.message})
+        if self.room_names:
+            d["rooms"] = self.room_names
         return d
 
 
@@ -216,6 +219,9 @@ class Evaluator(object):
         r.nodes_visited = int(res.nodes_visited)
         r.rooms_visited = int(getattr(res, "rooms_visited", 0) or len(set(
             v.node.room_id for v in res.visits if v.status not in ("pending", "skipped_other_level"))))
+        for v in res.visits:
+            if v.status not in ("pending", "skipped_other_level") and v.node.room_name not in r.room_names:
+                r.room_names.append(v.node.room_name)
         r.outcome = res.outcome_name
         r.on_the_way = bool(getattr(res, "found_on_the_way", False))
         answer = res.answer.nodes if res.answer is not None else []
@@ -232,7 +238,7 @@ class Evaluator(object):
         robot = SimRobot(start[0], start[1], start[2], self.world.start.yaw)
         det = PinnedDetector(robot, self.world, spec.goal_ids, self.range_m)
         nav = PlannedNavigator(robot, self.planner, det)
-        budget = int(getattr(self.cfg, "budget_rooms", 12) if self.cfg is not None else 12)
+        budget = int(getattr(self.cfg, "budget_rooms", 15) if self.cfg is not None else 15)
         found, visited, on_way, msg = run_sweep(self.world, self.approacher, nav, det, robot, spec.query,
                                                 spec.object, budget)
         r = EpisodeResult(spec, "sweep")

@@ -8,8 +8,9 @@
   inside the object's room, at least ``clearance`` from every wall, at least ``object_clearance`` from every other
   object node of the room (a crude stand-in for furniture), and see the object (the segment to it crosses no wall
   except in its last 0.3 m).
-* **room** (a response node that is the room itself): a free point of the room (its centroid when inside, else an
-  interior point), facing the room's centroid (or east).
+* **room** (a response node that is the room itself, or one of the views that cover it): the node's own position
+  when it is a free point of the room, else the room's centroid when inside, else an interior point; facing the
+  room's centroid (or east).
 
 The navigator's approach-pose service knows the occupancy grid (furniture, inflation, reachability); this fallback
 knows only the osmAG walls and the semantic nodes, so it is meant for the simulator and for robots without it.
@@ -91,7 +92,7 @@ class MapApproacher(Approacher):
         if node.kind == 'room':
             if area is None:
                 raise StepError('room %s (%s) is not an area of the map' % (node.room_id, node.room_name))
-            p = self._inside_point(area)
+            p = (x, y) if self._free((x, y), walls, area, []) else self._inside_point(area)   # a view's own spot
             c = polygon_centroid(area.polygon)
             yaw = math.atan2(c[1] - p[1], c[0] - p[0]) if math.hypot(c[0] - p[0], c[1] - p[1]) > 0.1 else 0.0
             return Pose2D(p[0], p[1], yaw, self.frame_id, 'room', 'a free point of room %s' % area.name)

@@ -18,11 +18,13 @@ class ExecutiveConfig:
     hint_height_m: float = 0.75             # height of viewpoint look hints, and of object hints without z
     object_look_hint: bool = True           # object nodes: look at the node first
     # ---- search past the first answer (docs/executive.md, "Rounds and budget")
-    budget_rooms: int = 12                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
+    budget_rooms: int = 15                  # rooms the search may visit (a goal's 0 = this; 0 here = no limit)
     budget_distance_m: float = 0.0          # metres the search may drive (a goal's 0 = this; 0 here = no limit)
     max_rounds: int = 2                     # retrieval rounds before the sweep (1 = the first answer only)
     later_round_rooms: int = 3              # rooms asked for in rounds 2.. (0 = the retriever's default, 3)
     sweep: bool = True                      # a last round over the remaining rooms by room-type probability
+    sweep_points_per_room: int = 4          # stops that search a swept room (coverage.py; 1 = its centre only)
+    sweep_view_radius_m: float = 3.5        # a stop sees this far around it (coverage grid spacing r * sqrt 2)
     order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
     rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)
     room_search_cost_m: float = 8.0         # cost of searching a room, in metres of travel (cost order)
@@ -46,7 +48,8 @@ class ExecutiveConfig:
             if getattr(cfg, k) <= 0:
                 raise ValueError('executive parameter %s must be > 0' % k)
         for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'later_round_rooms', 'room_search_cost_m',
-                  'level_change_cost_m', 'system_wait_s', 'total_timeout_s', 'max_nodes'):
+                  'level_change_cost_m', 'system_wait_s', 'total_timeout_s', 'max_nodes', 'sweep_points_per_room',
+                  'sweep_view_radius_m'):
             v = getattr(cfg, k)
             if not math.isfinite(v) or v < 0:
                 raise ValueError('executive parameter %s must be finite and >= 0, got %r' % (k, v))

@@ -58,6 +58,10 @@ class Retriever(object):
         object is there (from the room type), most likely first.  Default: none (no sweep)."""
         return []
 
+    def room_views(self, node: ResponseNode, radius_m: float, per_room: int) -> List[ResponseNode]:
+        """The stops that search the room of a sweep's room ``node`` (:mod:`.coverage`).  Default: ``[node]``."""
+        return [node]
+
 
 def drop_excluded(answer: Answer, exclude_node_ids: Sequence[str]) -> Answer:
     """``answer`` without the nodes whose id is in ``exclude_node_ids`` (message notes how many were dropped)."""

@@ -245,6 +245,8 @@ class SearchExecutive(object):
             swept = [(n, p) for n, p in swept if n.node_id not in st.tried and n.room_id not in st.rooms_searched]
             if st.budget_rooms > 0:     # the most probable rooms the budget can still visit, then in cost order
                 swept = swept[:max(0, st.budget_rooms - len(st.rooms_started))]
+            swept = [(v, p) for n, p in swept       # each room's stops, that cover it (coverage.py)
+                     for v in self.retriever.room_views(n, cfg.sweep_view_radius_m, cfg.sweep_points_per_room)]
             if cfg.max_nodes > 0:
                 swept = swept[:max(0, cfg.max_nodes - len(res.visits))]
             if swept:
