@@ -122,7 +122,7 @@ ROOM_TYPES = {
     },
 }
 
-# Concrete things commonly found in each type, from general knowledge (written without reading any benchmark's
+# Concrete things commonly found in each type, from general knowledge (written without reading any generator's
 # tables): an object's plausibility in a type is its best similarity to the type's ``typical`` phrases and these,
 # so "toaster" lands on the kitchen's "toaster" rather than on whichever category sentence it happens to resemble.
 OBJECTS = {
