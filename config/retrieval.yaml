@@ -39,7 +39,7 @@ offline:                    # offline retriever weights (see osmag_llm/retrieval
   purpose_weight: 0.4       # purpose phrasings: times P(purpose types | room)
   specificity_weight: 0.03  # viewpoints listing the object late / among many items rank lower
   searched_penalty: 1.5     # rooms already searched (searched_room_ids)
-  level_bonus: 0.1          # rooms on the robot's level (no floor in the query)
+  level_bonus: 0.3          # rooms on the robot's level (no floor in the query)
   kin_min_score: 1.0        # a node scoring this is the object itself (a moved object's stale node too) ...
   kin_weight: 0.5           # ... and rooms of its room's type gain this times P(that type)
   kin_share: 0.5            # the sweep's object -> type distribution: this share from those rooms' types

@@ -1,5 +1,5 @@
 """The views that cover a swept room (executive/coverage.py, ROS-free): inside the outline, at most the limit,
-spread over the room, one view for a small or degenerate room."""
+spread over the room, one view for a small or degenerate room and for a corridor."""
 import math
 
 from osmag_llm.executive import ResponseNode
@@ -11,8 +11,8 @@ L_ROOM = [(0.0, 0.0), (12.0, 0.0), (12.0, 3.0), (3.0, 3.0), (3.0, 12.0), (0.0, 1
 
 
 class Area(object):
-    def __init__(self, polygon):
-        self.polygon = polygon
+    def __init__(self, polygon, usage=''):
+        self.polygon, self.usage = polygon, usage
 
 
 def _covered(poly, pts, radius, step=0.25):
@@ -52,6 +52,8 @@ def test_one_view_for_small_rooms_one_view_limits_and_degenerate_outlines():
     assert room_views(Area([(0, 0), (3, 0), (3, 3), (0, 3)]), node, 3.5, 4) == [node]
     assert room_views(Area(OFFICE), node, 3.5, 1) == [node]
     assert room_views(None, node, 3.5, 4) == [node]
+    assert room_views(Area([(0, 0), (30, 0), (30, 6), (0, 6)], 'corridor'), node, 3.5, 4) == [node]
+    assert len(room_views(Area([(0, 0), (30, 0), (30, 6), (0, 6)], 'lab'), node, 3.5, 4)) > 1
     for bad in ([(0, 0), (5, 0), (10, 0)], [(0, 0), (float('nan'), 1), (2, 2)], [(0, 0), (1, 1)]):
         assert room_views(Area(bad), node, 3.5, 4) == [node], bad
 

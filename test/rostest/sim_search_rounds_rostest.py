@@ -10,8 +10,8 @@ c. "find the kettle" (moved from the kitchen to the lounge): the first answer's 
    retrieval round finds it; the observations file records the miss and the sighting (the stale kettle node moved,
    same stable id), and the retrieval server follows the new map version.
 d. "find the kettle" again: found at the first response node (the moved node).
-e. "find the umbrella" (never mapped, in office 101, which no retrieval round of the test names): found by the
-   sweep round.
+e. "find the umbrella" (never mapped, in the far corner of the robotics lab, which no retrieval round of the test
+   names): found by the sweep round, from a view of the lab other than its centre.
 """
 import math
 import os
@@ -157,16 +157,17 @@ class SimSearchRounds(unittest.TestCase):
         self.assertEqual(r.rounds_total, 1)
 
     def test_e_never_mapped_found_by_the_sweep(self):
-        r, took = self.search('find the umbrella')
+        r, took = self.search('find the umbrella', limit=1.5 * self.limit)   # two rounds, then a covered sweep
         self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, r.message)
-        self.assertEqual(r.node.room_name, 'office 101')
+        self.assertEqual(r.node.room_name, 'robotics lab')
         self.assertEqual(r.node.kind, 'room')
+        self.assertIn('/', r.node.node_id)                          # a covering view, not the room's one node
         self.near(r, self.world.find('umbrella'), 0.6)
         self.assertIn('(sweep)', r.rounds[-1])
         self.assertIn('found', r.rounds[-1])
         self.assertTrue(all('(retrieval)' in line for line in r.rounds[:-1]))
         self.assertLessEqual(r.rooms_visited, 15)
-        self.assertLessEqual(took, self.limit)
+        self.assertLessEqual(took, 1.5 * self.limit)
 
 
 if __name__ == '__main__':

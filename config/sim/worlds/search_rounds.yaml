@@ -10,9 +10,10 @@ map_objects: true
 add:
   # never mapped, in the corridor right ahead of the start: seen on the way to the first response node
   - {id: backpack, label: backpack, x: 11.8, y: 10.1, z: 0.3, size: [0.35, 0.25, 0.45]}
-  # never mapped, in office 101, which no retrieval round of the test (two rounds: 3 rooms, then 2) names: the
-  # sweep finds it (its nearest probable room)
-  - {id: umbrella, label: umbrella, x: 20.4, y: 6.5, z: 0.6, size: [0.12, 0.12, 0.9]}
+  # never mapped, in the far corner of the robotics lab, which no retrieval round of the test (two rounds: 3
+  # rooms, then 2) names: the sweep finds it, from one of the views that cover the lab (not from its centre,
+  # 4.7 m away)
+  - {id: umbrella, label: umbrella, x: 30.8, y: 3.0, z: 0.6, size: [0.12, 0.12, 0.9]}
 
 move:
   # moved from the kitchen counter (16.7, 14.4) to the lounge table: the first answer (kitchen, pantry, ...)

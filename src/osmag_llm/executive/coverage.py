@@ -5,7 +5,8 @@ lays a square grid over the room's bounding box with spacing ``radius * sqrt(2)`
 ``radius`` of its centre), keeps the cell centres inside the room's outline, and widens the spacing until at most
 ``per_room`` are left.  The views are kind ``room`` nodes of that room at those points (the approach pose goes to
 a free spot near each); the first keeps the room's own node id, the others get ``<room id>/<k>``.  A room whose
-grid has no centre inside it (narrow, L-shaped) keeps its one view.
+grid has no centre inside it (narrow, L-shaped) keeps its one view, and so does a corridor (``osmAG:area_usage``
+``corridor``): the robot drives through corridors watching ahead, and stopping along one is not searching a room.
 """
 import math
 from dataclasses import replace
@@ -14,6 +15,7 @@ from typing import List, Sequence, Tuple
 from . import types as t
 
 Point = Tuple[float, float]
+ONE_VIEW_USAGES = ('corridor',)
 MAX_WIDEN = 40          # spacing steps of x 1.15 before giving up on fewer views (a degenerate outline)
 
 
@@ -40,7 +42,9 @@ def grid_points(polygon: Sequence[Point], radius: float, per_room: int) -> List[
 
 def room_views(area, node: t.ResponseNode, radius: float, per_room: int) -> List[t.ResponseNode]:
     """The views of ``area`` that search it (``node``: its one room node); ``[node]`` when one is enough."""
-    pts = grid_points(area.polygon, radius, per_room) if area is not None else []
+    if area is None or getattr(area, 'usage', '') in ONE_VIEW_USAGES:
+        return [node]
+    pts = grid_points(area.polygon, radius, per_room)
     if len(pts) <= 1:
         return [node]
     return [replace(node, node_id=node.node_id if k == 0 else '%s/%d' % (node.node_id, k + 1), x=p[0], y=p[1])

@@ -66,7 +66,7 @@ class OfflineParams:
     purpose_weight: float = 0.4    # times P(purpose types | room) for a purpose phrasing ("I want to toast ...")
     specificity_weight: float = 0.03   # malus of a viewpoint listing the object late or among many items
     searched_penalty: float = 1.5  # malus of rooms already searched (searched_room_ids)
-    level_bonus: float = 0.1       # bonus of rooms on the robot's level (when the query names no floor)
+    level_bonus: float = 0.3       # bonus of rooms on the robot's level (when the query names no floor)
     kin_min_score: float = 1.0     # node score at or above which a node is taken to be the object itself ...
     kin_weight: float = 0.5        # ... and rooms of the types of those nodes' rooms gain this times P(same type)
     kin_share: float = 0.5         # the sweep's type distribution: this share from those rooms' types
