@@ -11,7 +11,7 @@ approximation of the planner, no osmag_plan needed), the same lengths for the co
 detector (a goal object of the query within ``--range`` m of the robot, on its level, not behind a wall).
 l_i = the door-graph length from the start to the approach pose of the nearest goal instance.
 
-Arms: ``search`` (the defaults: cost order, rounds, sweep, budget_rooms 12), ``first`` (one answer in rank order,
+Arms: ``search`` (the defaults: cost order, rounds, sweep, budget_rooms 15), ``first`` (one answer in rank order,
 no budget: the executive before issue 11), ``sweep`` (every room of the level nearest first, within the same room
 budget).  For each moved (``relocated``) object the search found, a **second search** runs on the map merged with
 the observations the first one wrote (``ObservationRecorder``): did it succeed at its first node?
