@@ -144,3 +144,37 @@ def test_osmag_rooms_cli(model_dir):
     p = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "osmag"), "rooms", HOME, "--top", "0"],
                        capture_output=True, text=True, env=env, timeout=300)
     assert p.returncode == 1 and "--top" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_kin_the_room_type_where_the_map_has_the_object_weighs_in(model_dir):
+    """A moved object's stale node says what kind of room holds such things here: the sweep's probabilities and a
+    later round's answer (the stale node excluded, its room searched) favour rooms of that type; a thing seen
+    only in a corridor says little."""
+    from osmag_llm.retrieval.backends.offline_embedding import OfflineParams
+
+    def offline(**kw):
+        return Retriever(DEMO, RetrievalConfig(model_dir=model_dir, cache_dir="none", response_cache=False,
+                                               offline=OfflineParams(**kw))).offline()
+    on, off = offline(), offline(kin_share=0.0, kin_weight=0.0)
+    toolbox = [s for s in on.nodes if s.label == "toolbox"]
+    assert len(toolbox) == 1
+    lab = on.rooms[on.node_room[on.nodes.index(toolbox[0])]]
+    assert on.room_type(lab.sid) == "lab"
+    p_on, p_off = on.type_probabilities("toolbox"), off.type_probabilities("toolbox")
+    assert p_off[lab.sid] < 0.05 and p_on[lab.sid] > 0.4              # plausibility alone: a storage room, a garage
+    res = on.retrieve("toolbox", exclude=[toolbox[0].sid], searched=[lab.sid], max_rooms=30)
+    ranked = list(dict.fromkeys(n.room_id for n in res.nodes))
+    assert ranked[-1] == lab.sid or lab.sid not in ranked[:3]          # the searched room itself goes down
+    res_off = off.retrieve("toolbox", exclude=[toolbox[0].sid], searched=[lab.sid], max_rooms=30)
+    labs = [a.sid for a in on.rooms if on.room_type(a.sid) == "lab" and a.sid != lab.sid]
+    if labs:
+        rank = lambda r: min((i for i, n in enumerate(dict.fromkeys(x.room_id for x in r.nodes)) if n in labs),
+                             default=99)
+        assert rank(res) <= rank(res_off)
+    corridor_only = [s.label for s in on.nodes if s.kind == "object" and on.room_type(
+        on.rooms[on.node_room[on.nodes.index(s)]].sid) == "corridor" and
+        all(on.room_type(on.rooms[on.node_room[k]].sid) == "corridor" for k, t in enumerate(on.nodes)
+            if t.label == s.label)]
+    assert corridor_only                                              # the fire extinguishers
+    p_on, p_off = on.type_probabilities(corridor_only[0]), off.type_probabilities(corridor_only[0])
+    assert max(abs(p_on[k] - p_off[k]) for k in p_on) < 0.05                  # the toolbox: > 0.4

@@ -375,14 +375,12 @@ class OfflineRetriever:
     def _kin(self, node_raw):
         """The type distribution of the rooms whose nodes are the object itself (score >= ``kin_min_score``,
         excluded and missed nodes included: a moved object's stale node says which kind of room holds such
-        things in this building), or None when no node is.  Transit types are left out (a thing in a corridor
-        says nothing about where such things are kept)."""
+        things in this building), or None when no node is.  Transit types are left out and the rest is not
+        renormalised: a thing seen in a corridor says little about where such things are kept."""
         hit = node_raw >= self.p.kin_min_score
         if not hit.any():
             return None
-        kin = self.ptype[self._node_room[hit]].mean(axis=0) * self._kept_types
-        total = float(kin.sum())
-        return kin / total if total > 1e-6 else None
+        return self.ptype[self._node_room[hit]].mean(axis=0) * self._kept_types
 
     def node_terms(self, ctx: "QueryContext") -> Dict[str, object]:
         """Named additive terms of the node score (arrays over nodes)."""
@@ -514,8 +512,8 @@ class OfflineRetriever:
             if len(self.nodes):
                 tscore = sims + self.p.lexical_weight * self._lexical(words(pq.object))
                 kin = self._kin(np.maximum.reduceat(tscore[self._node_flat], self._node_starts))
-            if kin is not None:
-                q = (1.0 - self.p.kin_share) * q + self.p.kin_share * kin
+            if kin is not None:         # kin sums to the non-transit share of its rooms: q stays a distribution
+                q = (1.0 - self.p.kin_share * float(kin.sum())) * q + self.p.kin_share * kin
             col = self.ptype @ q
         return {a.sid: float(col[i]) for i, a in enumerate(self.rooms)}
 
@@ -553,7 +551,7 @@ class QueryContext:
     purpose_p: object = None                     # [rooms] P(purpose types | room), or None
     searched: object = None                      # [rooms] 1.0 for rooms already searched
     item_best: object = None                     # [nodes] index of the best-matching item in a node's list
-    kin: object = None                           # [types] the types of the rooms holding the object, or None
+    kin: object = None                           # [types] P(type) of the rooms holding the object (transit out)
 
 
 _DET = {"the", "a", "an", "my", "our", "some", "any"}
