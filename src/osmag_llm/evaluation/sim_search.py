@@ -217,11 +217,9 @@ class Evaluator(object):
         r = EpisodeResult(spec, "executive")
         r.found, r.shortest_m, r.path_m = bool(res.found), l_i, float(res.path_length_m)
         r.nodes_visited = int(res.nodes_visited)
-        r.rooms_visited = int(getattr(res, "rooms_visited", 0) or len(set(
-            v.node.room_id for v in res.visits if v.status not in ("pending", "skipped_other_level"))))
-        for v in res.visits:
-            if v.status not in ("pending", "skipped_other_level") and v.node.room_name not in r.room_names:
-                r.room_names.append(v.node.room_name)
+        visited = [v.node for v in res.visits if v.status not in ("pending", "skipped_other_level")]
+        r.rooms_visited = int(getattr(res, "rooms_visited", 0) or len(set(n.room_id for n in visited)))
+        r.room_names = list(dict.fromkeys(n.room_name for n in visited))
         r.outcome = res.outcome_name
         r.on_the_way = bool(getattr(res, "found_on_the_way", False))
         answer = res.answer.nodes if res.answer is not None else []
@@ -238,7 +236,8 @@ class Evaluator(object):
         robot = SimRobot(start[0], start[1], start[2], self.world.start.yaw)
         det = PinnedDetector(robot, self.world, spec.goal_ids, self.range_m)
         nav = PlannedNavigator(robot, self.planner, det)
-        budget = int(getattr(self.cfg, "budget_rooms", 15) if self.cfg is not None else 15)
+        from ..executive.search import ExecutiveConfig
+        budget = int(getattr(self.cfg or ExecutiveConfig(), "budget_rooms", 12))   # 12: executives before budgets
         found, visited, on_way, msg = run_sweep(self.world, self.approacher, nav, det, robot, spec.query,
                                                 spec.object, budget)
         r = EpisodeResult(spec, "sweep")

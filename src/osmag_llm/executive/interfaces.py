@@ -59,8 +59,12 @@ class Retriever(object):
         return []
 
     def room_views(self, node: ResponseNode, radius_m: float, per_room: int) -> List[ResponseNode]:
-        """The stops that search the room of a sweep's room ``node`` (:mod:`.coverage`).  Default: ``[node]``."""
-        return [node]
+        """The stops that search the room of a sweep's room ``node``: the views of :mod:`.coverage` over the room
+        in the retriever's map (``self.map``, when it has one), else ``[node]``."""
+        from .coverage import room_views
+        osm_map = getattr(self, 'map', None)
+        return room_views(osm_map.area_by_sid(node.room_id) if osm_map is not None else None, node, radius_m,
+                          per_room)
 
 
 def drop_excluded(answer: Answer, exclude_node_ids: Sequence[str]) -> Answer:

@@ -156,8 +156,3 @@ class LocalRetriever(Retriever):
             log.warning('executive: no sweep (room-type probabilities unavailable: %s)', self._sweep_error)
             return []
         return sweep_nodes(self.map, probs, searched_room_ids, robot_level, self.this_level_only)
-
-    def room_views(self, node, radius_m, per_room):
-        from .coverage import room_views
-        return room_views(self.map.area_by_sid(node.room_id) if self.map is not None else None, node, radius_m,
-                          per_room)

@@ -95,11 +95,6 @@ class RosRetriever(Retriever):
             return []
         return sweep_nodes(self.map, probs, searched_room_ids, robot_level)
 
-    def room_views(self, node, radius_m, per_room):
-        from .coverage import room_views
-        return room_views(self.map.area_by_sid(node.room_id) if self.map is not None else None, node, radius_m,
-                          per_room)
-
     def retrieve_round(self, request, should_stop):
         """One round.  A server that ignores the exclusions (it answers searched nodes) is asked once more for
         more rooms; the searched nodes are dropped here and the searched rooms go last."""
