@@ -235,3 +235,48 @@ def test_osmag_history_cli(files):
     r = subprocess.run(cli + [mp, '--observations', op, '--revert', '7'], stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
     assert r.returncode != 0 and 'no revision 7' in r.stderr and 'Traceback' not in r.stderr
+
+
+LAB_VIEW = 'vb3e72f'        # robotics lab viewpoint: '3D printer', ..., 'lidar sensor', ...
+
+
+def test_an_item_not_seen_from_its_viewpoint_is_missed_there_only(files):
+    """A search looked from a viewpoint whose list names the object and did not see it: that item is missed from
+    that viewpoint (its other items keep their weight), the LLM is told, and the next search for the object goes
+    where it was seen instead of back to the stale listing."""
+    from osmag_llm.retrieval import RetrievalConfig, Retriever
+    from osmag_llm.retrieval.prompt import simplified_map
+    mp, op = files
+
+    def first(query):
+        r = Retriever(O.load_map_with_observations(mp, op), RetrievalConfig(response_cache=False)).retrieve(query)
+        assert r.ok, r.message
+        return r.nodes[0]
+    assert first('find the lidar sensor').node_id == LAB_VIEW
+    printer = first('find the 3D printer')
+    rec = ObservationRecorder(mp, op, 0.5, 'exec')
+    m = rec.obs.merged
+    v = m.semantic_nodes[LAB_VIEW]
+    lab = m.areas[v.room]
+    rec.missed(ResponseNode(lab.sid, lab.name, '1', LAB_VIEW, 'viewpoint', v.label, v.x, v.y), 'lidar sensor')
+    assert rec.commit() == ''
+    n = O.load_map_with_observations(mp, op).semantic_nodes[LAB_VIEW]
+    assert O.missed_items(n.tags) == ['lidar sensor'] and n.tags[O.LAST_MISSED].endswith('Z')
+    assert O.MISSED_COUNT not in n.tags and n.observed == v.observed          # the listing itself is kept
+    line = [ln for ln in simplified_map(O.load_map_with_observations(mp, op)).splitlines() if LAB_VIEW in ln][0]
+    assert 'not seen from here: lidar sensor' in line, line
+    again = first('find the 3D printer')                                      # other items: unchanged
+    assert (again.node_id, again.room_name) == (printer.node_id, printer.room_name)
+    # the lidar sensor seen in the storage room (from the room node): the next search goes there first
+    (x, y), store = centroid(m, 'storage room')
+    rec.missed(ResponseNode(lab.sid, lab.name, '1', LAB_VIEW, 'viewpoint', v.label, v.x, v.y), 'lidar sensor')
+    rec.seen(ResponseNode(store.sid, store.name, '1', store.sid, 'room', store.name, x, y), 'lidar sensor',
+             (x, y, 0.5), '1', 0.9)
+    assert rec.commit() == ''
+    top = first('find the lidar sensor')
+    assert top.room_name == 'storage room' and top.kind == 'object', top
+    # seen again from the viewpoint itself: no longer missed there
+    rec.seen(ResponseNode(lab.sid, lab.name, '1', LAB_VIEW, 'viewpoint', v.label, v.x, v.y), 'lidar sensor',
+             (v.x, v.y, 0.5), '1', 0.9)
+    assert rec.commit() == ''
+    assert O.missed_items(O.load_map_with_observations(mp, op).semantic_nodes[LAB_VIEW].tags) == []

@@ -39,6 +39,8 @@ def cmd_history(args) -> int:
             bits.append('seen %s by %s' % (d['last_seen'], d['seen_by'] or '?'))
         if d['missed_count'] and d['missed_count'] != '0':
             bits.append('missed %s (last %s)' % (d['missed_count'], d['last_missed']))
+        if d['missed_items']:
+            bits.append('not seen from here: %s (last %s)' % (d['missed_items'], d['last_missed']))
         print('  %-10s %-28s %-18s level %-4s (%s, %s): %s' % (d['id'], d['label'][:28], d['room'][:18],
                                                               d['level'], d['x'], d['y'], '; '.join(bits)))
     revs = revisions(obs)

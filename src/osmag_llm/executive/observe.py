@@ -2,7 +2,9 @@
 
 During a search it collects; :meth:`ObservationRecorder.commit` (once, at the end of the search, also after a
 preemption) writes the observations file atomically:
-* a detection at an object node that names the object, without the object seen -> a miss of that node;
+* a detection at an object node that names the object, without the object seen -> a miss of that node; at a
+  viewpoint whose list names it -> those items are missed from that viewpoint (other items of the list keep their
+  weight);
 * the object seen at or above ``min_confidence`` -> the node missed in this search that names it moves there (a
   moved object keeps its stable id); else the response node it was seen from, when that is an object node naming
   it; else a new object node.
@@ -32,6 +34,7 @@ class ObservationRecorder(ObservationSink):
         self.to_map = to_map
         self.obs = Observations(map_file, obs_file)
         self._misses = []           # type: List[str]
+        self._item_misses = []      # type: List[Tuple[str, str]]   (viewpoint sid, item)
         self._seen = None           # type: Optional[tuple]
         self.last_note = ''
 
@@ -42,6 +45,11 @@ class ObservationRecorder(ObservationSink):
     def missed(self, node, object_name):
         if node.kind == 'object' and names_object(node.label, object_name) and node.node_id not in self._misses:
             self._misses.append(node.node_id)
+        elif node.kind == 'viewpoint':
+            n = self.obs.merged.semantic_nodes.get(node.node_id)
+            for item in (n.observed if n is not None else []):
+                if names_object(item, object_name) and (node.node_id, item) not in self._item_misses:
+                    self._item_misses.append((node.node_id, item))
 
     def seen(self, node, object_name, position, level, confidence, frame_id=''):
         if confidence < self.min_confidence:
@@ -51,9 +59,9 @@ class ObservationRecorder(ObservationSink):
         self._seen = (node, object_name, tuple(position), level, confidence, frame_id)
 
     def commit(self) -> str:
-        misses, seen = self._misses, self._seen
-        self._misses, self._seen = [], None
-        if not misses and seen is None:
+        misses, seen, item_misses = self._misses, self._seen, self._item_misses
+        self._misses, self._seen, self._item_misses = [], None, []
+        if not misses and seen is None and not item_misses:
             return ''
         try:
             move = ''
@@ -68,6 +76,10 @@ class ObservationRecorder(ObservationSink):
             for sid in misses:
                 if sid != move:
                     self.obs.missed(sid)
+            for sid, item in item_misses:
+                self.obs.missed_item(sid, item)
+            if seen is not None and seen[0].kind == 'viewpoint':
+                self.obs.item_seen(seen[0].node_id, seen[1])
             if seen is not None:
                 node, obj, pos, level, conf, frame = seen
                 if self.to_map is not None:
@@ -85,8 +97,8 @@ class ObservationRecorder(ObservationSink):
             except Exception as exc:  # noqa: BLE001
                 err += '; reload failed: %s' % exc
             return err
-        log.info('executive: observations written to %s (%d miss(es)%s)', self.obs_file, len(misses),
-                 ', 1 sighting' if seen is not None else '')
+        log.info('executive: observations written to %s (%d miss(es)%s)', self.obs_file,
+                 len(misses) + len(item_misses), ', 1 sighting' if seen is not None else '')
         if self.on_written is not None:
             try:
                 self.on_written(self.version())

@@ -8,7 +8,8 @@ The map file is never rewritten by the robot.  The observations file is an OSM X
 * a ``<node>`` with an id the map does not have is a **new** object node (seen where the map had none).
 
 Keys: ``semantic_osmAG:last_seen`` / ``semantic_osmAG:last_missed`` (UTC, ISO 8601), ``semantic_osmAG:missed_count``
-(misses since it was last seen), ``semantic_osmAG:seen_by`` (who saw it); ``semantic_osmAG:source`` and
+(misses since it was last seen), ``semantic_osmAG:seen_by`` (who saw it), ``semantic_osmAG:missed_items`` (a
+viewpoint: the items of its list a search from it did not see, comma-separated); ``semantic_osmAG:source`` and
 ``semantic_osmAG:confidence`` keep their meanings (a new node: ``source`` = the observer, ``confidence`` = the
 detection's).  Both map models merge it the same way when they load (:func:`load_map_with_observations`; C++
 ``osmag::loadMapWithObservations``); the content hash of the merged map covers both files.
@@ -33,7 +34,8 @@ LAST_SEEN = 'semantic_osmAG:last_seen'
 LAST_MISSED = 'semantic_osmAG:last_missed'
 MISSED_COUNT = 'semantic_osmAG:missed_count'
 SEEN_BY = 'semantic_osmAG:seen_by'
-OBSERVATION_KEYS = (LAST_SEEN, LAST_MISSED, MISSED_COUNT, SEEN_BY)
+MISSED_ITEMS = 'semantic_osmAG:missed_items'
+OBSERVATION_KEYS = (LAST_SEEN, LAST_MISSED, MISSED_COUNT, SEEN_BY, MISSED_ITEMS)
 EMPTY = b"<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' generator='osmag_llm observations'/>\n"
 
 
@@ -131,6 +133,7 @@ def map_version(map_path: str, obs_path: str = '') -> str:
 
 MISS_PENALTY = 0.15        # retrieval: node score malus per miss since last seen (at most MAX_MISSES of them)
 MAX_MISSES = 3
+ITEM_MISS_PENALTY = MISS_PENALTY * MAX_MISSES   # retrieval: malus of an item a search from its viewpoint did not see
 SEEN_BONUS = 0.1           # retrieval: node score bonus of a node seen by a search (its position is confirmed)
 
 
@@ -146,6 +149,11 @@ def observation_term(tags: Dict[str, str]) -> float:
     return SEEN_BONUS if tags.get(LAST_SEEN) else 0.0
 
 
+def missed_items(tags: Dict[str, str]) -> List[str]:
+    """The items of a viewpoint's list that a search from it did not see (``semantic_osmAG:missed_items``)."""
+    return [x.strip() for x in (tags.get(MISSED_ITEMS) or '').split(',') if x.strip()]
+
+
 def observation_note(tags: Dict[str, str]) -> str:
     """What the LLM sees of a node's observations (docs/executive.md, "Observations"): ``last seen 2026-12-12``,
     ``missed 2x, last 2026-12-12``, both, or '' for a node no search has observed. Dates only (UTC)."""
@@ -158,6 +166,9 @@ def observation_note(tags: Dict[str, str]) -> str:
         missed = 0
     if missed:
         parts.append('missed %dx, last %s' % (missed, (tags.get(LAST_MISSED) or '?')[:10]))
+    items = missed_items(tags)
+    if items:
+        parts.append('not seen from here: %s, last %s' % (', '.join(items), (tags.get(LAST_MISSED) or '?')[:10]))
     return '; '.join(parts)
 
 
@@ -231,6 +242,32 @@ class Observations(object):
         count = int(_tags(el).get(MISSED_COUNT, '0') or 0) + 1
         _set_tag(el, MISSED_COUNT, str(count))
         _set_tag(el, LAST_MISSED, when or _now())
+        self.dirty = True
+        return True
+
+    def missed_item(self, sid: str, item: str, when: str = '') -> bool:
+        """A search looked from viewpoint ``sid`` for ``item`` of its list and did not see it.  False when the node
+        is unknown or does not list the item."""
+        n = self.merged.semantic_nodes.get(sid)
+        if n is None or item not in n.observed:
+            return False
+        n, el = self._overlay_of(sid)
+        items = missed_items(_tags(el))
+        if item not in items:
+            items.append(item)
+        _set_tag(el, MISSED_ITEMS, ', '.join(items))
+        _set_tag(el, LAST_MISSED, when or _now())
+        self.dirty = True
+        return True
+
+    def item_seen(self, sid: str, object_name: str) -> bool:
+        """The object was seen from viewpoint ``sid``: its items naming the object are no longer missed."""
+        n = self.merged.semantic_nodes.get(sid)
+        if n is None or not missed_items(n.tags):
+            return False
+        n, el = self._overlay_of(sid)
+        items = [x for x in missed_items(_tags(el)) if not names_object(x, object_name)]
+        _set_tag(el, MISSED_ITEMS, ', '.join(items) if items else None)
         self.dirty = True
         return True
 
@@ -355,5 +392,6 @@ def list_observations(osm_map) -> List[Dict[str, str]]:
             out.append({'id': sid, 'label': n.label, 'room': area.name if area is not None else '',
                         'level': n.level, 'x': '%.2f' % n.x, 'y': '%.2f' % n.y,
                         'last_seen': n.tags.get(LAST_SEEN, ''), 'last_missed': n.tags.get(LAST_MISSED, ''),
-                        'missed_count': n.tags.get(MISSED_COUNT, ''), 'seen_by': n.tags.get(SEEN_BY, '')})
+                        'missed_count': n.tags.get(MISSED_COUNT, ''), 'seen_by': n.tags.get(SEEN_BY, ''),
+                        'missed_items': ', '.join(missed_items(n.tags))})
     return sorted(out, key=lambda d: (d['last_seen'] or d['last_missed'], d['id']), reverse=True)

@@ -44,7 +44,7 @@ from ..result import BAD_QUERY, NO_MATCH, SUCCESS, RetrievalResult
 
 log = logging.getLogger("osmag_llm.retrieval")
 
-ALGO_VERSION = "4"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
+ALGO_VERSION = "5"   # bump when extraction or scoring changes (part of the embedding and response cache keys)
 _WORD = re.compile(r"[a-z0-9]+")
 
 
@@ -135,14 +135,17 @@ class OfflineRetriever:
         self.nodes = []  # list of SemanticNode
         node_rows = []  # type: List[List[int]]
         node_room = []  # type: List[int]
+        row_miss = []  # type: List[float]   per node row: a viewpoint's item a search from it did not see
+        from ...map.observations import ITEM_MISS_PENALTY, missed_items
         for ri, a in enumerate(self.rooms):
             for s in ix.nodes_in(a):
-                items = [s.label] if s.kind == OBJECT else (list(s.observed) or [s.label])
-                rows = [rid(t) for t in items if t.strip()]
-                if not rows:
+                items = [t for t in ([s.label] if s.kind == OBJECT else (list(s.observed) or [s.label])) if t.strip()]
+                if not items:
                     continue
+                gone = set(missed_items(s.tags)) if s.kind != OBJECT else set()
                 self.nodes.append(s)
-                node_rows.append(rows)
+                node_rows.append([rid(t) for t in items])
+                row_miss.extend(-ITEM_MISS_PENALTY if t in gone else 0.0 for t in items)
                 node_room.append(ri)
         room_rows = []  # type: List[List[int]]
         self.room_name_row = []  # type: List[int]
@@ -187,6 +190,7 @@ class OfflineRetriever:
         # flattened node->row mapping for vectorised max
         flat = [r for rows in node_rows for r in rows]
         self._node_flat = np.array(flat, dtype=np.int64)
+        self._row_missed = np.array(row_miss, dtype=np.float32) if any(row_miss) else None
         starts = []
         k = 0
         for rows in node_rows:
@@ -430,11 +434,14 @@ class OfflineRetriever:
         if nN:
             per_row = tscore[self._node_flat]
             node_raw = np.maximum.reduceat(per_row, self._node_starts)
+            ctx.kin = self._kin(node_raw)     # before the item misses: a stale listing still says where it is kept
+            if self._row_missed is not None:   # items missed from their viewpoint (observations): that row weighs less
+                per_row = per_row + self._row_missed
+                node_raw = np.maximum.reduceat(per_row, self._node_starts)
             is_best = per_row >= np.repeat(node_raw, self._node_len.astype(np.int64)) - 1e-6
             pos = np.arange(len(per_row)) - np.repeat(self._node_starts, self._node_len.astype(np.int64))
             ctx.item_best = np.minimum.reduceat(np.where(is_best, pos, 10 ** 6), self._node_starts).astype(np.float32)
             node_s = node_raw + sum(self.node_terms(ctx).values())
-            ctx.kin = self._kin(node_raw)
         else:
             node_s = np.zeros(0, dtype=np.float32)
         node_ok = np.ones(nN, dtype=bool)
