@@ -15,7 +15,7 @@ from osmag_llm.executive.interfaces import (Approacher, Detector, Navigator, Obs
 
 def room_node(rid, x, y, level='1', k=1):
     """Node k of room ``rid`` (rooms are 10 m apart along x; nodes 1 m apart inside)."""
-    return ResponseNode(rid, 'room ' + rid, level, '%s.n%d' % (rid, k), 'object', 'cup holder %d' % k,
+    return ResponseNode(rid, 'room ' + rid, level, '%s.n%d' % (rid, k), 'object', 'cup holder',
                         float(x + k - 1), float(y), 0.8, k)
 
 
@@ -370,21 +370,37 @@ def test_observations_are_recorded_and_a_write_failure_keeps_the_result():
     assert res.outcome == t.PREEMPTED and sink.missed_ == ['r2.n1', 'r2.n2'] and sink.commits == 1
 
 
-def test_the_sweep_takes_the_most_probable_rooms_the_budget_can_visit():
-    class TwoRoomSweep(RankRetriever):
-        def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
-            def room(i):
-                return ResponseNode('r%d' % i, 'room r%d' % i, '1', 'r%d' % i, 'room', 'room', 10.0 * i + 0.5, 0.0)
-            return [(room(15), 0.5), (room(5), 0.3)]          # the probable room is far, the less probable near
-    b = Building(object_room='r15')
+class TwoRoomSweep(RankRetriever):
+    def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
+        def room(i):
+            return ResponseNode('r%d' % i, 'room r%d' % i, '1', 'r%d' % i, 'room', 'room', 10.0 * i + 0.5, 0.0)
+        return [(room(15), 0.5), (room(5), 0.3)]          # the probable room is far, the less probable near
+
+
+def sweep_two_rooms(object_room, query, **cfg):
+    b = Building(object_room=object_room)
     rt = TwoRoomSweep(b, ['r2', 'r3', 'r4'])
     nav = LineNav(b)
-    ex = SearchExecutive(rt, Approach(), nav, RoomDetector(b), ExecutiveConfig(max_rounds=1),
+    ex = SearchExecutive(rt, Approach(), nav, RoomDetector(b), ExecutiveConfig(max_rounds=1, **cfg),
                          odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now,
                          path_lengths=CountingLengths())
-    res = ex.run('find the cup holder', budget_rooms=4)
+    return ex.run(query, budget_rooms=4), [int(round(x / 10)) for x, _ in nav.goals]
+
+
+def test_the_sweep_takes_the_most_probable_rooms_the_budget_can_visit():
+    # never mapped: the answer's cup holders are not umbrellas, so the sweep keeps the one room the budget allows
+    res, rooms = sweep_two_rooms('r15', 'find the umbrella')
     assert res.found and res.node.room_id == 'r15' and res.rooms_visited == 4
-    assert 5 not in [int(round(x / 10)) for x, _ in nav.goals]     # the near improbable room was left out
+    assert 5 not in rooms                                   # the near improbable room was left out
+
+
+def test_a_moved_objects_sweep_weighs_near_rooms_of_any_type():
+    # moved: the map's own cup holders were searched and it was not there; it may be anywhere, and the near room
+    # (less probable by type) competes with the far one on probability against travel
+    res, rooms = sweep_two_rooms('r5', 'find the cup holder')
+    assert res.found and res.node.room_id == 'r5' and res.rooms_visited == 4 and 15 not in rooms
+    res, rooms = sweep_two_rooms('r5', 'find the cup holder', sweep_moved_by_cost=False)
+    assert not res.found and 5 not in rooms and 15 in rooms                  # the switch off: as before
 
 
 def test_a_swept_room_is_searched_from_each_of_its_views_within_one_room_of_budget():

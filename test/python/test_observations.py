@@ -214,6 +214,7 @@ def test_names_object():
     assert O.names_object('kettle', 'kettle') and O.names_object('electric kettle', 'kettles')
     assert O.names_object('measuring cup', 'cup') and not O.names_object('cup holder', 'measuring cup')
     assert not O.names_object('', 'cup')
+    assert not O.names_object('umbrella stand', 'umbrella') and not O.names_object('cup', 'cup holder')
 
 
 def test_osmag_history_cli(files):

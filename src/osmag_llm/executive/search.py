@@ -17,6 +17,7 @@ import math
 import time
 from typing import Callable, List, Optional
 
+from osmag_llm.map.observations import names_object
 from osmag_llm.pose import angle_diff
 
 from . import types as t
@@ -27,6 +28,7 @@ from .ordering import CostOrder, group_rooms
 from .search_state import SearchState, Stop, last_message
 
 log = logging.getLogger('osmag_llm.executive')
+MOVED_SWEEP_FACTOR = 3             # a moved object's sweep: this many times the budget's rooms compete (cost order)
 OTHER_LEVEL_POSE = 'other level'   # Pose2D.source of a node's position, before the robot is on its level
 
 
@@ -243,8 +245,13 @@ class SearchExecutive(object):
             swept = self.retriever.sweep_rooms(query, res.object_name, self.current_level() or '',
                                                list(st.rooms_searched), stop.remaining(cfg.retrieve_timeout_s))
             swept = [(n, p) for n, p in swept if n.node_id not in st.tried and n.room_id not in st.rooms_searched]
-            if st.budget_rooms > 0:     # the most probable rooms the budget can still visit, then in cost order
-                swept = swept[:max(0, st.budget_rooms - len(st.rooms_started))]
+            # the most probable rooms the budget can still visit, then in cost order; a moved object (the map's own
+            # node of it searched, not there) may be anywhere: MOVED_SWEEP_FACTOR times as many rooms compete on
+            # probability against travel (the cost order), so near rooms of any type come early
+            if st.budget_rooms > 0:
+                left = max(0, st.budget_rooms - len(st.rooms_started))
+                moved = cfg.sweep_moved_by_cost and self._map_node_missed(res)
+                swept = swept[:left * (MOVED_SWEEP_FACTOR if moved else 1)]
             swept = [(v, p) for n, p in swept       # each room's stops, that cover it (coverage.py)
                      for v in self.retriever.room_views(n, cfg.sweep_view_radius_m, cfg.sweep_points_per_room)]
             if cfg.max_nodes > 0:
@@ -256,6 +263,18 @@ class SearchExecutive(object):
                                       dict((n.room_id, p) for n, p in swept)):
                     return
         self._conclude(res, st)
+
+    @staticmethod
+    def _map_node_missed(res):
+        """True when a node of the map that names the object (an object node, or a viewpoint listing it) was
+        searched without seeing it: the object was mapped and has moved."""
+        for v in res.visits:
+            if v.status != t.SEARCHED or v.node.kind not in ('object', 'viewpoint'):
+                continue
+            items = [v.node.label] if v.node.kind == 'object' else v.node.label.split(',')
+            if any(names_object(x.strip(), res.object_name) for x in items):
+                return True
+        return False
 
     def _search_round(self, rd, nodes, res, stop, st, room_p):
         """Search the nodes of one round; True when the search ends (found or budget spent)."""

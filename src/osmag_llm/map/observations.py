@@ -180,9 +180,10 @@ def _words(s: str) -> List[str]:
 
 
 def names_object(label: str, object_name: str) -> bool:
-    """True when a node label names the object: every word of the shorter is in the longer (plurals folded)."""
+    """True when a node label names the object: every word of the shorter is in the longer and both end in the
+    same word, the head noun (plurals folded): an electric kettle is a kettle, an umbrella stand no umbrella."""
     a, b = _words(label), _words(object_name)
-    if not a or not b:
+    if not a or not b or a[-1] != b[-1]:
         return False
     short, long_ = (a, b) if len(a) <= len(b) else (b, a)
     return all(w in long_ for w in short)
