@@ -52,6 +52,7 @@ sweep: true                       # last round: the remaining rooms by room-type
 sweep_points_per_room: 4          # stops that search a swept room, a grid over it (docs/executive.md; 1 = centre)
 sweep_view_radius_m: 3.5          # a stop sees this far around it (the grid's spacing: this x sqrt 2)
 sweep_moved_by_cost: true         # a moved object (its map node searched, not there): 3x the budget's rooms compete
+twin_rooms: 5                     # other instances of an answer's object: this many rooms nearest the robot (0 = off)
 order: cost                       # cost: likelihood against travel cost | rank: the answer's order
 rank_decay: 0.6                   # likelihood of the answer's k-th room ~ rank_decay^(k-1)
 room_search_cost_m: 8.0           # searching a room costs this many metres of travel (cost order)

@@ -26,6 +26,7 @@ class ExecutiveConfig:
     sweep_points_per_room: int = 4          # stops that search a swept room (coverage.py; 1 = its centre only)
     sweep_view_radius_m: float = 3.5        # a stop sees this far around it (coverage grid spacing r * sqrt 2)
     sweep_moved_by_cost: bool = True        # a moved object: the sweep's rooms are not cut to the most probable first
+    twin_rooms: int = 5                     # rooms with other instances of an answer's object (twins.py; 0 = off)
     order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
     rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)
     room_search_cost_m: float = 8.0         # cost of searching a room, in metres of travel (cost order)
@@ -50,7 +51,7 @@ class ExecutiveConfig:
                 raise ValueError('executive parameter %s must be > 0' % k)
         for k in ('budget_rooms', 'budget_distance_m', 'max_rounds', 'later_round_rooms', 'room_search_cost_m',
                   'level_change_cost_m', 'system_wait_s', 'total_timeout_s', 'max_nodes', 'sweep_points_per_room',
-                  'sweep_view_radius_m'):
+                  'sweep_view_radius_m', 'twin_rooms'):
             v = getattr(cfg, k)
             if not math.isfinite(v) or v < 0:
                 raise ValueError('executive parameter %s must be finite and >= 0, got %r' % (k, v))

@@ -67,6 +67,27 @@ class Retriever(object):
                           per_room)
 
 
+    def twins(self, nodes: Sequence[ResponseNode], object_name: str, query: str,
+              robot_xy: Optional[Tuple[float, float]], max_rooms: int, skip_rooms: Sequence[str] = ()) \
+            -> List[Tuple[ResponseNode, str]]:
+        """Other instances of the answer's object, ``[(node, the answer room id it stands for)]``
+        (:mod:`.twins`), from the retriever's ``map`` and the most likely room types of its offline model
+        (``typing_model()``); none without a map."""
+        osm_map = getattr(self, 'map', None)
+        if osm_map is None or max_rooms <= 0:
+            return []
+        from osmag_llm.retrieval.room_typing import most_likely_types
+        from .twins import twins
+        cached = getattr(self, '_room_types', None)
+        if cached is None or cached[0] != osm_map.content_hash:
+            cached = self._room_types = (osm_map.content_hash, most_likely_types(osm_map, *self.typing_model()))
+        return twins(osm_map, nodes, object_name, query, cached[1], robot_xy, max_rooms, skip_rooms)
+
+    def typing_model(self) -> Tuple[str, str]:
+        """(model dir, cache dir) of the offline model that types the rooms ('' = the defaults)."""
+        return '', ''
+
+
 def drop_excluded(answer: Answer, exclude_node_ids: Sequence[str]) -> Answer:
     """``answer`` without the nodes whose id is in ``exclude_node_ids`` (message notes how many were dropped)."""
     ex = set(exclude_node_ids or ())

@@ -143,14 +143,16 @@ class LocalRetriever(Retriever):
             ans.nodes = first_rooms(ans.nodes, req.searched_room_ids, req.max_rooms or self.max_rooms or 3)
         return ans
 
+    def typing_model(self):
+        cfg = getattr(self.rt, 'cfg', None)
+        return (getattr(cfg, 'model_dir', '') or '', cfg.resolved_cache_dir() if cfg is not None else '')
+
     def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
         if not self.sweep or self.map is None or self._sweep_error:
             return []
         try:
             from osmag_llm.retrieval.room_typing import room_type_probabilities
-            cfg = getattr(self.rt, 'cfg', None)
-            probs = room_type_probabilities(self.map, query, getattr(cfg, 'model_dir', '') or '',
-                                            cfg.resolved_cache_dir() if cfg is not None else '')
+            probs = room_type_probabilities(self.map, query, *self.typing_model())
         except Exception as exc:  # noqa: BLE001 - no room typing: no sweep, said once
             self._sweep_error = '%s: %s' % (type(exc).__name__, exc)
             log.warning('executive: no sweep (room-type probabilities unavailable: %s)', self._sweep_error)

@@ -79,6 +79,9 @@ class RosRetriever(Retriever):
         from .interfaces import RetrieveRequest
         return self.retrieve_round(RetrieveRequest(query, mode, timeout_s), should_stop)
 
+    def typing_model(self):
+        return self.model_dir, ''
+
     def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
         """The sweep's rooms from the room-type probabilities of ``~osmag_file`` (the offline model, in-process)."""
         if not self.sweep or self._sweep_error:

@@ -17,7 +17,6 @@ import math
 import time
 from typing import Callable, List, Optional
 
-from osmag_llm.map.observations import names_object
 from osmag_llm.pose import angle_diff
 
 from . import types as t
@@ -25,7 +24,8 @@ from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
                          RetrieveRequest, Retriever, SystemCheck)
 from .ordering import CostOrder, group_rooms
-from .search_state import SearchState, Stop, last_message
+from .search_state import SearchState, Stop, last_message, map_node_missed
+from .twins import with_twins
 
 log = logging.getLogger('osmag_llm.executive')
 MOVED_SWEEP_FACTOR = 3             # a moved object's sweep: this many times the budget's rooms compete (cost order)
@@ -101,6 +101,7 @@ class SearchExecutive(object):
         self.observations = observations
         self.system_check = system_check
         self.order = None       # the CostOrder of the last run (its ``calls`` count path-length requests)
+        self._twins_error = ''
 
     # ------------------------------------------------------------------ helpers
     def _progress(self, state, index, result):
@@ -235,7 +236,8 @@ class SearchExecutive(object):
             if not new:
                 rd.ended = t.ROUND_EMPTY
                 break
-            if self._search_round(rd, new, res, stop, st, None):
+            new, room_p = self._with_twins(new, res.object_name, query, st)
+            if self._search_round(rd, new, res, stop, st, room_p):
                 return
             if cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes:
                 break
@@ -250,7 +252,7 @@ class SearchExecutive(object):
             # probability against travel (the cost order), so near rooms of any type come early
             if st.budget_rooms > 0:
                 left = max(0, st.budget_rooms - len(st.rooms_started))
-                moved = cfg.sweep_moved_by_cost and self._map_node_missed(res)
+                moved = cfg.sweep_moved_by_cost and map_node_missed(res.visits, res.object_name)
                 swept = swept[:left * (MOVED_SWEEP_FACTOR if moved else 1)]
             swept = [(v, p) for n, p in swept       # each room's stops, that cover it (coverage.py)
                      for v in self.retriever.room_views(n, cfg.sweep_view_radius_m, cfg.sweep_points_per_room)]
@@ -264,17 +266,24 @@ class SearchExecutive(object):
                     return
         self._conclude(res, st)
 
-    @staticmethod
-    def _map_node_missed(res):
-        """True when a node of the map that names the object (an object node, or a viewpoint listing it) was
-        searched without seeing it: the object was mapped and has moved."""
-        for v in res.visits:
-            if v.status != t.SEARCHED or v.node.kind not in ('object', 'viewpoint'):
-                continue
-            items = [v.node.label] if v.node.kind == 'object' else v.node.label.split(',')
-            if any(names_object(x.strip(), res.object_name) for x in items):
-                return True
-        return False
+    def _with_twins(self, nodes, object_name, query, st):
+        """The round's nodes and the other instances of its object (twins.py), each as likely as the answer
+        room it stands for (room likelihoods: ``rank_decay`` by the answer's order), or (nodes, None)."""
+        if self.cfg.twin_rooms <= 0 or self._twins_error:
+            return nodes, None
+        pose = self._robot_pose(st)
+        try:
+            found = self.retriever.twins(nodes, object_name, query, (pose.x, pose.y) if pose is not None else None,
+                                         self.cfg.twin_rooms, list(st.rooms_searched) + sorted(st.other_level_rooms))
+        except Exception as exc:  # noqa: BLE001 - no room typing: no twins, said once
+            self._twins_error = '%s: %s' % (type(exc).__name__, exc)
+            log.warning('executive: no twins (room types unavailable: %s)', self._twins_error)
+            return nodes, None
+        found = [(n, src) for n, src in found if n.node_id not in st.tried]
+        if found:
+            log.info('executive: %d other room(s) with %r: %s', len(found), object_name,
+                     ', '.join(n.room_name for n, _ in found))
+        return with_twins(nodes, found, self.cfg.rank_decay)
 
     def _search_round(self, rd, nodes, res, stop, st, room_p):
         """Search the nodes of one round; True when the search ends (found or budget spent)."""

@@ -3,6 +3,8 @@
 / searched, poses searched per level, other-level visits, the room budget)."""
 from typing import List
 
+from osmag_llm.map.observations import names_object
+
 from . import types as t
 
 
@@ -54,3 +56,15 @@ class SearchState(object):
 def last_message(visits: List[t.Visit], *statuses) -> str:
     msgs = [v.message for v in visits if v.status in statuses and v.message]
     return msgs[-1] if msgs else '-'
+
+
+def map_node_missed(visits: List[t.Visit], object_name: str) -> bool:
+    """True when a node of the map that names the object (an object node, or a viewpoint listing it) was searched
+    without seeing it: the object was mapped and has moved."""
+    for v in visits:
+        if v.status != t.SEARCHED or v.node.kind not in ('object', 'viewpoint'):
+            continue
+        items = [v.node.label] if v.node.kind == 'object' else v.node.label.split(',')
+        if any(names_object(x.strip(), object_name) for x in items):
+            return True
+    return False

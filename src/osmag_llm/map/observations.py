@@ -179,6 +179,11 @@ def _words(s: str) -> List[str]:
     return out
 
 
+def label_words(label: str) -> List[str]:
+    """A label's words as :func:`names_object` compares them (lower case, plurals folded)."""
+    return _words(label)
+
+
 def names_object(label: str, object_name: str) -> bool:
     """True when a node label names the object: every word of the shorter is in the longer and both end in the
     same word, the head noun (plurals folded): an electric kettle is a kettle, an umbrella stand no umbrella."""

@@ -144,6 +144,16 @@ def room_type_probabilities(map_or_path, query: str, model_dir: str = "", cache_
 
     The retriever of a map is built once per map content and kept for later calls.
     """
+    return _offline_of(map_or_path, model_dir, cache_dir).type_probabilities(query)
+
+
+def most_likely_types(map_or_path, model_dir: str = "", cache_dir: str = "") -> Dict[str, str]:
+    """``{room stable id: its most likely type}`` (the offline retriever's typing; kept per map like the above)."""
+    off = _offline_of(map_or_path, model_dir, cache_dir)
+    return {a.sid: off.room_type(a.sid) for a in off.rooms}
+
+
+def _offline_of(map_or_path, model_dir: str, cache_dir: str):
     from ..map import load_map
     from .config import RetrievalConfig
     from .retriever import Retriever
@@ -154,4 +164,4 @@ def room_type_probabilities(map_or_path, query: str, model_dir: str = "", cache_
         rt = Retriever(m, RetrievalConfig(model_dir=model_dir, cache_dir=cache_dir or "none", response_cache=False))
         _SWEEP_CACHE.clear()
         _SWEEP_CACHE[key] = rt
-    return rt.offline().type_probabilities(query)  # type: ignore[attr-defined]
+    return rt.offline()  # type: ignore[attr-defined]
