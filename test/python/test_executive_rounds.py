@@ -429,3 +429,17 @@ def test_a_swept_room_is_searched_from_each_of_its_views_within_one_room_of_budg
     assert sweep.source == 'sweep' and sweep.node_ids.count('r11') == 1 and 'r11/2' in sweep.node_ids
     # three views of each swept room, budget counted in rooms: 3 answer rooms + r0, r1, r5.. r11 swept = 15 at most
     assert res.rooms_visited <= 15 and len(sweep.node_ids) == 3 * len(sweep.room_ids)
+
+
+def test_a_map_node_counts_as_the_moved_object_only_when_it_is_at_least_as_specific():
+    from osmag_llm.executive.search_state import map_node_missed
+
+    def visit(kind, label, status=t.SEARCHED):
+        v = t.Visit(ResponseNode('r', 'room', '1', 'n', kind, label, 0.0, 0.0))
+        v.status = status
+        return v
+    assert map_node_missed([visit('object', 'electric kettle')], 'kettle')
+    assert map_node_missed([visit('viewpoint', 'mugs, electric kettle, spoons')], 'kettle')
+    assert not map_node_missed([visit('object', 'microphone')], 'podium microphone')
+    assert not map_node_missed([visit('object', 'umbrella stand')], 'umbrella')
+    assert not map_node_missed([visit('object', 'kettle', t.FOUND), visit('room', 'kettle')], 'kettle')

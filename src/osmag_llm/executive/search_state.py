@@ -3,7 +3,7 @@
 / searched, poses searched per level, other-level visits, the room budget)."""
 from typing import List
 
-from osmag_llm.map.observations import names_object
+from osmag_llm.map.observations import label_words, names_object
 
 from . import types as t
 
@@ -59,12 +59,14 @@ def last_message(visits: List[t.Visit], *statuses) -> str:
 
 
 def map_node_missed(visits: List[t.Visit], object_name: str) -> bool:
-    """True when a node of the map that names the object (an object node, or a viewpoint listing it) was searched
+    """True when a node of the map that is the object (an object node, or a viewpoint listing it; its label at
+    least as specific: an "electric kettle" for "kettle", not a "microphone" for "podium microphone") was searched
     without seeing it: the object was mapped and has moved."""
+    want = set(label_words(object_name))
     for v in visits:
         if v.status != t.SEARCHED or v.node.kind not in ('object', 'viewpoint'):
             continue
         items = [v.node.label] if v.node.kind == 'object' else v.node.label.split(',')
-        if any(names_object(x.strip(), object_name) for x in items):
+        if any(names_object(x.strip(), object_name) and want <= set(label_words(x)) for x in items):
             return True
     return False
