@@ -66,7 +66,6 @@ class Retriever(object):
         return room_views(osm_map.area_by_sid(node.room_id) if osm_map is not None else None, node, radius_m,
                           per_room)
 
-
     def twins(self, nodes: Sequence[ResponseNode], object_name: str, query: str,
               robot_xy: Optional[Tuple[float, float]], max_rooms: int, skip_rooms: Sequence[str] = ()) \
             -> List[Tuple[ResponseNode, str]]:
