@@ -223,12 +223,14 @@ def test_osmag_history_cli(files):
     ob.missed(KETTLE)
     assert ob.write() == ''
     ob.missed(KETTLE)
+    assert ob.missed_item('vc5c23a', 'electric kettle') and not ob.missed_item('vc5c23a', 'not listed there')
     assert ob.write() == ''
     cli = [sys.executable, os.path.join(REPO, 'scripts', 'osmag'), 'history']
     r = subprocess.run(cli + [mp, '--observations', op], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                        universal_newlines=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert KETTLE in r.stdout and 'missed 2' in r.stdout and 'revision 1' in r.stdout
+    assert 'not seen from here: electric kettle' in r.stdout
     r = subprocess.run(cli + [mp, '--observations', op, '--revert', '1'], stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
     assert r.returncode == 0, r.stderr
