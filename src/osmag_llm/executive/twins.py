@@ -4,9 +4,9 @@ An answer names at most 3 rooms, the best matches; for a thing many rooms hold (
 those are ties broken by the retriever, not the rooms nearest the robot.  An object node of the answer whose label
 *is* the object ("monitor" for "find the monitor") has **twins**: object nodes of the map with the same label, on
 its level, in rooms of its room's most likely type (an office's monitor stands for the monitors of other offices,
-not of the meeting rooms).  They are as likely as it; the cost order then goes to the nearest.  A query with a room phrase ("the desk in office
-204", "a mug in a kitchen") has none: a room of the same most likely type need not be the room asked for.  Only the
-``max_rooms`` twin rooms nearest the robot (straight line) are kept.
+not of the meeting rooms).  They are as likely as it; the cost order then goes to the nearest.  A query with a
+room phrase ("the desk in office 204", "a mug in a kitchen") has none: a room of the same most likely type need not
+be the room asked for.  Only the ``max_rooms`` twin rooms nearest the robot (straight line) are kept.
 """
 import math
 from typing import Dict, List, Optional, Sequence, Tuple
