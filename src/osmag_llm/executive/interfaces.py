@@ -71,16 +71,14 @@ class Retriever(object):
             -> List[Tuple[ResponseNode, str]]:
         """Other instances of the answer's object, ``[(node, the answer room id it stands for)]``
         (:mod:`.twins`), from the retriever's ``map`` and the most likely room types of its offline model
-        (``typing_model()``); none without a map."""
+        (``typing_model()``; its retriever is built once per map and shared with the sweep); none without a map."""
         osm_map = getattr(self, 'map', None)
         if osm_map is None or max_rooms <= 0:
             return []
         from osmag_llm.retrieval.room_typing import most_likely_types
         from .twins import twins
-        cached = getattr(self, '_room_types', None)
-        if cached is None or cached[0] != osm_map.content_hash:
-            cached = self._room_types = (osm_map.content_hash, most_likely_types(osm_map, *self.typing_model()))
-        return twins(osm_map, nodes, object_name, query, cached[1], robot_xy, max_rooms, skip_rooms)
+        return twins(osm_map, nodes, object_name, query, most_likely_types(osm_map, *self.typing_model()), robot_xy,
+                     max_rooms, skip_rooms)
 
     def typing_model(self) -> Tuple[str, str]:
         """(model dir, cache dir) of the offline model that types the rooms ('' = the defaults)."""
