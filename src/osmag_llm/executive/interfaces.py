@@ -42,6 +42,19 @@ class RetrieveRequest:
 
 
 class Retriever(object):
+    """The response nodes of a query.  ``map`` is what the executive's own steps read (the sweep, the covering
+    views, the twins): None = they have none.  ``sweep`` turns the sweep on (``this_level_only``: the robot's level's
+    rooms only)."""
+    map = None
+    sweep = False
+    this_level_only = False
+    _sweep_error = ''
+
+    def use_map(self, osm_map) -> None:
+        """Read ``osm_map`` from now on (the observation recorder hands over the merged map after each write, so the
+        sweep, views and twins see what the retrieval server answers from)."""
+        self.map = osm_map
+
     def retrieve(self, query: str, mode: str, timeout_s: float, should_stop: StopFn) -> Answer:
         """Response nodes, most likely first; raises RetrievalError (BadQuery for an unusable query)."""
         raise NotImplementedError
@@ -55,14 +68,26 @@ class Retriever(object):
     def sweep_rooms(self, query: str, object_name: str, robot_level: str, searched_room_ids: Sequence[str],
                     timeout_s: float) -> List[Tuple[ResponseNode, float]]:
         """The last round: every room not yet searched as a kind ``room`` node with the probability that the
-        object is there (from the room type), most likely first.  Default: none (no sweep)."""
-        return []
+        object is there (from the room type), most likely first: the rooms of ``map`` by the room-type
+        probabilities of the offline model (``typing_model()``).  None without ``sweep`` or a map, or when the
+        model cannot load (said once)."""
+        if not self.sweep or self.map is None or self._sweep_error:
+            return []
+        try:
+            from osmag_llm.retrieval.room_typing import room_type_probabilities
+            probs = room_type_probabilities(self.map, query, *self.typing_model())
+        except Exception as exc:  # noqa: BLE001 - no room typing: no sweep, said once
+            self._sweep_error = '%s: %s' % (type(exc).__name__, exc)
+            log.warning('executive: no sweep (room-type probabilities unavailable: %s)', self._sweep_error)
+            return []
+        from .local import sweep_nodes
+        return sweep_nodes(self.map, probs, searched_room_ids, robot_level, self.this_level_only)
 
     def room_views(self, node: ResponseNode, radius_m: float, per_room: int) -> List[ResponseNode]:
         """The stops that search the room of a sweep's room ``node``: the views of :mod:`.coverage` over the room
         in the retriever's map (``self.map``, when it has one), else ``[node]``."""
         from .coverage import room_views
-        osm_map = getattr(self, 'map', None)
+        osm_map = self.map
         return room_views(osm_map.area_by_sid(node.room_id) if osm_map is not None else None, node, radius_m,
                           per_room)
 
@@ -72,7 +97,7 @@ class Retriever(object):
         """Other instances of the answer's object, ``[(node, the answer room id it stands for)]``
         (:mod:`.twins`), from the retriever's ``map`` and the most likely room types of its offline model
         (``typing_model()``; its retriever is built once per map and shared with the sweep); none without a map."""
-        osm_map = getattr(self, 'map', None)
+        osm_map = self.map
         if osm_map is None or max_rooms <= 0:
             return []
         from osmag_llm.retrieval.room_typing import most_likely_types

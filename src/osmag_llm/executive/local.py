@@ -7,13 +7,11 @@ evaluators and by ``search_executive`` for the sweep.
   sweep's room nodes: rooms not searched, most probable first, structure areas and outside left out.
 """
 import inspect
-import logging
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from . import types as t
 from .interfaces import RetrieveRequest, Retriever, drop_excluded, first_rooms
 
-log = logging.getLogger('osmag_llm.executive')
 CONNECTORS = ('stairs', 'elevator')     # areas the sweep never searches (level connectors)
 
 
@@ -80,7 +78,7 @@ class LocalRetriever(Retriever):
         self.sweep = sweep
         self.this_level_only = this_level_only
         self.max_rooms, self.max_nodes_per_room = int(max_rooms), int(max_nodes_per_room)
-        self._sweep_error = None
+        self._sweep_error = ''
 
     @staticmethod
     def _nodes(res) -> List[t.ResponseNode]:
@@ -146,15 +144,3 @@ class LocalRetriever(Retriever):
     def typing_model(self):
         cfg = getattr(self.rt, 'cfg', None)
         return (getattr(cfg, 'model_dir', '') or '', cfg.resolved_cache_dir() if cfg is not None else '')
-
-    def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
-        if not self.sweep or self.map is None or self._sweep_error:
-            return []
-        try:
-            from osmag_llm.retrieval.room_typing import room_type_probabilities
-            probs = room_type_probabilities(self.map, query, *self.typing_model())
-        except Exception as exc:  # noqa: BLE001 - no room typing: no sweep, said once
-            self._sweep_error = '%s: %s' % (type(exc).__name__, exc)
-            log.warning('executive: no sweep (room-type probabilities unavailable: %s)', self._sweep_error)
-            return []
-        return sweep_nodes(self.map, probs, searched_room_ids, robot_level, self.this_level_only)
