@@ -20,6 +20,7 @@ wait_server_s: 10.0               # wait this long for move_base / detect_object
 path_lengths_service: osmag/path_lengths   # cost order (straight lines when it does not run)
 operator_goal_topic: /move_base_simple/goal  # a goal clicked here ends a running search (PREEMPTED, operator goal)
 sweep_model_dir: ''               # offline model for the sweep's room-type probabilities ('' = the default)
+sweep_cache_dir: ''               # its embeddings on disk: '' = $OSMAG_CACHE_DIR or ~/.cache/osmag_llm; none = memory
 observations_file: ''             # lifelong map: '' = off (robots); relative = under $ROS_HOME (the simulator)
 record_min_confidence: 0.5        # sightings below this confidence are not recorded
 observer: search_executive        # seen_by of the observations written here

@@ -17,7 +17,7 @@
   <arg name="retrieval_backend" default="offline"/>
   <!-- search_executive ~skip_other_levels: false = other-level nodes through the elevator (change_level) -->
   <arg name="skip_other_levels" default="false"/>
-  <arg name="retrieval_cache_dir" default=""/>     <!-- '' = ~/.cache/osmag_llm; none = memory only -->
+  <arg name="retrieval_cache_dir" default=""/>     <!-- retrieval + sweep: '' = ~/.cache/osmag_llm; none = memory -->
   <arg name="output" default="screen"/>
   <arg name="monitor_labels" default="current_room"/>  <!-- search_monitor ~labels: current_room | all | none -->
   <!-- lifelong map (docs/executive.md, "Observations"): relative = under $ROS_HOME, never beside the maps -->
@@ -72,6 +72,7 @@
     <rosparam command="load" file="$(find osmag_llm)/config/executive.yaml"/>
     <param name="osmag_file" value="$(arg map_file)"/>
     <param name="observations_file" value="$(arg observations_file)"/>
+    <param name="sweep_cache_dir" value="$(arg retrieval_cache_dir)"/>
     <param name="skip_other_levels" value="$(arg skip_other_levels)"/>
     <!-- without the map server nothing publishes osmag/current_level: the executive is told the level -->
     <param unless="$(arg map_server)" name="level" value="$(arg level)"/>

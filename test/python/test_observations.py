@@ -283,3 +283,37 @@ def test_an_item_not_seen_from_its_viewpoint_is_missed_there_only(files):
              (v.x, v.y, 0.5), '1', 0.9)
     assert rec.commit() == ''
     assert O.missed_items(O.load_map_with_observations(mp, op).semantic_nodes[LAB_VIEW].tags) == []
+
+
+def test_the_executives_map_readers_follow_the_recorder(files):
+    """The executive's own readers of the map (the retriever's sweep, views and twins; the map approach poses) get
+    the merged map at once and after every commit: a moved kettle is approached where it was seen, not at the
+    stale node.  A refused write hands over what the other writer wrote."""
+    from osmag_llm.executive.approach import MapApproacher
+    from osmag_llm.executive.local import LocalRetriever
+    mp, op = files
+    base = load_map(mp)
+    retriever, approacher = LocalRetriever(object(), base), MapApproacher(base)
+    rec = ObservationRecorder(mp, op, 0.5, 'exec')
+    rec.follow(retriever, approacher)
+    assert retriever.map is rec.merged and approacher.map is rec.merged
+    k = base.semantic_nodes[KETTLE]
+    (x, y), lounge = centroid(base, 'lounge')
+    rec.missed(ResponseNode(base.areas[k.room].sid, 'kitchen', '1', KETTLE, 'object', 'kettle', k.x, k.y), 'kettle')
+    rec.seen(ResponseNode(lounge.sid, 'lounge', '1', lounge.sid, 'room', 'lounge', x, y), 'kettle', (x, y, 0.8),
+             '1', 0.9)
+    assert rec.commit() == ''
+    assert retriever.map is rec.merged and approacher.map is rec.merged
+    assert retriever.map.areas[retriever.map.semantic_nodes[KETTLE].room].name == 'lounge'
+    moved = ResponseNode(lounge.sid, 'lounge', '1', KETTLE, 'object', 'kettle', x, y, 0.8)
+    pose = approacher.approach(moved)
+    assert 0.5 < ((pose.x - x) ** 2 + (pose.y - y) ** 2) ** 0.5 < 1.6, pose
+    stale = MapApproacher(base).approach(moved)                 # what the executive did before it followed
+    assert ((stale.x - x) ** 2 + (stale.y - y) ** 2) ** 0.5 > 2.0, stale
+    other = O.Observations(mp, op)
+    other.missed(KETTLE)
+    assert other.write() == ''
+    rec.missed(moved, 'kettle')
+    assert 'changed since it was read' in rec.commit()
+    assert retriever.map.semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '1'
+    assert approacher.map is retriever.map

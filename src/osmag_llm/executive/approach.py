@@ -43,6 +43,11 @@ class MapApproacher(Approacher):
         self.frame_id = frame_id
         self._walls = {}   # type: Dict[str, object]
 
+    def use_map(self, osm_map) -> None:
+        """Approach the nodes of ``osm_map`` from now on (a moved node where it was seen last)."""
+        if osm_map is not self.map:
+            self.map, self._walls = osm_map, {}
+
     def walls(self, level: str):
         if level not in self._walls:
             self._walls[level] = level_walls(self.map, level)

@@ -9,6 +9,8 @@ preemption) writes the observations file atomically:
   moved object keeps its stable id); else the response node it was seen from, when that is an object node naming
   it; else a new object node.
 A refused or failed write returns the reason (the search result carries it) and keeps the file as it was.
+:meth:`ObservationRecorder.follow` hands the merged map (map + observations) to the executive's other readers of
+the map (the retriever's sweep, views and twins; the map approach poses) at once and after every commit.
 """
 import logging
 from typing import Callable, List, Optional, Tuple
@@ -37,6 +39,21 @@ class ObservationRecorder(ObservationSink):
         self._item_misses = []      # type: List[Tuple[str, str]]   (viewpoint sid, item)
         self._seen = None           # type: Optional[tuple]
         self.last_note = ''
+        self._followers = []        # type: list
+
+    @property
+    def merged(self):
+        """The map with the observations as last read or written."""
+        return self.obs.merged
+
+    def follow(self, *users) -> None:
+        """``user.use_map(merged map)`` now and after every commit (also a refused one, which rereads the file)."""
+        self._followers.extend(users)
+        self._share()
+
+    def _share(self) -> None:
+        for u in self._followers:
+            u.use_map(self.obs.merged)
 
     def version(self) -> str:
         return map_version(self.map_file, self.obs_file)
@@ -96,7 +113,9 @@ class ObservationRecorder(ObservationSink):
                 self.obs.reload()
             except Exception as exc:  # noqa: BLE001
                 err += '; reload failed: %s' % exc
+            self._share()
             return err
+        self._share()
         log.info('executive: observations written to %s (%d miss(es)%s)', self.obs_file,
                  len(misses) + len(item_misses), ', 1 sighting' if seen is not None else '')
         if self.on_written is not None:

@@ -97,7 +97,8 @@ class ExecutiveNode(object):
         self.retriever = RosRetriever(str(rospy.get_param('~retrieve_service', 'retrieve_nodes')),
                                       int(rospy.get_param('~max_rooms', 0)),
                                       int(rospy.get_param('~max_nodes_per_room', 0)), osm_map, self.cfg.sweep,
-                                      str(rospy.get_param('~sweep_model_dir', '') or ''))
+                                      str(rospy.get_param('~sweep_model_dir', '') or ''),
+                                      str(rospy.get_param('~sweep_cache_dir', '') or ''))
         self.navigator = RosNavigator(str(rospy.get_param('~move_base_action', 'move_base')), self.tf_buffer,
                                       str(rospy.get_param('~goal_frame', self.map_frame)),
                                       float(rospy.get_param('~wait_server_s', 10.0)))
@@ -114,6 +115,8 @@ class ExecutiveNode(object):
                          self._on_operator_goal, queue_size=1)
         self.observations = None
         self._make_observations(map_file)
+        if self.observations is not None:     # the sweep, views, twins and map approach poses read what it writes
+            self.observations.follow(self.retriever, *([fallback] if isinstance(fallback, MapApproacher) else []))
         self.odometer = TfOdometer(self.tf_buffer, self.map_frame, self.base_frame)
         self.level_param = str(rospy.get_param('~level', '') or '')
         self.level = self.level_param

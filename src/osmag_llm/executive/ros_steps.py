@@ -1,7 +1,8 @@
-"""The step adapters of ``search_executive`` (rospy): ``retrieve_nodes`` (rounds with exclusions), the sweep
-(room-type probabilities of ``~osmag_file``), ``osmag/approach_pose``, ``move_base`` (+ the robot's pose from tf and
-``change_level``), ``detect_object`` (LOOK at a node, WATCH on the way), ``osmag/path_lengths``, the cold-start
-check and the tf odometer.  docs/executive.md describes the topics, services and parameters.
+"""The step adapters of ``search_executive`` (rospy): ``retrieve_nodes`` (rounds with exclusions; the sweep and the
+twins from the room-type probabilities of ``~osmag_file`` with its observations), ``osmag/approach_pose``,
+``move_base`` (+ the robot's pose from tf and ``change_level``), ``detect_object`` (LOOK at a node, WATCH on the
+way), ``osmag/path_lengths``, the cold-start check and the tf odometer.  docs/executive.md describes the topics,
+services and parameters.
 """
 import logging
 import math
@@ -67,36 +68,24 @@ def node_from_msg(m):
 class RosRetriever(Retriever):
 
     def __init__(self, service='retrieve_nodes', max_rooms=0, max_nodes_per_room=0, osm_map=None, sweep=True,
-                 model_dir=''):
+                 model_dir='', cache_dir=''):
         from osmag_llm.srv import RetrieveNodes
         self.service = service
         self.max_rooms, self.max_nodes_per_room = int(max_rooms), int(max_nodes_per_room)
         self.proxy = rospy.ServiceProxy(service, RetrieveNodes)
-        self.map, self.sweep, self.model_dir = osm_map, bool(sweep), model_dir
-        self._sweep_error = '' if osm_map is not None else 'no ~osmag_file'
+        self.map, self.sweep, self.model_dir, self.cache_dir = osm_map, bool(sweep), model_dir, cache_dir
+        if self.sweep and osm_map is None:
+            rospy.logwarn('search_executive: no sweep: no ~osmag_file')
 
     def retrieve(self, query, mode, timeout_s, should_stop):
         from .interfaces import RetrieveRequest
         return self.retrieve_round(RetrieveRequest(query, mode, timeout_s), should_stop)
 
     def typing_model(self):
-        return self.model_dir, ''
-
-    def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
-        """The sweep's rooms from the room-type probabilities of ``~osmag_file`` (the offline model, in-process)."""
-        if not self.sweep or self._sweep_error:
-            if self.sweep and self._sweep_error:
-                rospy.logwarn_once('search_executive: no sweep: %s' % self._sweep_error)
-            return []
-        try:
-            from osmag_llm.retrieval.room_typing import room_type_probabilities
-            from .local import sweep_nodes
-            probs = room_type_probabilities(self.map, query, self.model_dir)
-        except Exception as exc:  # noqa: BLE001 - no room typing: no sweep, said once
-            self._sweep_error = 'room-type probabilities unavailable: %s: %s' % (type(exc).__name__, exc)
-            rospy.logwarn('search_executive: no sweep: %s', self._sweep_error)
-            return []
-        return sweep_nodes(self.map, probs, searched_room_ids, robot_level)
+        """``~sweep_model_dir`` and ``~sweep_cache_dir`` (its embeddings on disk: the typing of a map the
+        observations changed reuses those of the unchanged nodes)."""
+        from osmag_llm.retrieval import RetrievalConfig
+        return self.model_dir, RetrievalConfig(cache_dir=self.cache_dir).resolved_cache_dir() or 'none'
 
     def retrieve_round(self, request, should_stop):
         """One round.  A server that ignores the exclusions (it answers searched nodes) is asked once more for
