@@ -52,6 +52,7 @@ later_round_rooms: 3              # rooms asked for in rounds 2.. (0 = the retri
 sweep: true                       # last round: the remaining rooms by room-type probability
 sweep_points_per_room: 4          # stops that search a swept room, a grid over it (docs/executive.md; 1 = centre)
 sweep_view_radius_m: 3.5          # a stop sees this far around it (the grid's spacing: this x sqrt 2)
+sweep_corridors: false           # corridors are driven through and watched: not swept (true: swept too)
 sweep_moved_by_cost: true         # a moved object (its map node searched, not there): 3x the budget's rooms compete
 twin_rooms: 5                     # other instances of an answer's object: this many rooms nearest the robot (0 = off)
 order: cost                       # cost: likelihood against travel cost | rank: the answer's order

@@ -2,6 +2,7 @@
 budgets, BAD_GOAL, the expected-cost order (one path-length call per choice, Euclidean fallback), levels (skipped
 and named, or visited through change_level), systemic failures, detection on the way, the observation sink."""
 import math
+import os
 import threading
 
 import pytest
@@ -11,6 +12,8 @@ from osmag_llm.executive import (Answer, DetectResult, ExecutiveConfig, NavResul
 from osmag_llm.executive import types as t
 from osmag_llm.executive.interfaces import (Approacher, Detector, Navigator, ObservationSink, PathLengths, Retriever,
                                             SystemCheck)
+
+DEMO = os.path.join(os.path.dirname(__file__), '..', '..', 'maps', 'demo_building.osm')
 
 
 def room_node(rid, x, y, level='1', k=1):
@@ -443,3 +446,43 @@ def test_a_map_node_counts_as_the_moved_object_only_when_it_is_at_least_as_speci
     assert not map_node_missed([visit('object', 'microphone')], 'podium microphone')
     assert not map_node_missed([visit('object', 'umbrella stand')], 'umbrella')
     assert not map_node_missed([visit('object', 'kettle', t.FOUND), visit('room', 'kettle')], 'kettle')
+
+
+def test_the_sweep_leaves_out_corridors_it_drives_through_and_never_enters_stairs_or_elevators():
+    class CorridorSweep(RankRetriever):     # r5 is a corridor, r6 an elevator (by usage tag or room type)
+        def sweep_rooms(self, query, object_name, robot_level, searched_room_ids, timeout_s):
+            return [(ResponseNode('r%d' % i, 'room r%d' % i, '1', 'r%d' % i, 'room', 'room', 10.0 * i + 0.5, 0.0),
+                     p) for i, p in ((5, 0.5), (6, 0.4), (9, 0.3))]
+
+        def transit_rooms(self):
+            return {'r5': 'corridor', 'r6': 'elevator'}
+
+    def sweep(object_room, **cfg):
+        b = Building(object_room=object_room)
+        nav = LineNav(b)
+        ex = SearchExecutive(CorridorSweep(b, ['r2', 'r3', 'r4']), Approach(), nav, RoomDetector(b),
+                             ExecutiveConfig(max_rounds=1, **cfg), odometer=lambda: b.odo,
+                             current_level=lambda: b.level, clock=lambda: b.now)
+        return ex.run('find the umbrella'), sorted(set(int(round(x / 10)) for x, _ in nav.goals))
+    res, rooms = sweep('r9')
+    assert res.found and res.node.room_id == 'r9' and 5 not in rooms and 6 not in rooms
+    res, rooms = sweep('r5')
+    assert not res.found and rooms == [2, 3, 4, 9]
+    for cfg in ({'sweep_corridors': True}, {'on_the_way': False}):
+        res, rooms = sweep('r5', **cfg)
+        assert res.found and res.node.room_id == 'r5' and 6 not in rooms, cfg
+
+
+def test_transit_kinds_trust_the_usage_tag_then_the_room_type():
+    from osmag_llm.executive.local import transit_kinds
+    from osmag_llm.map import load_map
+    m = load_map(DEMO)
+    tagged = dict((a.sid, a.usage) for a in m.areas.values() if a.usage in ('corridor', 'stairs', 'elevator'))
+    assert sorted(set(tagged.values())) == ['corridor', 'elevator', 'stairs']
+    lab, library = [[a for a in m.areas.values() if a.name == name][0] for name in ('robotics lab', 'library')]
+    corridor = [sid for sid, k in tagged.items() if k == 'corridor'][0]
+    lab.usage = library.usage = ''                      # as on maps without usage tags (ShanghaiTech has none)
+    kinds = transit_kinds(m, {lab.sid: 'corridor', library.sid: 'library', corridor: 'office'})
+    assert kinds[lab.sid] == 'corridor'                 # no usage tag: the room type decides
+    assert kinds[corridor] == 'corridor'                # a usage tag wins over the room type
+    assert dict((k, v) for k, v in kinds.items() if k != lab.sid) == tagged    # the library is no transit area

@@ -15,7 +15,7 @@ implemented; every other method has a working default, so an implementation writ
 import logging
 import math
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from osmag_llm.map.levels import same_level
 
@@ -104,6 +104,21 @@ class Retriever(object):
         from .twins import twins
         return twins(osm_map, nodes, object_name, query, most_likely_types(osm_map, *self.typing_model()), robot_xy,
                      max_rooms, skip_rooms)
+
+    def transit_rooms(self) -> Dict[str, str]:
+        """``{room stable id: 'corridor' | 'stairs' | 'elevator'}`` of ``map`` (:func:`.local.transit_kinds`: the
+        usage tag, else the most likely room type of the offline model); ``{}`` without a map."""
+        if self.map is None:
+            return {}
+        from .local import transit_kinds
+        try:
+            from osmag_llm.retrieval.room_typing import most_likely_types
+            types = most_likely_types(self.map, *self.typing_model())
+        except Exception as exc:  # noqa: BLE001 - no typing: the usage tags alone
+            log.warning('executive: room types unavailable (%s: %s): transit areas by usage tag only',
+                        type(exc).__name__, exc)
+            types = {}
+        return transit_kinds(self.map, types)
 
     def typing_model(self) -> Tuple[str, str]:
         """(model dir, cache dir) of the offline model that types the rooms ('' = the defaults)."""

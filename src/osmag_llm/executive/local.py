@@ -4,7 +4,8 @@ evaluators and by ``search_executive`` for the sweep.
 * :class:`LocalRetriever` answers rounds: the exclusions, searched rooms and robot level go to the retriever when
   it takes them; otherwise more rooms are asked for and the searched nodes are dropped here.
 * :func:`sweep_nodes` turns ``{room stable id: p}`` (the retrieval part's ``room_type_probabilities``) into the
-  sweep's room nodes: rooms not searched, most probable first, structure areas and outside left out.
+  sweep's room nodes: rooms not searched, most probable first, structure areas and outside left out;
+  :func:`drop_transit` leaves out the corridors, stairs and elevators (:func:`transit_kinds`).
 """
 import inspect
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -13,6 +14,25 @@ from . import types as t
 from .interfaces import RetrieveRequest, Retriever, drop_excluded, first_rooms
 
 CONNECTORS = ('stairs', 'elevator')     # areas the sweep never searches (level connectors)
+TRANSIT = ('corridor',) + CONNECTORS    # areas the robot passes through (corridors: swept only when asked)
+
+
+def transit_kinds(osm_map, room_types: Dict[str, str]) -> Dict[str, str]:
+    """``{area stable id: kind}`` of the areas that are a corridor, stairs or an elevator: by the usage tag when the
+    area has one, else by its most likely room type (``room_types``, e.g. ``room_typing.most_likely_types``)."""
+    out = {}
+    for a in osm_map.areas.values():
+        kind = a.usage if a.usage else room_types.get(a.sid, '')
+        if a.sid and kind in TRANSIT:
+            out[a.sid] = kind
+    return out
+
+
+def drop_transit(swept: Sequence[Tuple[t.ResponseNode, float]], transit: Dict[str, str], corridors: bool) \
+        -> List[Tuple[t.ResponseNode, float]]:
+    """The sweep's rooms without stairs and elevators, and without corridors unless ``corridors``."""
+    skip = CONNECTORS if corridors else TRANSIT
+    return [(n, p) for n, p in swept if transit.get(n.room_id) not in skip]
 
 
 def _room_point(area) -> Tuple[float, float]:

@@ -23,6 +23,7 @@ from . import types as t
 from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is imported from here by its users
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
                          RetrieveRequest, Retriever, SystemCheck)
+from .local import drop_transit
 from .ordering import CostOrder, group_rooms
 from .search_state import SearchState, Stop, last_message, map_node_missed
 from .twins import with_twins
@@ -247,6 +248,8 @@ class SearchExecutive(object):
             swept = self.retriever.sweep_rooms(query, res.object_name, self.current_level() or '',
                                                list(st.rooms_searched), stop.remaining(cfg.retrieve_timeout_s))
             swept = [(n, p) for n, p in swept if n.node_id not in st.tried and n.room_id not in st.rooms_searched]
+            # corridors are driven through, watched: swept only with ~sweep_corridors or without the watch
+            swept = drop_transit(swept, self.retriever.transit_rooms(), cfg.sweep_corridors or not cfg.on_the_way)
             # the most probable rooms the budget can still visit, then in cost order; a moved object (the map's own
             # node of it searched, not there) may be anywhere: MOVED_SWEEP_FACTOR times as many rooms compete on
             # probability against travel (the cost order), so near rooms of any type come early
