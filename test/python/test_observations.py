@@ -215,6 +215,12 @@ def test_names_object():
     assert O.names_object('measuring cup', 'cup') and not O.names_object('cup holder', 'measuring cup')
     assert not O.names_object('', 'cup')
     assert not O.names_object('umbrella stand', 'umbrella') and not O.names_object('cup', 'cup holder')
+    for label, obj in (('shelves', 'shelf'), ('cereal boxes', 'cereal box'), ('benches', 'bench'),
+                       ('knives', 'knife'), ('batteries', 'battery'), ('wine glasses', 'wine glass'),
+                       ('dishes', 'dish'), ('mugs', 'mug'), ('stoves', 'stove'), ('gloves', 'glove'),
+                       ('cookies', 'cookie'), ('niches', 'niche'), ('leaves', 'leaf')):
+        assert O.names_object(label, obj) and O.names_object(obj, label), (label, obj)
+    assert not O.names_object('glass', 'gla') and not O.names_object('boxes', 'bo')
 
 
 def test_osmag_history_cli(files):
@@ -317,3 +323,55 @@ def test_the_executives_map_readers_follow_the_recorder(files):
     assert 'changed since it was read' in rec.commit()
     assert retriever.map.semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '1'
     assert approacher.map is retriever.map
+
+
+def test_a_sighting_that_cannot_be_one_is_refused_and_the_misses_are_kept(files):
+    """NaN / inf positions, a confidence outside [0, 1] or NaN, a short position, a name with control characters:
+    the sighting is not recorded (the search's misses still are), and nothing the map cannot load with is written
+    (a position a thousand kilometres away: lat/lon out of range)."""
+    mp, op = files
+    m = load_map(mp)
+    k = m.semantic_nodes[KETTLE]
+    stale = ResponseNode(m.areas[k.room].sid, 'kitchen', '1', KETTLE, 'object', 'kettle', k.x, k.y)
+    rec = ObservationRecorder(mp, op, 0.5, 'exec')
+    for name, pos, conf in (('kettle', (float('nan'), 0.0, 0.0), 0.9), ('kettle', (1.0, float('inf'), 0.0), 0.9),
+                            ('kettle', (1.0, 2.0), 0.9), ('kettle', (1.0, 2.0, 0.5), float('nan')),
+                            ('kettle', (1.0, 2.0, 0.5), 5.0), ('ket\x07tle', (1.0, 2.0, 0.5), 0.9)):
+        rec.missed(stale, 'kettle')
+        rec.seen(stale, name, pos, '1', conf)
+        assert rec.last_note.startswith('sighting not recorded'), (pos, conf, rec.last_note)
+        assert rec.commit() == ''
+    n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert n.tags[O.MISSED_COUNT] == '6' and abs(n.x - k.x) < 1e-6        # missed six times, never moved
+    before = open(op, 'rb').read()
+    rec.missed(stale, 'kettle')
+    rec.seen(stale, 'kettle', (1e9, 1e9, 0.0), '1', 0.9)
+    err = rec.commit()
+    assert 'the map would not load with them' in err and 'out of range' in err, err
+    assert open(op, 'rb').read() == before                              # the file as it was
+    assert O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '6'
+    with pytest.raises(ValueError, match='not a finite number'):
+        O.Observations(mp, op).seen('kettle', float('nan'), 0.0, '1', 0.9, 'exec')
+
+
+def test_an_odd_missed_count_counts_as_no_miss_and_the_next_miss_counts_one(files):
+    mp, op = files
+    for raw, after in (('2.0', '3'), ('abc', '1'), ('-5', '1'), ('1e3', '1001'), ('nan', '1')):
+        ob = O.Observations(mp, op)
+        ob.missed(KETTLE)
+        el = ob._overlay_of(KETTLE)[1]
+        O._set_tag(el, O.MISSED_COUNT, raw)
+        assert ob.write() == ''
+        assert O.missed_count(O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags) == \
+            (int(float(raw)) if raw in ('2.0', '1e3') else 0)
+        ob = O.Observations(mp, op)
+        assert ob.missed(KETTLE) and ob.write() == ''
+        assert O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == after, raw
+
+
+def test_the_note_of_missed_items_is_bounded():
+    tags = {O.MISSED_ITEMS: ', '.join(['mug', 'mug'] + ['item %d' % i for i in range(50)] + ['x' * 100000]),
+            O.LAST_MISSED: '2026-12-25T00:00:00Z'}
+    assert O.missed_items(tags)[:2] == ['mug', 'item 0'] and len(O.missed_items(tags)) == 52
+    note = O.observation_note(tags)
+    assert note == 'not seen from here: mug, item 0, item 1, item 2, item 3 and 47 more, last 2026-12-25', note

@@ -13,6 +13,7 @@ A refused or failed write returns the reason (the search result carries it) and 
 the map (the retriever's sweep, views and twins; the map approach poses) at once and after every commit.
 """
 import logging
+import math
 from typing import Callable, List, Optional, Tuple
 
 from osmag_llm.map.observations import Observations, map_version, names_object
@@ -69,6 +70,11 @@ class ObservationRecorder(ObservationSink):
                     self._item_misses.append((node.node_id, item))
 
     def seen(self, node, object_name, position, level, confidence, frame_id=''):
+        bad = _bad_sighting(object_name, position, confidence)
+        if bad:
+            self.last_note = 'sighting not recorded: %s' % bad
+            log.warning('executive: %s', self.last_note)
+            return
         if confidence < self.min_confidence:
             self.last_note = 'seen with confidence %.2f < record_min_confidence %.2f: not recorded' % (
                 confidence, self.min_confidence)
@@ -124,3 +130,20 @@ class ObservationRecorder(ObservationSink):
             except Exception as exc:  # noqa: BLE001
                 log.warning('executive: map version not published: %s', exc)
         return ''
+
+
+def _bad_sighting(object_name, position, confidence) -> str:
+    """Why a detection cannot be a sighting ('' when it can): a name without control characters, a position of
+    three finite numbers, a confidence in [0, 1]."""
+    if not (object_name or '').strip() or any(ord(ch) < 32 or ord(ch) == 127 for ch in object_name):
+        return 'object name %r is empty or has control characters' % (object_name,)
+    try:
+        xyz = [float(v) for v in position]
+        c = float(confidence)
+    except (TypeError, ValueError):
+        return 'position %r / confidence %r are not numbers' % (position, confidence)
+    if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
+        return 'position %r is not three finite numbers' % (tuple(position),)
+    if not (math.isfinite(c) and 0.0 <= c <= 1.0):
+        return 'confidence %r is not in [0, 1]' % confidence
+    return ''

@@ -19,6 +19,7 @@ every write first keeps the previous version as revision N in ``<file>.history/`
 """
 import datetime
 import hashlib
+import math
 import os
 import re
 from typing import Dict, List, Optional, Tuple
@@ -110,11 +111,16 @@ def merge_tree(map_tree, obs_tree) -> int:
 def load_map_with_observations(map_path: str, obs_path: str = ''):
     """The map with the observations merged (``obs_path`` '' or absent: the map alone); its ``content_hash`` is
     sha256 over both files."""
-    from .loader import build_map, load_map
+    from .loader import load_map
     if not obs_path or not os.path.exists(obs_path):
         return load_map(map_path)
-    tree, data = read_osm_file(map_path)
     otree, odata = read_observations(obs_path)
+    return _merged(map_path, otree, odata)
+
+
+def _merged(map_path: str, otree, odata: bytes):
+    from .loader import build_map
+    tree, data = read_osm_file(map_path)
     merge_tree(tree, otree)
     return build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
 
@@ -137,21 +143,38 @@ ITEM_MISS_PENALTY = MISS_PENALTY * MAX_MISSES   # retrieval: malus of an item a 
 SEEN_BONUS = 0.1           # retrieval: node score bonus of a node seen by a search (its position is confirmed)
 
 
+def missed_count(tags: Dict[str, str]) -> int:
+    """``semantic_osmAG:missed_count`` as a count: a whole number (``2`` or ``2.0``); anything else (negative, not a
+    number, a fraction) counts as 0 misses, as when the node was never missed."""
+    raw = (tags.get(MISSED_COUNT) or '').strip()
+    try:
+        v = float(raw)
+    except ValueError:
+        return 0
+    return int(v) if math.isfinite(v) and v >= 0 and v == int(v) and v < 1e9 else 0
+
+
 def observation_term(tags: Dict[str, str]) -> float:
     """The offline retriever's ``observed`` node-score term (docs/executive.md, "Observations"): recently seen
     nodes up, missed ones down: ``SEEN_BONUS`` when seen and not missed since, ``-MISS_PENALTY`` per miss since."""
-    try:
-        missed = max(0, int(tags.get(MISSED_COUNT, '0') or 0))
-    except ValueError:
-        missed = 0
+    missed = missed_count(tags)
     if missed:
         return -MISS_PENALTY * min(missed, MAX_MISSES)
     return SEEN_BONUS if tags.get(LAST_SEEN) else 0.0
 
 
 def missed_items(tags: Dict[str, str]) -> List[str]:
-    """The items of a viewpoint's list that a search from it did not see (``semantic_osmAG:missed_items``)."""
-    return [x.strip() for x in (tags.get(MISSED_ITEMS) or '').split(',') if x.strip()]
+    """The items of a viewpoint's list that a search from it did not see (``semantic_osmAG:missed_items``), each
+    once, in file order."""
+    out = []  # type: List[str]
+    for x in (tags.get(MISSED_ITEMS) or '').split(','):
+        x = x.strip()
+        if x and x not in out:
+            out.append(x)
+    return out
+
+
+NOTE_ITEMS, NOTE_ITEM_CHARS = 5, 40     # the prompt names at most this many missed items, each this long at most
 
 
 def observation_note(tags: Dict[str, str]) -> str:
@@ -160,23 +183,42 @@ def observation_note(tags: Dict[str, str]) -> str:
     parts = []
     if tags.get(LAST_SEEN):
         parts.append('last seen %s' % tags[LAST_SEEN][:10])
-    try:
-        missed = max(0, int(tags.get(MISSED_COUNT, '0') or 0))
-    except ValueError:
-        missed = 0
+    missed = missed_count(tags)
     if missed:
         parts.append('missed %dx, last %s' % (missed, (tags.get(LAST_MISSED) or '?')[:10]))
-    items = missed_items(tags)
+    items = [x if len(x) <= NOTE_ITEM_CHARS else x[:NOTE_ITEM_CHARS] + '...' for x in missed_items(tags)]
     if items:
-        parts.append('not seen from here: %s, last %s' % (', '.join(items), (tags.get(LAST_MISSED) or '?')[:10]))
+        more = ' and %d more' % (len(items) - NOTE_ITEMS) if len(items) > NOTE_ITEMS else ''
+        parts.append('not seen from here: %s%s, last %s' % (', '.join(items[:NOTE_ITEMS]), more,
+                                                           (tags.get(LAST_MISSED) or '?')[:10]))
     return '; '.join(parts)
 
 
+def _singular(w: str) -> str:
+    """A word and its English plural folded to one stem (batteries, shelves, knives, benches, boxes, glasses, cups).
+    Singulars whose plural is ambiguous fold the same way: ``ie`` like ``y`` (cookie, cookies -> cooky), ``ve`` and
+    ``fe`` like ``f`` (stove, stoves -> stof; knife, knives -> knif), ``che`` like ``ch`` (niche, niches -> nich)."""
+    if len(w) <= 3:
+        return w
+    if w.endswith('ies') and len(w) > 4:
+        return w[:-3] + 'y'
+    if w.endswith('ves'):
+        return w[:-3] + 'f'
+    if w.endswith(('ches', 'shes', 'xes', 'sses', 'zzes')):
+        return w[:-2]
+    if w.endswith('ie'):
+        return w[:-2] + 'y'
+    if w.endswith(('ve', 'fe')):
+        return w[:-2] + 'f'
+    if w.endswith('che'):
+        return w[:-1]
+    if w.endswith('s') and not w.endswith('ss'):
+        return w[:-1]
+    return w
+
+
 def _words(s: str) -> List[str]:
-    out = []
-    for w in re.findall(r'[a-z0-9]+', s.lower()):
-        out.append(w[:-1] if len(w) > 3 and w.endswith('s') and not w.endswith('ss') else w)
-    return out
+    return [_singular(w) for w in re.findall(r'[a-z0-9]+', s.lower())]
 
 
 def label_words(label: str) -> List[str]:
@@ -245,7 +287,7 @@ class Observations(object):
         n, el = self._overlay_of(sid)
         if el is None:
             return False
-        count = int(_tags(el).get(MISSED_COUNT, '0') or 0) + 1
+        count = missed_count(_tags(el)) + 1
         _set_tag(el, MISSED_COUNT, str(count))
         _set_tag(el, LAST_MISSED, when or _now())
         self.dirty = True
@@ -281,6 +323,15 @@ class Observations(object):
              move_sid: str = '', when: str = '', z: Optional[float] = None) -> str:
         """The object was seen at (x, y) on ``level``: node ``move_sid`` moves there (keeping its stable id), or
         a new object node is added.  Returns the node's stable id ('' for a new node: the loader derives it)."""
+        for field, v in (('x', x), ('y', y), ('z', z if z is not None else 0.0), ('confidence', confidence)):
+            if not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError('sighting of %r: %s %r is not a finite number' % (object_name, field, v))
+        if not 0.0 <= confidence <= 1.0:
+            raise ValueError('sighting of %r: confidence %r is not in [0, 1]' % (object_name, confidence))
+        bad = [c for c in object_name + seen_by if ord(c) < 32 or ord(c) == 127]
+        if not object_name.strip() or bad:
+            raise ValueError('sighting: object name %r (seen by %r) is empty or has control characters'
+                             % (object_name, seen_by))
         when = when or _now()
         lat, lon = LocalTangentPlane(self.merged.origin_lat, self.merged.origin_lon).inverse(x, y)
         area = self.merged.area_at((x, y), level or None)
@@ -323,16 +374,20 @@ class Observations(object):
             if cur != self.read_hash:
                 return 'observations file %s changed since it was read: not overwritten' % self.path
             data = tree_to_bytes(self.tree)
-            parse_osm_bytes(data, self.path)        # never write what cannot be read back
+            # never write what cannot be read back, or what the map does not load with (a sighting far outside it)
+            merged = _merged(self.map_path, parse_osm_bytes(data, self.path), data)
             d = os.path.dirname(os.path.abspath(self.path))
             if not os.path.isdir(d):
                 os.makedirs(d)
             if os.path.exists(self.path):
                 _keep_revision(self.path)
             write_atomic(self.path, data)
-        except (OSError, MapError) as exc:
-            return 'cannot write observations file %s: %s' % (self.path, getattr(exc, 'strerror', None) or exc)
-        self.reload()
+        except MapError as exc:
+            return 'observations not written to %s: the map would not load with them: %s' % (self.path, exc)
+        except OSError as exc:
+            return 'cannot write observations file %s: %s' % (exc.filename or self.path, exc.strerror or exc)
+        self.tree, self.read_hash = parse_osm_bytes(data, self.path), hashlib.sha256(data).hexdigest()
+        self.merged, self.dirty = merged, False
         return ''
 
 
