@@ -486,3 +486,19 @@ def test_transit_kinds_trust_the_usage_tag_then_the_room_type():
     assert kinds[lab.sid] == 'corridor'                 # no usage tag: the room type decides
     assert kinds[corridor] == 'corridor'                # a usage tag wins over the room type
     assert dict((k, v) for k, v in kinds.items() if k != lab.sid) == tagged    # the library is no transit area
+
+
+def test_usage_tags_are_read_as_the_room_typing_reads_them_and_levels_compare_as_levels():
+    from osmag_llm.executive.local import sweep_nodes, transit_kinds
+    from osmag_llm.map import load_map
+    m = load_map(DEMO)
+    names = {'stairs': 'Stairs', 'elevator': 'lift', '1F corridor': 'Corridor', '2F corridor': 'corridor;stairs'}
+    for a in m.areas.values():
+        if a.name in names:
+            a.usage = names[a.name]
+    kinds = transit_kinds(m, {})
+    assert sorted(m.area_by_sid(s).name for s in kinds) == sorted(names)
+    probs = dict((a.sid, 0.5) for a in m.areas.values() if a.sid)
+    swept = [n.room_name for n, _ in sweep_nodes(m, probs, [], robot_level='1.0', this_level_only=True)]
+    assert swept == [n.room_name for n, _ in sweep_nodes(m, probs, [], robot_level='1', this_level_only=True)]
+    assert 'kitchen' in swept and 'stairs' not in swept and 'elevator' not in swept and 'office 201' not in swept

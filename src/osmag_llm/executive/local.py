@@ -7,8 +7,11 @@ evaluators and by ``search_executive`` for the sweep.
   sweep's room nodes: rooms not searched, most probable first, structure areas and outside left out;
   :func:`drop_transit` leaves out the corridors, stairs and elevators (:func:`transit_kinds`).
 """
+import functools
 import inspect
 from typing import Dict, List, Optional, Sequence, Tuple
+
+from osmag_llm.map.levels import on_level
 
 from . import types as t
 from .interfaces import RetrieveRequest, Retriever, drop_excluded, first_rooms
@@ -17,12 +20,22 @@ CONNECTORS = ('stairs', 'elevator')     # areas the sweep never searches (level 
 TRANSIT = ('corridor',) + CONNECTORS    # areas the robot passes through (corridors: swept only when asked)
 
 
+@functools.lru_cache(maxsize=1024)
+def usage_kind(usage: str) -> str:
+    """The room type an ``osmAG:area_usage`` tag names, as the room typing reads it (``Stairs``, ``lift``,
+    ``meeting_room``); '' when it names none."""
+    if not usage:
+        return ''
+    from osmag_llm.retrieval.room_typing import named_type
+    return named_type(usage, '') or ''
+
+
 def transit_kinds(osm_map, room_types: Dict[str, str]) -> Dict[str, str]:
-    """``{area stable id: kind}`` of the areas that are a corridor, stairs or an elevator: by the usage tag when the
-    area has one, else by its most likely room type (``room_types``, e.g. ``room_typing.most_likely_types``)."""
+    """``{area stable id: kind}`` of the areas that are a corridor, stairs or an elevator: by the usage tag when it
+    names a room type, else by the area's most likely room type (``room_types``, ``room_typing.most_likely_types``)."""
     out = {}
     for a in osm_map.areas.values():
-        kind = a.usage if a.usage else room_types.get(a.sid, '')
+        kind = usage_kind(a.usage) or room_types.get(a.sid, '')
         if a.sid and kind in TRANSIT:
             out[a.sid] = kind
     return out
@@ -65,11 +78,9 @@ def sweep_nodes(osm_map, probabilities: Dict[str, float], searched_room_ids: Seq
     out = []
     for a in osm_map.areas.values():
         if not a.sid or a.sid in searched or a.is_structure or a.area_type == 'outside' or len(a.polygon) < 3 \
-                or a.usage in CONNECTORS:
+                or a.sid not in probabilities or usage_kind(a.usage) in CONNECTORS:
             continue
-        if a.sid not in probabilities:
-            continue
-        here = not robot_level or robot_level in a.levels
+        here = not robot_level or on_level(a.levels, robot_level)
         if this_level_only and not here:
             continue
         out.append((0 if here else 1, -float(probabilities[a.sid]), a))
