@@ -114,4 +114,37 @@ TEST(Observations, BadOverlaysAreRefusedNamingTheFile)
   std::remove(broken.c_str());
 }
 
+TEST(Observations, OnlyObjectsAndViewpointsOfTheMapCanBeReplaced)
+{
+  // -1001 is a vertex of the building's outline, -1000 the root node: replacing them would move the geometry
+  for (const char* id : { "-1001", "-1000" })
+  {
+    const std::string vertex = writeTemp("obs_vertex.osm", std::string("<osm>\n<node id='") + id +
+                                                               "' lat='31.1797' lon='121.5912'/>\n</osm>");
+    try
+    {
+      osmag::loadMapWithObservations(OSMAG_DEMO_MAP, vertex);
+      FAIL() << "an observation replaced map node " << id;
+    }
+    catch (const osmag::MapError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("is no object or viewpoint"), std::string::npos) << e.what();
+      EXPECT_EQ(e.file(), vertex);
+      EXPECT_EQ(e.line(), 2);
+    }
+    std::remove(vertex.c_str());
+  }
+  // a comment or a processing instruction in the file is no error (the Python model the same)
+  const std::string commented = writeTemp("obs_commented.osm",
+                                          "<osm><!-- a note --><?pi x?><node id='-99999' lat='31.17959' "
+                                          "lon='121.5911'><tag k='semantic_osmAG:object_name' v='mug'/>"
+                                          "<tag k='level' v='1'/></node></osm>");
+  const osmag::Map m = osmag::loadMapWithObservations(OSMAG_DEMO_MAP, commented);
+  bool mug = false;
+  for (const auto& n : m.semanticNodes())
+    mug = mug || n.label == "mug";
+  EXPECT_TRUE(mug);
+  std::remove(commented.c_str());
+}
+
 }  // namespace

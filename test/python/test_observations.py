@@ -375,3 +375,21 @@ def test_the_note_of_missed_items_is_bounded():
     assert O.missed_items(tags)[:2] == ['mug', 'item 0'] and len(O.missed_items(tags)) == 52
     note = O.observation_note(tags)
     assert note == 'not seen from here: mug, item 0, item 1, item 2, item 3 and 47 more, last 2026-12-25', note
+
+
+def test_only_objects_and_viewpoints_of_the_map_can_be_replaced_and_comments_are_kept(files, tmp_path):
+    """An overlay node with the id of an area vertex or of the root would move the map's geometry: refused, naming
+    the observations file and its line (the C++ model the same: test_map_observations.cpp).  A comment or a
+    processing instruction in the file is no error."""
+    mp, _ = files
+    for nid in ('-1001', '-1000'):
+        op = tmp_path / ('vertex%s.osm' % nid)
+        op.write_text("<osm>\n<node id='%s' lat='31.1797' lon='121.5912'/>\n</osm>\n" % nid)
+        with pytest.raises(MapError, match='is no object or viewpoint') as e:
+            O.load_map_with_observations(mp, str(op))
+        assert str(op) in str(e.value) and ':2:' in str(e.value), str(e.value)
+    op = tmp_path / 'commented.osm'
+    op.write_text("<osm><!-- a note --><?pi x?><node id='-99999' lat='31.17959' lon='121.5911'>"
+                  "<tag k='semantic_osmAG:object_name' v='mug'/><tag k='level' v='1'/></node></osm>")
+    m = O.load_map_with_observations(mp, str(op))
+    assert 'mug' in [n.label for n in m.semantic_nodes.values()]

@@ -71,6 +71,18 @@ void writeElement(std::ostringstream& os, const detail::XmlDoc& doc, const detai
   os << "</" << name << ">\n";
 }
 
+/// True for a map <node> that is an object or a viewpoint (what an observation may replace).
+bool isSemanticNode(const detail::XmlDoc& doc, const detail::XmlElem& node)
+{
+  for (const detail::XmlElem& t : doc.children(node))
+  {
+    const detail::StrRef* k = t.name.is("tag") ? doc.get(t, "k") : nullptr;
+    if (k != nullptr && (k->is("semantic_osmAG:object_name") || k->is("semantic_osmAG:observed_object")))
+      return true;
+  }
+  return false;
+}
+
 /// A child of the merged root: an element of the map's or of the observations' document.
 struct Child
 {
@@ -114,6 +126,9 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
     auto it = by_id.find(id);
     if (it != by_id.end())
     {
+      if (!isSemanticNode(*children[it->second].doc, *children[it->second].el))
+        throw MapError("node " + id + " of the map is no object or viewpoint (an area vertex or the root): an "
+                       "observation may replace only those", obs_path, n.line, "<node id=" + id + ">");
       children[it->second] = Child{ &obs, &n };
       continue;
     }

@@ -82,22 +82,35 @@ def read_observations(path: str) -> Tuple[object, bytes]:
     if tree.getroot().tag != 'osm':
         raise MapError('not an observations file (root <%s>, expected <osm>)' % tree.getroot().tag, path)
     for el in tree.getroot():
+        if not isinstance(el.tag, str):         # a comment or processing instruction: kept, not read
+            continue
         if el.tag != 'node' or not el.get('id'):
             raise MapError('an observations file holds only <node id=...> elements', path, el.sourceline,
                            '<%s>' % el.tag)
     return tree, data
 
 
-def merge_tree(map_tree, obs_tree) -> int:
+def _semantic(el) -> bool:
+    """A map ``<node>`` that is an object or a viewpoint (what an observation may replace)."""
+    return any(t.get('k') in (K.OBJECT_NAME, K.OBSERVED_OBJECT) for t in el.findall('tag'))
+
+
+def merge_tree(map_tree, obs_tree, obs_path: str = '') -> int:
     """Merge the overlay into the map's lxml tree in place: replace nodes by id, append new ones (after the last
-    node, so ways stay after nodes).  Returns how many observation nodes were merged."""
+    node, so ways stay after nodes).  Returns how many observation nodes were merged.  MapError (naming
+    ``obs_path``) for a node that would replace one of the map that is no object or viewpoint: an area's vertex or
+    the root would move the map's geometry."""
     root = map_tree.getroot()
     by_id = dict((el.get('id'), el) for el in root.findall('node'))
     n = 0
     for el in obs_tree.getroot().findall('node'):
+        old = by_id.get(el.get('id'))
+        if old is not None and not _semantic(old):
+            raise MapError('node %s of the map is no object or viewpoint (an area vertex or the root): an '
+                           'observation may replace only those' % el.get('id'), obs_path, el.sourceline,
+                           '<node id=%s>' % el.get('id'))
         new = etree.fromstring(etree.tostring(el))
         new.tail = '\n  '
-        old = by_id.get(el.get('id'))
         if old is not None:
             old.getparent().replace(old, new)
         else:
@@ -115,13 +128,13 @@ def load_map_with_observations(map_path: str, obs_path: str = ''):
     if not obs_path or not os.path.exists(obs_path):
         return load_map(map_path)
     otree, odata = read_observations(obs_path)
-    return _merged(map_path, otree, odata)
+    return _merged(map_path, otree, odata, obs_path)
 
 
-def _merged(map_path: str, otree, odata: bytes):
+def _merged(map_path: str, otree, odata: bytes, obs_path: str = ''):
     from .loader import build_map
     tree, data = read_osm_file(map_path)
-    merge_tree(tree, otree)
+    merge_tree(tree, otree, obs_path)
     return build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
 
 
@@ -375,7 +388,7 @@ class Observations(object):
                 return 'observations file %s changed since it was read: not overwritten' % self.path
             data = tree_to_bytes(self.tree)
             # never write what cannot be read back, or what the map does not load with (a sighting far outside it)
-            merged = _merged(self.map_path, parse_osm_bytes(data, self.path), data)
+            merged = _merged(self.map_path, parse_osm_bytes(data, self.path), data, self.path)
             d = os.path.dirname(os.path.abspath(self.path))
             if not os.path.isdir(d):
                 os.makedirs(d)
