@@ -2,8 +2,9 @@
 
 The map file is never rewritten by the robot.  The observations file is an OSM XML overlay of semantic nodes:
 
-* a ``<node>`` whose ``id`` is a node of the map **replaces** that node (a miss at it, or the object found
-  elsewhere: the node moved).  It carries every tag of the node it replaces, ``semantic_osmAG:id`` pinned to the
+* a ``<node>`` whose ``id`` is an object or viewpoint node of the map **replaces** that node (a miss at it, or the
+  object found elsewhere: the node moved); the id of any other node of the map (an area vertex, the root) is
+  refused.  It carries every tag of the node it replaces, ``semantic_osmAG:id`` pinned to the
   node's stable id (so a moved node keeps it), and the observation keys below;
 * a ``<node>`` with an id the map does not have is a **new** object node (seen where the map had none).
 
