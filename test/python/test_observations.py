@@ -393,3 +393,18 @@ def test_only_objects_and_viewpoints_of_the_map_can_be_replaced_and_comments_are
                   "<tag k='semantic_osmAG:object_name' v='mug'/><tag k='level' v='1'/></node></osm>")
     m = O.load_map_with_observations(mp, str(op))
     assert 'mug' in [n.label for n in m.semantic_nodes.values()]
+
+
+def test_a_symlinked_observations_file_is_written_through_the_link(files, tmp_path):
+    mp, _ = files
+    target = tmp_path / 'real.observations.osm'
+    link = tmp_path / 'link.observations.osm'
+    target.write_bytes(O.EMPTY)
+    os.symlink(str(target), str(link))
+    ob = O.Observations(mp, str(link))
+    assert ob.missed(KETTLE) and ob.write() == ''
+    assert os.path.islink(str(link)) and O.MISSED_COUNT.encode() in target.read_bytes()
+    to_map = tmp_path / 'to_map.osm'
+    os.symlink(mp, str(to_map))
+    with pytest.raises(ValueError, match='must not be the map itself'):
+        O.Observations(mp, str(to_map))

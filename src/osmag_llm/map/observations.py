@@ -254,7 +254,7 @@ class Observations(object):
     """The observations of one map, read once; ``seen`` / ``missed`` edit it in memory, :meth:`write` stores it."""
 
     def __init__(self, map_path: str, obs_path: str):
-        if os.path.abspath(obs_path) == os.path.abspath(map_path):
+        if os.path.realpath(obs_path) == os.path.realpath(map_path):
             raise ValueError('the observations file must not be the map itself: %s' % obs_path)
         self.map_path, self.path = map_path, obs_path
         from .loader import load_map
@@ -395,7 +395,7 @@ class Observations(object):
                 os.makedirs(d)
             if os.path.exists(self.path):
                 _keep_revision(self.path)
-            write_atomic(self.path, data)
+            write_atomic(os.path.realpath(self.path), data)     # a symlinked file: its target, the link stays
         except MapError as exc:
             return 'observations not written to %s: the map would not load with them: %s' % (self.path, exc)
         except OSError as exc:
