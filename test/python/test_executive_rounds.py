@@ -502,3 +502,32 @@ def test_usage_tags_are_read_as_the_room_typing_reads_them_and_levels_compare_as
     swept = [n.room_name for n, _ in sweep_nodes(m, probs, [], robot_level='1.0', this_level_only=True)]
     assert swept == [n.room_name for n, _ in sweep_nodes(m, probs, [], robot_level='1', this_level_only=True)]
     assert 'kitchen' in swept and 'stairs' not in swept and 'elevator' not in swept and 'office 201' not in swept
+
+
+def test_a_moved_object_goes_to_the_sweep_once_every_map_node_of_it_was_searched():
+    """The map's only cup holders (r2's two nodes) were searched in round 1 without it: the object moved, and a
+    retrieval round on the map has nothing more to say, so the sweep comes next.  Another cup holder in the map
+    not searched yet, or the switch off: round 2 is a retrieval round as before."""
+    from types import SimpleNamespace
+
+    class MapRank(RankRetriever):       # a map of semantic nodes only: no rooms to type
+        def transit_rooms(self):
+            return {}
+
+        def twins(self, *args, **kw):
+            return []
+
+    def search(map_nodes, **cfg):
+        b = Building(object_room='r9')
+        rt = MapRank(b, ['r2', 'r3', 'r4', 'r5', 'r6', 'r7', 'r8'])
+        rt.map = SimpleNamespace(area_by_sid=lambda sid: None, semantic_nodes=dict(
+            (sid, SimpleNamespace(kind='object', label='cup holder', observed=['cup holder'])) for sid in map_nodes))
+        ex = SearchExecutive(rt, Approach(), LineNav(b), RoomDetector(b), ExecutiveConfig(budget_rooms=15, **cfg),
+                             odometer=lambda: b.odo, current_level=lambda: b.level, clock=lambda: b.now)
+        return ex.run('find the cup holder'), rt
+    res, rt = search(['r2.n1', 'r2.n2'])
+    assert res.found and res.node.room_id == 'r9' and len(rt.requests) == 1
+    assert [r.source for r in res.rounds] == ['retrieval', 'sweep']
+    for nodes, cfg in ((['r2.n1', 'r2.n2', 'r12.n1'], {}), (['r2.n1', 'r2.n2'], {'sweep_moved_early': False})):
+        res, rt = search(nodes, **cfg)
+        assert len(rt.requests) == 2 and [r.source for r in res.rounds][:2] == ['retrieval', 'retrieval'], cfg

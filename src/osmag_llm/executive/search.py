@@ -25,7 +25,7 @@ from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, N
                          RetrieveRequest, Retriever, SystemCheck)
 from .local import drop_transit
 from .ordering import CostOrder, group_rooms
-from .search_state import SearchState, Stop, last_message, map_node_missed
+from .search_state import SearchState, Stop, last_message, map_exhausted, map_node_missed
 from .twins import with_twins
 
 log = logging.getLogger('osmag_llm.executive')
@@ -240,8 +240,9 @@ class SearchExecutive(object):
             new, room_p = self._with_twins(new, res.object_name, query, st)
             if self._search_round(rd, new, res, stop, st, room_p):
                 return
-            if cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes:
-                break
+            if cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes or cfg.sweep and cfg.sweep_moved_early and \
+                    map_exhausted(self.retriever.map, res.visits, res.object_name):
+                break                   # (a moved object, every map node of it searched: on to the sweep)
         if cfg.sweep and not (cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes) and \
                 not st.budget_spent(self.cfg):
             self._check(stop, 'the sweep')

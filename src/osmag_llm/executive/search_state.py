@@ -58,15 +58,27 @@ def last_message(visits: List[t.Visit], *statuses) -> str:
     return msgs[-1] if msgs else '-'
 
 
-def map_node_missed(visits: List[t.Visit], object_name: str) -> bool:
-    """True when a node of the map that is the object (an object node, or a viewpoint listing it; its label at
-    least as specific: an "electric kettle" for "kettle", not a "microphone" for "podium microphone") was searched
-    without seeing it: the object was mapped and has moved."""
+def _is_the_object(items, object_name: str) -> bool:
+    """One of ``items`` (a node's label or a viewpoint's list) is the object: its label names it and is at least as
+    specific ("electric kettle" for "kettle", not "microphone" for "podium microphone")."""
     want = set(label_words(object_name))
-    for v in visits:
-        if v.status != t.SEARCHED or v.node.kind not in ('object', 'viewpoint'):
-            continue
-        items = [v.node.label] if v.node.kind == 'object' else v.node.label.split(',')
-        if any(names_object(x.strip(), object_name) and want <= set(label_words(x)) for x in items):
-            return True
-    return False
+    return any(names_object(x.strip(), object_name) and want <= set(label_words(x)) for x in items)
+
+
+def map_node_missed(visits: List[t.Visit], object_name: str) -> bool:
+    """True when a node of the map that is the object (an object node, or a viewpoint listing it) was searched
+    without seeing it: the object was mapped and has moved."""
+    return any(v.status == t.SEARCHED and v.node.kind in ('object', 'viewpoint') and
+               _is_the_object([v.node.label] if v.node.kind == 'object' else v.node.label.split(','), object_name)
+               for v in visits)
+
+
+def map_exhausted(osm_map, visits: List[t.Visit], object_name: str) -> bool:
+    """True when the map has nodes that are the object and every one of them was searched without seeing it: the
+    object moved, and the map (and a retrieval round on it) has nothing more to say where it is."""
+    if osm_map is None:
+        return False
+    mine = set(sid for sid, n in osm_map.semantic_nodes.items()
+               if n.kind in ('object', 'viewpoint') and _is_the_object([n.label] if n.kind == 'object' else
+                                                                       n.observed, object_name))
+    return bool(mine) and mine <= set(v.node.node_id for v in visits if v.status == t.SEARCHED)
