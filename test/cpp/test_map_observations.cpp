@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "osmag_llm/map/observations.h"
 #include "osmag_llm/osmag_map.h"
@@ -145,6 +146,50 @@ TEST(Observations, OnlyObjectsAndViewpointsOfTheMapCanBeReplaced)
     mug = mug || n.label == "mug";
   EXPECT_TRUE(mug);
   std::remove(commented.c_str());
+}
+
+TEST(Observations, ErrorsAndWarningsNameTheirOwnFileAndLine)
+{
+  // an observation node's bad latitude: the observations file and its line (not the merged text's)
+  const std::string head = "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n\n";
+  const std::string tail = "    <tag k='semantic_osmAG:object_name' v='cup'/>\n  </node>\n</osm>\n";
+  const std::string bad = writeTemp("obs_bad_lat.osm", head + "  <node id='-999999' lat='abc' lon='121.59'>\n" + tail);
+  try
+  {
+    osmag::loadMapWithObservations(OSMAG_DEMO_MAP, bad);
+    FAIL() << "lat 'abc' was accepted";
+  }
+  catch (const osmag::MapError& e)
+  {
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(std::string(e.what()), bad + ":4: node -999999: lat 'abc' is not a number");
+  }
+  // a node far outside the building: its warnings name the observations file and line; the map's own warnings
+  // and elements keep the map's lines
+  const osmag::Map base = osmag::loadMap(OSMAG_DEMO_MAP);
+  char node[160];
+  std::snprintf(node, sizeof(node), "  <node id='-999999' lat='%.8f' lon='%.8f'>\n", base.frame().originLat() + 0.01,
+                base.frame().originLon() + 0.01);
+  const std::string far = writeTemp("obs_far.osm", head + node + tail);
+  const osmag::Map m = osmag::loadMapWithObservations(OSMAG_DEMO_MAP, far);
+  std::vector<std::string> mine, others, expected;
+  for (const osmag::MapWarning& w : m.warnings())
+    (w.element.find("node -999999") != std::string::npos ? mine : others).push_back(w.str());
+  for (const osmag::MapWarning& w : base.warnings())
+    expected.push_back(w.str());
+  ASSERT_FALSE(mine.empty());
+  for (const std::string& w : mine)
+    EXPECT_EQ(w.rfind(far + ":4: node -999999", 0), 0u) << w;
+  EXPECT_EQ(others, expected);
+  ASSERT_EQ(m.areas().size(), base.areas().size());
+  for (size_t i = 0; i < base.areas().size(); ++i)
+    EXPECT_EQ(m.areas()[i].line, base.areas()[i].line) << base.areas()[i].id;
+  const osmag::SemanticNode* kettle = m.semanticBySid("ocf410c");
+  ASSERT_NE(kettle, nullptr);
+  EXPECT_EQ(kettle->line, base.semanticBySid("ocf410c")->line);
+  std::remove(bad.c_str());
+  std::remove(far.c_str());
 }
 
 }  // namespace

@@ -408,3 +408,78 @@ def test_a_symlinked_observations_file_is_written_through_the_link(files, tmp_pa
     os.symlink(mp, str(to_map))
     with pytest.raises(ValueError, match='must not be the map itself'):
         O.Observations(mp, str(to_map))
+
+
+BAD_OVERLAY = """<?xml version='1.0' encoding='UTF-8'?>
+<osm version='0.6'>
+
+  <node id='-999999' lat='abc' lon='121.59'>
+    <tag k='semantic_osmAG:object_name' v='cup'/>
+  </node>
+</osm>
+"""
+
+
+def test_errors_and_warnings_of_observation_nodes_name_the_observations_file_and_line(files):
+    """An observation node's bad value is an error at its own line of the observations file (it was the map's line
+    1); a warning about an observation node names the file and line in its element; the map's own warnings keep
+    the map's lines."""
+    mp, op = files
+    os.makedirs(os.path.dirname(op))
+    with open(op, 'w') as f:
+        f.write(BAD_OVERLAY)
+    with pytest.raises(MapError) as e:
+        O.load_map_with_observations(mp, op)
+    assert (e.value.path, e.value.line, e.value.element) == (op, 4, 'node -999999'), str(e.value)
+    assert str(e.value) == "%s:4: node -999999: lat 'abc' is not a number" % op
+    m = load_map(mp)
+    lat, lon = m.origin_lat + 0.01, m.origin_lon + 0.01          # about a kilometre outside the building
+    with open(op, 'w') as f:
+        f.write(BAD_OVERLAY.replace("lat='abc' lon='121.59'", "lat='%.8f' lon='%.8f'" % (lat, lon)))
+    merged = O.load_map_with_observations(mp, op)
+    mine = [str(w) for w in merged.warnings if 'node -999999' in w.element]
+    assert mine and all(s.startswith('%s:4: node -999999' % op) for s in mine), mine
+    assert [str(w) for w in merged.warnings if 'node -999999' not in w.element] == [str(w) for w in m.warnings]
+
+
+def test_a_sighting_on_a_level_the_map_lacks_is_refused_and_the_miss_is_kept(files):
+    mp, op = files
+    m = load_map(mp)
+    k = m.semantic_nodes[KETTLE]
+    stale = ResponseNode(m.areas[k.room].sid, 'kitchen', '1', KETTLE, 'object', 'kettle', k.x, k.y)
+    rec = ObservationRecorder(mp, op, 0.5, 'exec')
+    rec.missed(stale, 'kettle')
+    rec.seen(stale, 'kettle', (k.x, k.y, 0.9), '7', 0.9)
+    assert 'sighting not recorded' in rec.last_note and "level '7' is not a level of the map" in rec.last_note
+    assert rec.commit() == ''
+    n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert n.tags[O.MISSED_COUNT] == '1' and n.level == '1' and n.room == k.room
+    with pytest.raises(ValueError, match="level '7' is not a level of the map"):
+        O.Observations(mp, op).seen('kettle', k.x, k.y, '7', 0.9, 'exec')
+    assert O.unknown_level(m, '1.0') == '' and O.unknown_level(m, '') == ''
+
+
+def test_a_revert_that_cannot_be_written_keeps_no_extra_revision(files, monkeypatch, capsys):
+    """The observations directory read-only (a write of the file itself fails): the current version stays, no
+    revision of it is added, and ``osmag history --revert`` says so in one line (no bare errno)."""
+    import argparse
+    import errno
+    from osmag_llm.executive import history_cli
+    mp, op = files
+    ob = O.Observations(mp, op)
+    for _ in range(2):
+        ob.missed(KETTLE)
+        assert ob.write() == ''
+    before, revs = open(op, 'rb').read(), O.revisions(op)
+    real = O.write_atomic
+
+    def read_only(path, data):
+        if os.path.dirname(path) == os.path.dirname(op):
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), path)
+        return real(path, data)
+    monkeypatch.setattr(O, 'write_atomic', read_only)
+    rc = history_cli.cmd_history(argparse.Namespace(map=mp, observations=op, revert=1))
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count('\n') == 1 and 'cannot revert' in err and 'Read-only file system' in err, err
+    assert '[Errno' not in err and 'the current version is unchanged' in err
+    assert open(op, 'rb').read() == before and O.revisions(op) == revs

@@ -6,9 +6,11 @@
 #ifndef OSMAG_LLM_MAP_MODEL_H
 #define OSMAG_LLM_MAP_MODEL_H
 
+#include <functional>
 #include <map>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "osmag_llm/map/errors.h"
@@ -195,6 +197,10 @@ public:
   const RefStats& refStats() const { return ref_stats_; }
   /// Counts per warning code.
   std::map<std::string, int> warningCodes() const;
+  /// For a map built from a text made of two files (the observations overlay, observations.cpp): every element's
+  /// and warning's line becomes `where(line)`'s line in its own file (0: unknown); a warning about an element of
+  /// the second file (`where(line).second`) names that file and line in its element ("obs.osm:4: node -12").
+  void relocateLines(const std::function<std::pair<int, bool>(int)>& where, const std::string& second_file);
 
   // ---- lookups by id (nullptr / -1 when absent) ----
   const Node* node(const std::string& id) const;

@@ -7,6 +7,7 @@
 #define OSMAG_LLM_MAP_OBSERVATIONS_H
 
 #include <string>
+#include <vector>
 
 #include "osmag_llm/map/loader.h"
 #include "osmag_llm/map/model.h"
@@ -15,14 +16,25 @@ namespace osmag
 {
 
 /// The map merged with the observations file (`obs_path` "" or absent: the map alone).  Throws MapError naming
-/// the file for unusable input (an observations file may hold only <node id=...> elements).  Warnings and error
-/// lines of the merged map refer to the merged document.
+/// the file for unusable input (an observations file may hold only <node id=...> elements).  Errors, warnings and
+/// element lines name each element's own file and line: an observation node's bad latitude is
+/// "obs.osm:4: node -12: lat 'abc' is not a number"; a warning about it names "obs.osm:7" in its element.
 Map loadMapWithObservations(const std::string& map_path, const std::string& obs_path,
                             const LoadOptions& options = LoadOptions());
 
-/// The merged OSM XML text (map + overlay); `map_path` / `obs_path` name the inputs in messages.
+/// Where a line of the merged text came from: an element of the observations file (`second`) or of the map, and
+/// its line there (0: none, e.g. the XML declaration).
+struct MergedLine
+{
+  bool second = false;
+  int line = 0;
+};
+
+/// The merged OSM XML text (map + overlay); `map_path` / `obs_path` name the inputs in messages; `lines` (when
+/// given) gets the origin of each line of the text, in order.
 std::string mergeObservationsXml(const std::string& map_xml, const std::string& obs_xml,
-                                 const std::string& map_path = "<map>", const std::string& obs_path = "<observations>");
+                                 const std::string& map_path = "<map>", const std::string& obs_path = "<observations>",
+                                 std::vector<MergedLine>* lines = nullptr);
 
 }  // namespace osmag
 

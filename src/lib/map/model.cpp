@@ -121,6 +121,34 @@ std::map<std::string, int> Map::warningCodes() const
   return out;
 }
 
+void Map::relocateLines(const std::function<std::pair<int, bool>(int)>& where, const std::string& second_file)
+{
+  auto line = [&](int& l) { l = l > 0 ? where(l).first : 0; };
+  for (Node& n : nodes_)
+    line(n.line);
+  for (Area& a : areas_)
+    line(a.line);
+  for (Passage& p : passages_)
+    line(p.line);
+  for (Furniture& f : furniture_)
+    line(f.line);
+  for (SemanticNode& s : semantic_)
+    line(s.line);
+  for (MapWarning& w : warnings_)
+  {
+    if (w.line <= 0)
+      continue;
+    const std::pair<int, bool> o = where(w.line);
+    if (o.second)
+    {
+      w.element = second_file + (o.first > 0 ? ":" + std::to_string(o.first) : std::string()) + ": " + w.element;
+      w.line = 0;
+    }
+    else
+      w.line = o.first;
+  }
+}
+
 const Node* Map::node(const std::string& id) const
 {
   const int i = node_index_.find(id,

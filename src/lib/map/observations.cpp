@@ -57,9 +57,14 @@ std::string writeStartTag(std::ostringstream& os, const detail::XmlDoc& doc, con
   return name;
 }
 
-void writeElement(std::ostringstream& os, const detail::XmlDoc& doc, const detail::XmlElem& e, const std::string& path)
+/// Writes an element, one line per start and end tag (values with line breaks are escaped), and appends each line's
+/// origin (`second`: the element is the observations'; its line there) to `lines` when given.
+void writeElement(std::ostringstream& os, const detail::XmlDoc& doc, const detail::XmlElem& e, const std::string& path,
+                  bool second, std::vector<MergedLine>* lines)
 {
   const std::string name = writeStartTag(os, doc, e, path);
+  if (lines)
+    lines->push_back(MergedLine{ second, e.line });
   if (e.first_child < 0)
   {
     os << "/>\n";
@@ -67,8 +72,10 @@ void writeElement(std::ostringstream& os, const detail::XmlDoc& doc, const detai
   }
   os << ">\n";
   for (const detail::XmlElem& c : doc.children(e))
-    writeElement(os, doc, c, path);
+    writeElement(os, doc, c, path, second, lines);
   os << "</" << name << ">\n";
+  if (lines)
+    lines->push_back(MergedLine{ second, e.line });
 }
 
 /// True for a map <node> that is an object or a viewpoint (what an observation may replace).
@@ -93,8 +100,10 @@ struct Child
 }  // namespace
 
 std::string mergeObservationsXml(const std::string& map_xml, const std::string& obs_xml, const std::string& map_path,
-                                 const std::string& obs_path)
+                                 const std::string& obs_path, std::vector<MergedLine>* lines)
 {
+  if (lines)
+    lines->clear();
   const detail::XmlDoc map_doc = detail::parseXml(map_xml, map_path);
   const detail::XmlDoc obs = detail::parseXml(obs_xml, obs_path);
   if (!obs.root().name.is("osm"))
@@ -142,8 +151,12 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
   }
   std::ostringstream os;
   os << "<?xml version='1.0' encoding='UTF-8'?>\n";
+  if (lines)
+    lines->push_back(MergedLine{ false, 0 });
   // the root as writeElement writes it, with the merged children
   const std::string name = writeStartTag(os, map_doc, root, map_path);
+  if (lines)
+    lines->push_back(MergedLine{ false, root.line });
   if (children.empty())
   {
     os << "/>\n";
@@ -152,8 +165,10 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
   {
     os << ">\n";
     for (const Child& c : children)
-      writeElement(os, *c.doc, *c.el, map_path);
+      writeElement(os, *c.doc, *c.el, map_path, c.doc == &obs, lines);
     os << "</" << name << ">\n";
+    if (lines)
+      lines->push_back(MergedLine{ false, root.line });
   }
   return os.str();
 }
@@ -165,7 +180,27 @@ Map loadMapWithObservations(const std::string& map_path, const std::string& obs_
     return loadMap(map_path, options);
   const std::string map_xml = detail::readFileLimited(map_path, options.max_bytes);
   const std::string obs_xml = detail::readFileLimited(obs_path, options.max_bytes);
-  return loadMapFromString(mergeObservationsXml(map_xml, obs_xml, map_path, obs_path), map_path);
+  std::vector<MergedLine> lines;
+  const std::string merged = mergeObservationsXml(map_xml, obs_xml, map_path, obs_path, &lines);
+  // a line of the merged text -> its line in its own file, and whether that file is the observations
+  auto where = [&lines](int line) {
+    return line > 0 && static_cast<size_t>(line) <= lines.size() ?
+               std::make_pair(lines[static_cast<size_t>(line) - 1].line, lines[static_cast<size_t>(line) - 1].second) :
+               std::make_pair(0, false);
+  };
+  try
+  {
+    Map m = loadMapFromString(merged, map_path);
+    m.relocateLines(where, obs_path);
+    return m;
+  }
+  catch (const MapError& e)
+  {
+    if (e.line() <= 0)
+      throw;
+    const std::pair<int, bool> o = where(e.line());
+    throw MapError(e.message(), o.second ? obs_path : map_path, o.first, e.element());
+  }
 }
 
 }  // namespace osmag

@@ -25,7 +25,12 @@ def cmd_history(args) -> int:
     from ..map.observations import list_observations, load_map_with_observations, revert, revisions
     obs = args.observations or default_observations(args.map)
     if args.revert is not None:
-        src = revert(obs, args.revert)
+        try:
+            src = revert(obs, args.revert)
+        except OSError as exc:
+            sys.stderr.write('osmag history: error: cannot revert %s to revision %d: %s: %s (the current version '
+                             'is unchanged)\n' % (obs, args.revert, exc.filename or obs, exc.strerror or exc))
+            return 1
         print('reverted %s to revision %d (%s)' % (obs, args.revert, src))
         return 0
     m = load_map_with_observations(args.map, obs)

@@ -16,7 +16,7 @@ import logging
 import math
 from typing import Callable, List, Optional, Tuple
 
-from osmag_llm.map.observations import Observations, map_version, names_object
+from osmag_llm.map.observations import Observations, map_version, names_object, unknown_level
 
 from .interfaces import ObservationSink
 
@@ -75,6 +75,11 @@ class ObservationRecorder(ObservationSink):
             self.last_note = 'sighting not recorded: %s' % bad
             log.warning('executive: %s', self.last_note)
             return
+        bad = unknown_level(self.obs.merged, _sighting_level(node, level))
+        if bad:
+            self.last_note = 'sighting not recorded: %s' % bad
+            log.warning('executive: %s', self.last_note)
+            return
         if confidence < self.min_confidence:
             self.last_note = 'seen with confidence %.2f < record_min_confidence %.2f: not recorded' % (
                 confidence, self.min_confidence)
@@ -109,8 +114,7 @@ class ObservationRecorder(ObservationSink):
                     pos = self.to_map(frame or node.frame_id, pos)
                 if pos is None:
                     raise ValueError('no transform of the detection into the map frame')
-                lv = level or (node.levels()[0] if node.levels() else '')
-                self.obs.seen(obj, pos[0], pos[1], lv, conf, self.observer, move_sid=move, z=pos[2])
+                self.obs.seen(obj, pos[0], pos[1], _sighting_level(node, level), conf, self.observer, move_sid=move, z=pos[2])
             err = self.obs.write()
         except Exception as exc:  # noqa: BLE001 - a failed write never costs the search result
             err = '%s: %s' % (type(exc).__name__, exc)
@@ -130,6 +134,11 @@ class ObservationRecorder(ObservationSink):
             except Exception as exc:  # noqa: BLE001
                 log.warning('executive: map version not published: %s', exc)
         return ''
+
+
+def _sighting_level(node, level: str) -> str:
+    """The level a sighting is recorded on: the detection's, else the response node's first."""
+    return level or (node.levels()[0] if node.levels() else '')
 
 
 def _bad_sighting(object_name, position, confidence) -> str:

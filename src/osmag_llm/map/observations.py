@@ -30,6 +30,7 @@ from lxml import etree
 from . import semantic_keys as K
 from .errors import MapError
 from .geo import LocalTangentPlane
+from .levels import on_level
 from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
 
 LAST_SEEN = 'semantic_osmAG:last_seen'
@@ -111,6 +112,9 @@ def merge_tree(map_tree, obs_tree, obs_path: str = '') -> int:
                            'observation may replace only those' % el.get('id'), obs_path, el.sourceline,
                            '<node id=%s>' % el.get('id'))
         new = etree.fromstring(etree.tostring(el))
+        for a, b in zip(new.iter(), el.iter()):   # the overlay's own lines (what _merged's messages name)
+            if b.sourceline:
+                a.sourceline = b.sourceline
         new.tail = '\n  '
         if old is not None:
             old.getparent().replace(old, new)
@@ -133,10 +137,28 @@ def load_map_with_observations(map_path: str, obs_path: str = ''):
 
 
 def _merged(map_path: str, otree, odata: bytes, obs_path: str = ''):
+    """The merged map; an error or warning about an observation node names the observations file and its line
+    there (``obs.osm:4: node -12: lat 'abc' is not a number``), not the map's."""
     from .loader import build_map
     tree, data = read_osm_file(map_path)
     merge_tree(tree, otree, obs_path)
-    return build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
+    ids = set(el.get('id') for el in otree.getroot().findall('node'))
+
+    def overlay(element: str) -> bool:
+        parts = element.split(' ', 2)
+        return len(parts) >= 2 and parts[0] == 'node' and parts[1] in ids
+
+    try:
+        m = build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
+    except MapError as exc:
+        if overlay(exc.element):
+            raise MapError(exc.message, obs_path or '<observations>', exc.line, exc.element) from None
+        raise
+    for w in m.warnings:
+        if overlay(w.element):
+            w.element = '%s%s: %s' % (obs_path or '<observations>', ':%d' % w.line if w.line else '', w.element)
+            w.line = None
+    return m
 
 
 def map_version(map_path: str, obs_path: str = '') -> str:
@@ -346,6 +368,9 @@ class Observations(object):
         if not object_name.strip() or bad:
             raise ValueError('sighting: object name %r (seen by %r) is empty or has control characters'
                              % (object_name, seen_by))
+        bad_level = unknown_level(self.merged, level)
+        if bad_level:
+            raise ValueError('sighting of %r: %s' % (object_name, bad_level))
         when = when or _now()
         lat, lon = LocalTangentPlane(self.merged.origin_lat, self.merged.origin_lon).inverse(x, y)
         area = self.merged.area_at((x, y), level or None)
@@ -405,6 +430,15 @@ class Observations(object):
         return ''
 
 
+def unknown_level(osm_map, level: str) -> str:
+    """Why ``level`` cannot hold a sighting on this map ('' when it can): a level no area or passage of the map is
+    on (a node there would lie in no room).  '' for no level, and on a map without levels."""
+    levels = osm_map.levels()
+    if not level or not levels or on_level(levels, level):
+        return ''
+    return 'level %r is not a level of the map (levels: %s)' % (level, ', '.join(levels))
+
+
 def _is_int(s) -> bool:
     try:
         int(s)
@@ -452,9 +486,13 @@ def revert(obs_path: str, n: int) -> str:
     with open(revs[n], 'rb') as f:
         data = f.read()
     read_observations(revs[n])
-    if os.path.exists(obs_path):
-        _keep_revision(obs_path)
-    write_atomic(obs_path, data)
+    kept = _keep_revision(obs_path) if os.path.exists(obs_path) else ''
+    try:
+        write_atomic(os.path.realpath(obs_path), data)
+    except OSError:
+        if kept:        # the current version stays current: no revision of it is kept twice
+            os.unlink(kept)
+        raise
     return revs[n]
 
 
