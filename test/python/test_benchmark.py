@@ -188,3 +188,28 @@ def test_real_building(tmp_path):
         for r in q["rooms"]:
             levels_of.setdefault(r["name"], set()).add(r["level"])
     assert any(len(v) > 1 for v in levels_of.values())
+
+
+def test_the_relocation_distribution_is_what_move_objects_draws_from():
+    """truth.relocation_probabilities (the bound of bench/bench_truth_bounds.py) against 3,000 draws of
+    truth.move_objects for one object of the demo map: every room's frequency within 0.03 of its probability."""
+    from osmag_llm.benchmark import truth
+    from osmag_llm.benchmark.generator import make_world
+    from osmag_llm.benchmark.rooms import Locator
+    from osmag_llm.benchmark.sampling import Rng
+    w = make_world(DEMO_MAP, 11)
+    locator = Locator(w.map)
+    o = w.moved[0]
+    p = truth.relocation_probabilities(o, w.rooms)
+    assert abs(sum(p.values()) - 1.0) < 1e-9 and o.room.id not in p
+    counts, n = {}, 0
+    for seed in range(3000):
+        o.moved_to = None
+        truth.move_objects(Rng(seed), w.rooms, locator, [o], 1)
+        if o.moved_to is not None:          # no free point in the drawn room: not moved (rare)
+            counts[o.moved_to[0].id] = counts.get(o.moved_to[0].id, 0) + 1
+            n += 1
+    assert n > 2900 and set(counts) <= set(p)
+    worst = max(abs(counts.get(r, 0) / float(n) - q) for r, q in p.items())
+    assert worst < 0.03, worst
+    assert max(p.values()) > 2 * min(p.values())          # typed rooms and the level weigh: not uniform

@@ -112,16 +112,17 @@ def _obj_id(prefix: str, label: str, used: set) -> str:
     return oid
 
 
-def make_benchmark(map_path: str, seed: int, per_kind: int = 20, n_moved: Optional[int] = None,
-                   n_added: Optional[int] = None, p_removed: float = 0.05,
-                   max_bytes: int = 200 * 1024 * 1024) -> Benchmark:
-    """Generate the benchmark of ``map_path`` for ``seed``; raises MapError (bad map) or BenchmarkError."""
-    if per_kind < 1:
-        raise BenchmarkError("queries per kind must be >= 1, got %d" % per_kind)
-    if not 0.0 <= p_removed < 1.0:
-        raise BenchmarkError("the removed share must be in [0, 1), got %r" % p_removed)
-    with open(map_path, "rb") as f:
-        src_bytes = f.read()
+class World(object):
+    """What a seed puts into a map before it is written (make_benchmark's first half): the rooms with their types,
+    the mapped objects and viewpoints, and the truth that differs from the map.  ``rng`` is where the draws stand."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def make_world(map_path: str, seed: int, per_kind: int = 20, n_moved: Optional[int] = None,
+               n_added: Optional[int] = None, p_removed: float = 0.05, max_bytes: int = 200 * 1024 * 1024) -> World:
+    """The world of ``map_path`` for ``seed`` (the same draws as :func:`make_benchmark`'s)."""
     m = load_map(map_path, max_bytes=max_bytes)
     rng = Rng(seed)
     locator = Locator(m)
@@ -134,6 +135,23 @@ def make_benchmark(map_path: str, seed: int, per_kind: int = 20, n_moved: Option
     moved = truth.move_objects(rng, rooms, locator, objs, per_kind + 5 if n_moved is None else n_moved)
     removed = truth.remove_objects(rng, objs, p_removed)
     added = truth.add_unmapped(rng, rooms, locator, per_kind + 5 if n_added is None else n_added)
+    return World(map=m, rng=rng, rooms=rooms, objects=objs, viewpoints=vps, viewpoint_only=small, moved=moved,
+                 removed=removed, added=added)
+
+
+def make_benchmark(map_path: str, seed: int, per_kind: int = 20, n_moved: Optional[int] = None,
+                   n_added: Optional[int] = None, p_removed: float = 0.05,
+                   max_bytes: int = 200 * 1024 * 1024) -> Benchmark:
+    """Generate the benchmark of ``map_path`` for ``seed``; raises MapError (bad map) or BenchmarkError."""
+    if per_kind < 1:
+        raise BenchmarkError("queries per kind must be >= 1, got %d" % per_kind)
+    if not 0.0 <= p_removed < 1.0:
+        raise BenchmarkError("the removed share must be in [0, 1), got %r" % p_removed)
+    with open(map_path, "rb") as f:
+        src_bytes = f.read()
+    w = make_world(map_path, seed, per_kind, n_moved, n_added, p_removed, max_bytes)
+    m, rng, rooms, objs, vps, small = w.map, w.rng, w.rooms, w.objects, w.viewpoints, w.viewpoint_only
+    moved, removed, added = w.moved, w.removed, w.added
 
     # ---- the semantic map
     remove_semantic_nodes(m, [sn.id for sn in m.semantic_nodes.values()])

@@ -53,6 +53,24 @@ def move_objects(rng: Rng, rooms: List[Room], locator: Locator, objs: List[Obj],
     return moved
 
 
+def relocation_probabilities(o: Obj, rooms: List[Room]) -> Dict[str, float]:
+    """The distribution :func:`move_objects` draws a moved object's room from, by room id (what a searcher that knew
+    the generator could at best expect; ``bench/bench_truth_bounds.py``): the same level with probability 0.75
+    when it has another room, and within the level's (or the building's) rooms, half of the mass on the rooms of a
+    type that holds such things (when there is one), half spread over all of them."""
+    others = [r for r in rooms if not r.is_structural() and r is not o.room]
+    same = [r for r in others if r.level == o.level]
+    types = _types_of(o.label)
+    p = dict((r.id, 0.0) for r in others)
+    for pool, w in (((same, 0.75), (others, 0.25)) if same else ((others, 1.0),)):
+        typed = [r for r in pool if r.rtype in types]
+        for r in pool:
+            p[r.id] += w * (0.5 if typed else 1.0) / len(pool)
+        for r in typed:
+            p[r.id] += w * 0.5 / len(typed)
+    return p
+
+
 def remove_objects(rng: Rng, objs: List[Obj], p_removed: float) -> List[Obj]:
     left = {}  # type: Dict[str, int]
     for o in objs:
