@@ -43,8 +43,12 @@ def bounds(map_path: str, seed: int, budget: int) -> dict:
     never = [min(1.0, budget / float(typed[o.room.rtype])) for o in w.added]
     return {"map": os.path.basename(map_path), "seed": seed, "rooms": len(w.rooms),
             "searchable": len([r for r in w.rooms if not r.is_structural()]),
-            "moved": len(moved), "moved_ceiling": sum(moved) / len(moved) if moved else float("nan"),
-            "never_mapped": len(never), "never_mapped_ceiling": sum(never) / len(never) if never else float("nan")}
+            "moved": len(moved), "moved_ceiling": sum(moved) / len(moved) if moved else None,
+            "never_mapped": len(never), "never_mapped_ceiling": sum(never) / len(never) if never else None}
+
+
+def _fmt(v) -> str:
+    return "-" if v is None else "%.2f" % v
 
 
 def main() -> int:
@@ -63,15 +67,18 @@ def main() -> int:
         for seed in args.seeds:
             try:
                 b = bounds(path, seed, args.budget)
-            except (MapError, BenchmarkError, OSError) as exc:
-                sys.stderr.write("bench_truth_bounds: %s: %s\n" % (path, exc))
+            except (MapError, BenchmarkError) as exc:      # their text names the file
+                sys.stderr.write("bench_truth_bounds: %s\n" % exc)
+                return 1
+            except OSError as exc:
+                sys.stderr.write("bench_truth_bounds: %s: %s\n" % (path, exc.strerror or exc))
                 return 1
             if args.json:
                 print(json.dumps(b, sort_keys=True))
             else:
-                print("%-32s %5d %6d %10d %6d %14.2f %6d %20.2f" % (
-                    b["map"][:32], seed, b["rooms"], b["searchable"], b["moved"], b["moved_ceiling"],
-                    b["never_mapped"], b["never_mapped_ceiling"]))
+                print("%-32s %5d %6d %10d %6d %14s %6d %20s" % (
+                    b["map"][:32], seed, b["rooms"], b["searchable"], b["moved"], _fmt(b["moved_ceiling"]),
+                    b["never_mapped"], _fmt(b["never_mapped_ceiling"])))
     return 0
 
 

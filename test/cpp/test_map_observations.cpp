@@ -192,4 +192,24 @@ TEST(Observations, ErrorsAndWarningsNameTheirOwnFileAndLine)
   std::remove(far.c_str());
 }
 
+TEST(Observations, TwoObservationsOfOneNodeAreRefused)
+{
+  const std::string mug = "<tag k='semantic_osmAG:object_name' v='mug'/></node>\n";
+  const std::string dup = writeTemp("obs_dup.osm", "<osm>\n<node id='-99999' lat='31.17959' lon='121.5911'>" + mug +
+                                                       "<node id='-99999' lat='31.17960' lon='121.5911'>" + mug +
+                                                       "</osm>\n");
+  try
+  {
+    osmag::loadMapWithObservations(OSMAG_DEMO_MAP, dup);
+    FAIL() << "two observations of one node were merged";
+  }
+  catch (const osmag::MapError& e)
+  {
+    EXPECT_EQ(e.file(), dup);
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("duplicate node id"), std::string::npos) << e.what();
+  }
+  std::remove(dup.c_str());
+}
+
 }  // namespace

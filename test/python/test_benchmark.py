@@ -133,6 +133,12 @@ def test_cli_errors_are_one_line(tmp_path):
     assert rc == 1 and "--per-kind must be >= 1" in err and "Traceback" not in err
     rc, _, err = run("benchmark", "make", str(tmp_path / "nope.osm"), "--seed", "1", "--out", str(tmp_path / "o"))
     assert rc == 1 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    rc, _, err = run("benchmark", "make", DEMO_MAP, "--seed", "-1", "--out", str(tmp_path / "o"))
+    assert rc == 1 and "the seed must be >= 0" in err and not os.path.exists(str(tmp_path / "o"))
+    fifo = str(tmp_path / "fifo.osm")
+    os.mkfifo(fifo)                          # read as the loader reads maps: refused, not a hang
+    rc, _, err = run("benchmark", "make", fifo, "--seed", "1", "--out", str(tmp_path / "o"))
+    assert rc == 1 and "not a regular file" in err and len(err.strip().splitlines()) == 1
     rc, out, _ = run("benchmark", "make", DEMO_MAP, "--seed", "1", "--out", str(tmp_path / "ok"), "--per-kind", "3")
     assert rc == 0 and "rooms" in out and os.path.exists(str(tmp_path / "ok" / "world.yaml"))
 

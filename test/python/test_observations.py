@@ -244,6 +244,18 @@ def test_osmag_history_cli(files):
     r = subprocess.run(cli + [mp, '--observations', op, '--revert', '7'], stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
     assert r.returncode != 0 and 'no revision 7' in r.stderr and 'Traceback' not in r.stderr
+    # map text with a line break stays on its row; a miss count the retrieval ignores is not shown as one
+    m = load_map(mp)
+    with open(op, 'w') as f:
+        f.write("<osm>\n<node id='-99999' lat='%.8f' lon='%.8f'><tag k='semantic_osmAG:object_name' "
+                "v='mug&#10;revision 9: /etc/passwd'/><tag k='semantic_osmAG:missed_count' v='-3'/>"
+                "<tag k='semantic_osmAG:last_missed' v='2026-12-25'/></node>\n</osm>\n"
+                % (m.origin_lat + 1e-5, m.origin_lon + 1e-5))
+    r = subprocess.run(cli + [mp, '--observations', op], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert not [ln for ln in r.stdout.splitlines() if ln.startswith('revision 9')], r.stdout
+    assert 'mug\\nrevision 9' in r.stdout and 'missed -3' not in r.stdout
 
 
 LAB_VIEW = 'vb3e72f'        # robotics lab viewpoint: '3D printer', ..., 'lidar sensor', ...
@@ -343,14 +355,25 @@ def test_a_sighting_that_cannot_be_one_is_refused_and_the_misses_are_kept(files)
         assert rec.commit() == ''
     n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
     assert n.tags[O.MISSED_COUNT] == '6' and abs(n.x - k.x) < 1e-6        # missed six times, never moved
-    before = open(op, 'rb').read()
+    # a position far outside the map (a thousand kilometres; five kilometres; just outside the outline), numbers
+    # as text or numpy's, a name XML cannot hold: not recorded, the miss still is
+    import numpy as np
+    cases = (((1e9, 1e9, 0.0), 0.9, 'kettle', 'in no area'), ((5000.0, 5000.0, 0.0), 0.9, 'kettle', 'in no area'),
+             ((-3.0, -3.0, 0.0), 0.9, 'kettle', 'in no area'), (('8.5', '2', '0'), 0.9, 'kettle', 'finite numbers'),
+             ((k.x, k.y, 0.9), '0.9', 'kettle', 'confidence'), ((k.x, k.y, 0.9), 0.9, 'ket\ufffetle', 'non-XML'))
+    for i, (pos, conf, name, why) in enumerate(cases):
+        rec.missed(stale, 'kettle')
+        rec.seen(stale, name, pos, '1', conf)
+        assert rec.commit() == ''
+        assert 'sighting not recorded' in rec.last_note and why in rec.last_note, rec.last_note
+        n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+        assert n.tags[O.MISSED_COUNT] == str(7 + i) and abs(n.x - k.x) < 1e-6, (pos, n.tags)
     rec.missed(stale, 'kettle')
-    rec.seen(stale, 'kettle', (1e9, 1e9, 0.0), '1', 0.9)
-    err = rec.commit()
-    assert 'the map would not load with them' in err and 'out of range' in err, err
-    assert open(op, 'rb').read() == before                              # the file as it was
-    assert O.load_map_with_observations(mp, op).semantic_nodes[KETTLE].tags[O.MISSED_COUNT] == '6'
-    with pytest.raises(ValueError, match='not a finite number'):
+    rec.seen(stale, 'kettle', (np.float32(k.x), np.float64(k.y), np.float32(0.9)), '1', np.float32(0.9))
+    assert rec.commit() == ''
+    n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert n.tags.get(O.LAST_SEEN) and n.tags[O.MISSED_COUNT] == '0'     # numpy's numbers are numbers
+    with pytest.raises(ValueError, match='not three finite numbers'):
         O.Observations(mp, op).seen('kettle', float('nan'), 0.0, '1', 0.9, 'exec')
 
 
@@ -457,6 +480,11 @@ def test_a_sighting_on_a_level_the_map_lacks_is_refused_and_the_miss_is_kept(fil
     with pytest.raises(ValueError, match="level '7' is not a level of the map"):
         O.Observations(mp, op).seen('kettle', k.x, k.y, '7', 0.9, 'exec')
     assert O.unknown_level(m, '1.0') == '' and O.unknown_level(m, '') == ''
+    # "1.0" is level 1: recorded as the map spells it, in its room (it was a node in no room)
+    rec.seen(stale, 'kettle', (k.x, k.y, 0.9), '1.0', 0.9)
+    assert rec.commit() == ''
+    n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
+    assert n.tags[O.K.LEVEL] == '1' and n.room == k.room and n.tags.get(O.LAST_SEEN)
 
 
 def test_a_revert_that_cannot_be_written_keeps_no_extra_revision(files, monkeypatch, capsys):
@@ -483,3 +511,56 @@ def test_a_revert_that_cannot_be_written_keeps_no_extra_revision(files, monkeypa
     assert rc == 1 and err.count('\n') == 1 and 'cannot revert' in err and 'Read-only file system' in err, err
     assert '[Errno' not in err and 'the current version is unchanged' in err
     assert open(op, 'rb').read() == before and O.revisions(op) == revs
+
+
+def test_overlay_ids_revisions_and_reverts_that_do_not_fit_are_refused(files, tmp_path):
+    """Two observations of one node, a revert onto the map itself or of a revision the map no longer loads with
+    (its node is now an area vertex): refused, nothing changed.  An id with a space is named in the observations
+    file.  Revisions are NNNN.osm files only.  A 20,000-node overlay merges in linear time (it took 28 s)."""
+    import time
+    mp, op = files
+    os.makedirs(os.path.dirname(op))
+    node = "<node id='%s' lat='%s' lon='121.5911'><tag k='semantic_osmAG:object_name' v='mug'/></node>\n"
+    with open(op, 'w') as f:
+        f.write("<osm>\n" + node % ('-99999', '31.17959') + node % ('-99999', '31.17960') + "</osm>\n")
+    with pytest.raises(MapError) as e:
+        O.load_map_with_observations(mp, op)
+    assert (e.value.path, e.value.line) == (op, 3) and 'duplicate node id' in str(e.value)
+    with open(op, 'w') as f:
+        f.write("<osm>\n" + node % (' -7', 'abc') + "</osm>\n")
+    with pytest.raises(MapError) as e:
+        O.load_map_with_observations(mp, op)
+    assert (e.value.path, e.value.line) == (op, 2), str(e.value)
+    # a revision whose node is a vertex of the map now (-1001: the building's outline)
+    os.remove(op)
+    ob = O.Observations(mp, op)
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    rev1 = O.revisions(op)[0][1]
+    good = open(rev1, 'rb').read()
+    with open(rev1, 'w') as f:
+        f.write("<osm>\n" + node % ('-1001', '31.17959') + "</osm>\n")
+    before = open(op, 'rb').read()
+    with pytest.raises(MapError, match='revision 1 does not fit the map'):
+        O.revert(op, 1, mp)
+    assert open(op, 'rb').read() == before and len(O.revisions(op)) == 1
+    with open(rev1, 'wb') as f:
+        f.write(good)
+    with pytest.raises(ValueError, match='must not be the map itself'):
+        O.revert(mp, 1, mp)
+    assert O.revert(op, 1, mp) == rev1
+    # loose names are no revisions
+    d = O.history_dir(op)
+    os.makedirs(os.path.join(d, '0009.osm'))
+    shutil.copy(rev1, os.path.join(d, '1.osm'))
+    assert [n for n, _ in O.revisions(op)] == [1, 2]
+    # linear merge
+    m = load_map(mp)
+    lat = [m.origin_lat + 1e-6 * i for i in range(20000)]
+    with open(op, 'w') as f:
+        f.write("<osm>\n" + ''.join(node % (str(-500000 - i), '%.8f' % lat[i]) for i in range(20000)) + "</osm>\n")
+    t = time.monotonic()
+    merged = O.load_map_with_observations(mp, op)
+    assert time.monotonic() - t < 15.0 and len(merged.semantic_nodes) == len(m.semantic_nodes) + 20000

@@ -146,6 +146,19 @@ def test_osmag_rooms_cli(model_dir):
     assert p.returncode == 1 and "--top" in p.stderr and "Traceback" not in p.stderr
 
 
+def test_osmag_rooms_table_keeps_a_name_with_a_line_break_on_its_row(model_dir, tmp_path):
+    text = open(HOME, encoding="utf-8").read()
+    assert '<tag k="name" v="Garage" />' in text
+    mp = tmp_path / "nl.osm"
+    mp.write_text(text.replace('<tag k="name" v="Garage" />', '<tag k="name" v="Garage&#10;r999 FORGED" />'),
+                  encoding="utf-8")
+    env = dict(os.environ, OSMAG_MODEL_DIR=model_dir)
+    p = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "osmag"), "rooms", str(mp), "--cache-dir",
+                        "none"], capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "FORGED" in p.stdout and not [ln for ln in p.stdout.splitlines() if ln.startswith("r999")]
+
+
 def test_kin_the_room_type_where_the_map_has_the_object_weighs_in(model_dir):
     """A moved object's stale node says what kind of room holds such things here: the sweep's probabilities and a
     later round's answer (the stale node excluded, its room searched) favour rooms of that type; a thing seen

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <map>
+#include <set>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -125,6 +126,8 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
     if (id != nullptr)
       by_id.emplace(id->str(), i);
   }
+  std::set<std::string> obs_ids;
+  std::vector<Child> added;
   for (const detail::XmlElem& n : obs.children(obs.root()))
   {
     const detail::StrRef* id_ref = obs.get(n, "id");
@@ -132,6 +135,8 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
       throw MapError("an observations file holds only <node id=...> elements", obs_path, n.line,
                      "<" + n.name.str() + ">");
     const std::string id = id_ref->str();
+    if (!obs_ids.insert(id).second)
+      throw MapError("duplicate node id (one observation per node)", obs_path, n.line, "<node id=" + id + ">");
     auto it = by_id.find(id);
     if (it != by_id.end())
     {
@@ -141,14 +146,10 @@ std::string mergeObservationsXml(const std::string& map_xml, const std::string& 
       children[it->second] = Child{ &obs, &n };
       continue;
     }
-    const size_t at = static_cast<size_t>(last_node + 1);
-    children.insert(children.begin() + static_cast<std::ptrdiff_t>(at), Child{ &obs, &n });
-    for (auto& kv : by_id)
-      if (kv.second >= at)
-        ++kv.second;
-    by_id.emplace(id, at);
-    last_node = static_cast<int>(at);
+    added.push_back(Child{ &obs, &n });
   }
+  // new nodes after the map's last node, in file order (so ways stay after nodes)
+  children.insert(children.begin() + static_cast<std::ptrdiff_t>(last_node + 1), added.begin(), added.end());
   std::ostringstream os;
   os << "<?xml version='1.0' encoding='UTF-8'?>\n";
   if (lines)

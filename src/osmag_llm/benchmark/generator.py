@@ -15,7 +15,7 @@ from typing import Any, Dict, List, Optional
 from ..map import load_map, load_map_bytes
 from ..map import semantic_keys as K
 from ..map.editor import add_semantic_node, remove_semantic_nodes, set_area_tags
-from ..map.xml_io import tree_to_bytes
+from ..map.xml_io import read_osm_bytes, tree_to_bytes
 from . import phrasings, querygen, truth
 from .content import Obj, place_movables, place_objects, place_viewpoints
 from .errors import BenchmarkError
@@ -122,7 +122,10 @@ class World(object):
 
 def make_world(map_path: str, seed: int, per_kind: int = 20, n_moved: Optional[int] = None,
                n_added: Optional[int] = None, p_removed: float = 0.05, max_bytes: int = 200 * 1024 * 1024) -> World:
-    """The world of ``map_path`` for ``seed`` (the same draws as :func:`make_benchmark`'s)."""
+    """The world of ``map_path`` for ``seed`` (the same draws as :func:`make_benchmark`'s); a seed must be >= 0
+    (Python's generator seeds with its absolute value: -N would repeat N)."""
+    if int(seed) < 0:
+        raise BenchmarkError("the seed must be >= 0, got %d (-N would give the benchmark of N)" % int(seed))
     m = load_map(map_path, max_bytes=max_bytes)
     rng = Rng(seed)
     locator = Locator(m)
@@ -147,8 +150,7 @@ def make_benchmark(map_path: str, seed: int, per_kind: int = 20, n_moved: Option
         raise BenchmarkError("queries per kind must be >= 1, got %d" % per_kind)
     if not 0.0 <= p_removed < 1.0:
         raise BenchmarkError("the removed share must be in [0, 1), got %r" % p_removed)
-    with open(map_path, "rb") as f:
-        src_bytes = f.read()
+    src_bytes = read_osm_bytes(map_path, max_bytes)     # a regular file within the limit (MapError otherwise)
     w = make_world(map_path, seed, per_kind, n_moved, n_added, p_removed, max_bytes)
     m, rng, rooms, objs, vps, small = w.map, w.rng, w.rooms, w.objects, w.viewpoints, w.viewpoint_only
     moved, removed, added = w.moved, w.removed, w.added

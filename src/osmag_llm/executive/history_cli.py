@@ -22,11 +22,13 @@ def add_parser(sub) -> None:
 
 
 def cmd_history(args) -> int:
-    from ..map.observations import list_observations, load_map_with_observations, revert, revisions
+    from ..log_text import log_text
+    from ..map.observations import MISSED_COUNT, list_observations, load_map_with_observations, missed_count, revert, \
+        revisions
     obs = args.observations or default_observations(args.map)
     if args.revert is not None:
         try:
-            src = revert(obs, args.revert)
+            src = revert(obs, args.revert, args.map)
         except OSError as exc:
             sys.stderr.write('osmag history: error: cannot revert %s to revision %d: %s: %s (the current version '
                              'is unchanged)\n' % (obs, args.revert, exc.filename or obs, exc.strerror or exc))
@@ -38,12 +40,14 @@ def cmd_history(args) -> int:
     if not os.path.exists(obs):
         print('no observations file %s' % obs)
     print('%d observed node(s) in %s (map version %s)' % (len(rows), obs, m.content_hash[:12]))
-    for d in rows:
+    for d in rows:          # map text escaped (log_text): a label with a line break cannot forge a row
+        d = dict((k, log_text(v)) for k, v in d.items())
         bits = []
         if d['last_seen']:
             bits.append('seen %s by %s' % (d['last_seen'], d['seen_by'] or '?'))
-        if d['missed_count'] and d['missed_count'] != '0':
-            bits.append('missed %s (last %s)' % (d['missed_count'], d['last_missed']))
+        missed = missed_count({MISSED_COUNT: d['missed_count']})
+        if missed:          # as the retrieval counts it (a count that is no whole number >= 0 is none)
+            bits.append('missed %d (last %s)' % (missed, d['last_missed']))
         if d['missed_items']:
             bits.append('not seen from here: %s (last %s)' % (d['missed_items'], d['last_missed']))
         print('  %-10s %-28s %-18s level %-4s (%s, %s): %s' % (d['id'], d['label'][:28], d['room'][:18],

@@ -13,10 +13,9 @@ A refused or failed write returns the reason (the search result carries it) and 
 the map (the retriever's sweep, views and twins; the map approach poses) at once and after every commit.
 """
 import logging
-import math
 from typing import Callable, List, Optional, Tuple
 
-from osmag_llm.map.observations import Observations, map_version, names_object, unknown_level
+from osmag_llm.map.observations import Observations, map_version, names_object, sighting_problem, unknown_level
 
 from .interfaces import ObservationSink
 
@@ -70,7 +69,7 @@ class ObservationRecorder(ObservationSink):
                     self._item_misses.append((node.node_id, item))
 
     def seen(self, node, object_name, position, level, confidence, frame_id=''):
-        bad = _bad_sighting(object_name, position, confidence)
+        bad = sighting_problem(object_name, position, confidence)
         if bad:
             self.last_note = 'sighting not recorded: %s' % bad
             log.warning('executive: %s', self.last_note)
@@ -85,6 +84,23 @@ class ObservationRecorder(ObservationSink):
                 confidence, self.min_confidence)
             return
         self._seen = (node, object_name, tuple(position), level, confidence, frame_id)
+
+    def _record_sighting(self, seen, move: str) -> bool:
+        """The sighting into the observations (True), or a note and a warning when it cannot be recorded (no
+        transform into the map frame, a position in no area, ...): the search's misses are still written."""
+        node, obj, pos, level, conf, frame = seen
+        try:
+            if self.to_map is not None:
+                pos = self.to_map(frame or node.frame_id, pos)
+            if pos is None:
+                raise ValueError('no transform of the detection into the map frame')
+            self.obs.seen(obj, pos[0], pos[1], _sighting_level(node, level), conf, self.observer, move_sid=move,
+                          z=pos[2])
+        except ValueError as exc:
+            self.last_note = 'sighting not recorded: %s' % exc
+            log.warning('executive: %s', self.last_note)
+            return False
+        return True
 
     def commit(self) -> str:
         misses, seen, item_misses = self._misses, self._seen, self._item_misses
@@ -101,6 +117,8 @@ class ObservationRecorder(ObservationSink):
                     move = cands[0]
                 elif node.kind == 'object' and names_object(node.label, obj):
                     move = node.node_id
+            if seen is not None and not self._record_sighting(seen, move):
+                move = ''                       # refused: the node it would have moved is missed like the rest
             for sid in misses:
                 if sid != move:
                     self.obs.missed(sid)
@@ -108,13 +126,6 @@ class ObservationRecorder(ObservationSink):
                 self.obs.missed_item(sid, item)
             if seen is not None and seen[0].kind == 'viewpoint':
                 self.obs.item_seen(seen[0].node_id, seen[1])
-            if seen is not None:
-                node, obj, pos, level, conf, frame = seen
-                if self.to_map is not None:
-                    pos = self.to_map(frame or node.frame_id, pos)
-                if pos is None:
-                    raise ValueError('no transform of the detection into the map frame')
-                self.obs.seen(obj, pos[0], pos[1], _sighting_level(node, level), conf, self.observer, move_sid=move, z=pos[2])
             err = self.obs.write()
         except Exception as exc:  # noqa: BLE001 - a failed write never costs the search result
             err = '%s: %s' % (type(exc).__name__, exc)
@@ -139,20 +150,3 @@ class ObservationRecorder(ObservationSink):
 def _sighting_level(node, level: str) -> str:
     """The level a sighting is recorded on: the detection's, else the response node's first."""
     return level or (node.levels()[0] if node.levels() else '')
-
-
-def _bad_sighting(object_name, position, confidence) -> str:
-    """Why a detection cannot be a sighting ('' when it can): a name without control characters, a position of
-    three finite numbers, a confidence in [0, 1]."""
-    if not (object_name or '').strip() or any(ord(ch) < 32 or ord(ch) == 127 for ch in object_name):
-        return 'object name %r is empty or has control characters' % (object_name,)
-    try:
-        xyz = [float(v) for v in position]
-        c = float(confidence)
-    except (TypeError, ValueError):
-        return 'position %r / confidence %r are not numbers' % (position, confidence)
-    if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
-        return 'position %r is not three finite numbers' % (tuple(position),)
-    if not (math.isfinite(c) and 0.0 <= c <= 1.0):
-        return 'confidence %r is not in [0, 1]' % confidence
-    return ''

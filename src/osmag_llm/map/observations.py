@@ -21,6 +21,7 @@ every write first keeps the previous version as revision N in ``<file>.history/`
 import datetime
 import hashlib
 import math
+import numbers
 import os
 import re
 from typing import Dict, List, Optional, Tuple
@@ -30,7 +31,7 @@ from lxml import etree
 from . import semantic_keys as K
 from .errors import MapError
 from .geo import LocalTangentPlane
-from .levels import on_level
+from .levels import on_level, same_level
 from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
 
 LAST_SEEN = 'semantic_osmAG:last_seen'
@@ -83,12 +84,17 @@ def read_observations(path: str) -> Tuple[object, bytes]:
     tree, data = read_osm_file(path)
     if tree.getroot().tag != 'osm':
         raise MapError('not an observations file (root <%s>, expected <osm>)' % tree.getroot().tag, path)
+    seen = set()
     for el in tree.getroot():
         if not isinstance(el.tag, str):         # a comment or processing instruction: kept, not read
             continue
         if el.tag != 'node' or not el.get('id'):
             raise MapError('an observations file holds only <node id=...> elements', path, el.sourceline,
                            '<%s>' % el.tag)
+        if el.get('id') in seen:
+            raise MapError('duplicate node id (one observation per node)', path, el.sourceline,
+                           '<node id=%s>' % el.get('id'))
+        seen.add(el.get('id'))
     return tree, data
 
 
@@ -103,7 +109,9 @@ def merge_tree(map_tree, obs_tree, obs_path: str = '') -> int:
     ``obs_path``) for a node that would replace one of the map that is no object or viewpoint: an area's vertex or
     the root would move the map's geometry."""
     root = map_tree.getroot()
-    by_id = dict((el.get('id'), el) for el in root.findall('node'))
+    nodes = root.findall('node')
+    by_id = dict((el.get('id'), el) for el in nodes)
+    last = nodes[-1] if nodes else None
     n = 0
     for el in obs_tree.getroot().findall('node'):
         old = by_id.get(el.get('id'))
@@ -118,9 +126,14 @@ def merge_tree(map_tree, obs_tree, obs_path: str = '') -> int:
         new.tail = '\n  '
         if old is not None:
             old.getparent().replace(old, new)
+            if old is last:
+                last = new
         else:
-            nodes = root.findall('node')
-            nodes[-1].addnext(new)
+            if last is None:
+                root.insert(0, new)
+            else:
+                last.addnext(new)
+            last = new
         by_id[el.get('id')] = new
         n += 1
     return n
@@ -144,9 +157,8 @@ def _merged(map_path: str, otree, odata: bytes, obs_path: str = ''):
     merge_tree(tree, otree, obs_path)
     ids = set(el.get('id') for el in otree.getroot().findall('node'))
 
-    def overlay(element: str) -> bool:
-        parts = element.split(' ', 2)
-        return len(parts) >= 2 and parts[0] == 'node' and parts[1] in ids
+    def overlay(element: str) -> bool:      # "node <id>" or "node <id> '<label>'" (the id may hold spaces)
+        return element.startswith('node ') and element[5:].split(" '", 1)[0] in ids
 
     try:
         m = build_map(tree, map_path, data + b'\n<!-- observations -->\n' + odata)
@@ -358,22 +370,23 @@ class Observations(object):
     def seen(self, object_name: str, x: float, y: float, level: str, confidence: float, seen_by: str,
              move_sid: str = '', when: str = '', z: Optional[float] = None) -> str:
         """The object was seen at (x, y) on ``level``: node ``move_sid`` moves there (keeping its stable id), or
-        a new object node is added.  Returns the node's stable id ('' for a new node: the loader derives it)."""
-        for field, v in (('x', x), ('y', y), ('z', z if z is not None else 0.0), ('confidence', confidence)):
-            if not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError('sighting of %r: %s %r is not a finite number' % (object_name, field, v))
-        if not 0.0 <= confidence <= 1.0:
-            raise ValueError('sighting of %r: confidence %r is not in [0, 1]' % (object_name, confidence))
-        bad = [c for c in object_name + seen_by if ord(c) < 32 or ord(c) == 127]
-        if not object_name.strip() or bad:
-            raise ValueError('sighting: object name %r (seen by %r) is empty or has control characters'
-                             % (object_name, seen_by))
-        bad_level = unknown_level(self.merged, level)
-        if bad_level:
-            raise ValueError('sighting of %r: %s' % (object_name, bad_level))
+        a new object node is added.  Returns the node's stable id ('' for a new node: the loader derives it).
+        ValueError (nothing changed) for what cannot be a sighting: :func:`sighting_problem`, a level the map does
+        not have, or a position in no area of that level (a node there would be in no room)."""
+        bad = sighting_problem(object_name, (x, y, z if z is not None else 0.0), confidence) or \
+            (text_problem('seen by', seen_by) if seen_by else '')
+        if bad:
+            raise ValueError('sighting of %r: %s' % (object_name, bad))
+        bad = unknown_level(self.merged, level)
+        if bad:
+            raise ValueError('sighting of %r: %s' % (object_name, bad))
+        level = map_level(self.merged, level)
+        area = self.merged.area_at((x, y), level or None)
+        if area is None:
+            raise ValueError('sighting of %r: (%.2f, %.2f) is in no area%s of the map' % (
+                object_name, x, y, ' on level %s' % level if level else ''))
         when = when or _now()
         lat, lon = LocalTangentPlane(self.merged.origin_lat, self.merged.origin_lon).inverse(x, y)
-        area = self.merged.area_at((x, y), level or None)
         if move_sid:
             n, el = self._overlay_of(move_sid)
         else:
@@ -430,6 +443,46 @@ class Observations(object):
         return ''
 
 
+def text_problem(what: str, text) -> str:
+    """Why ``text`` cannot go into an observations file ('' when it can): not a string, empty, or holding a
+    character XML cannot carry or a line break (control characters, U+FFFE / U+FFFF, surrogates)."""
+    if not isinstance(text, str) or not text.strip():
+        return '%s %r is empty or not text' % (what, text)
+    if any(ord(c) < 32 or ord(c) == 127 or 0xD800 <= ord(c) <= 0xDFFF or ord(c) in (0xFFFE, 0xFFFF) for c in text):
+        return '%s %r has control or non-XML characters' % (what, text)
+    return ''
+
+
+def sighting_problem(object_name, position, confidence) -> str:
+    """Why a detection cannot be a sighting ('' when it can): the object's name (:func:`text_problem`), a position
+    of three finite numbers, a confidence in [0, 1] (numbers: int, float or numpy's; not text, not bool)."""
+    bad = text_problem('object name', object_name)
+    if bad:
+        return bad
+    try:
+        xyz = list(position)
+    except TypeError:
+        return 'position %r is not three numbers' % (position,)
+    if len(xyz) != 3 or not all(_finite_number(v) for v in xyz):
+        return 'position %r is not three finite numbers' % (tuple(xyz),)
+    if not _finite_number(confidence) or not 0.0 <= float(confidence) <= 1.0:
+        return 'confidence %r is not a number in [0, 1]' % (confidence,)
+    return ''
+
+
+def _finite_number(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
+
+
+def map_level(osm_map, level: str) -> str:
+    """``level`` as the map spells it ("1.0" on a map whose areas say "1": "1"); unchanged when the map has no
+    such level."""
+    for lv in osm_map.levels():
+        if same_level(lv, level):
+            return lv
+    return level
+
+
 def unknown_level(osm_map, level: str) -> str:
     """Why ``level`` cannot hold a sighting on this map ('' when it can): a level no area or passage of the map is
     on (a node there would lie in no room).  '' for no level, and on a map without levels."""
@@ -458,8 +511,8 @@ def revisions(obs_path: str) -> List[Tuple[int, str]]:
         return []
     out = []
     for name in os.listdir(d):
-        m = re.match(r'^(\d+)\.osm$', name)
-        if m:
+        m = re.match(r'^(\d{4,9})\.osm$', name)
+        if m and os.path.isfile(os.path.join(d, name)):
             out.append((int(m.group(1)), os.path.join(d, name)))
     return sorted(out)
 
@@ -477,15 +530,25 @@ def _keep_revision(obs_path: str) -> str:
     return out
 
 
-def revert(obs_path: str, n: int) -> str:
-    """Make revision ``n`` the current observations again (the current version is kept as a new revision)."""
+def revert(obs_path: str, n: int, map_path: str = '') -> str:
+    """Make revision ``n`` the current observations again (the current version is kept as a new revision).  With
+    ``map_path``: refused (ValueError / MapError, nothing changed) when the observations file is the map itself,
+    or when the map would not load with the revision (it may predate the map)."""
+    if map_path and os.path.realpath(obs_path) == os.path.realpath(map_path):
+        raise ValueError('the observations file must not be the map itself: %s' % obs_path)
     revs = dict(revisions(obs_path))
     if n not in revs:
         raise ValueError('no revision %d of %s (have: %s)' % (n, obs_path, ', '.join(str(k) for k in sorted(revs))
                                                              or 'none'))
     with open(revs[n], 'rb') as f:
         data = f.read()
-    read_observations(revs[n])
+    rtree, _ = read_observations(revs[n])
+    if map_path:
+        try:
+            _merged(map_path, rtree, data, revs[n])
+        except MapError as exc:
+            raise MapError('revision %d does not fit the map %s: %s' % (n, map_path, exc.message), exc.path,
+                           exc.line, exc.element) from None
     kept = _keep_revision(obs_path) if os.path.exists(obs_path) else ''
     try:
         write_atomic(os.path.realpath(obs_path), data)
