@@ -368,6 +368,13 @@ def test_a_sighting_that_cannot_be_one_is_refused_and_the_misses_are_kept(files)
         assert 'sighting not recorded' in rec.last_note and why in rec.last_note, rec.last_note
         n = O.load_map_with_observations(mp, op).semantic_nodes[KETTLE]
         assert n.tags[O.MISSED_COUNT] == str(7 + i) and abs(n.x - k.x) < 1e-6, (pos, n.tags)
+    # 0.2 m outside the outermost wall of level 1 (a thing on a shelf in the wall line): in the nearest area
+    pts = [(p, a) for a in m.areas.values() if '1' in a.levels for p in a.polygon]
+    (px, py), _ = min(pts, key=lambda e: e[0][0])
+    assert m.area_at((px - 0.2, py), '1') is None
+    ob = O.Observations(mp, op)
+    sid = ob.seen('kettle', px - 0.2, py, '1', 0.9, 'exec', move_sid=KETTLE)
+    assert sid == KETTLE and ob.tree.getroot().find("node/tag[@k='osmAG:parent']") is not None
     rec.missed(stale, 'kettle')
     rec.seen(stale, 'kettle', (np.float32(k.x), np.float64(k.y), np.float32(0.9)), '1', np.float32(0.9))
     assert rec.commit() == ''

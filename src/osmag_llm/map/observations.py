@@ -31,6 +31,7 @@ from lxml import etree
 from . import semantic_keys as K
 from .errors import MapError
 from .geo import LocalTangentPlane
+from .geometry import boundary_distance
 from .levels import on_level, same_level
 from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
 
@@ -381,10 +382,10 @@ class Observations(object):
         if bad:
             raise ValueError('sighting of %r: %s' % (object_name, bad))
         level = map_level(self.merged, level)
-        area = self.merged.area_at((x, y), level or None)
+        area = self.merged.area_at((x, y), level or None) or _near_area(self.merged, (x, y), level)
         if area is None:
-            raise ValueError('sighting of %r: (%.2f, %.2f) is in no area%s of the map' % (
-                object_name, x, y, ' on level %s' % level if level else ''))
+            raise ValueError('sighting of %r: (%.2f, %.2f) is in no area%s of the map (nor within %.1f m of one)'
+                             % (object_name, x, y, ' on level %s' % level if level else '', SIGHTING_SNAP_M))
         when = when or _now()
         lat, lon = LocalTangentPlane(self.merged.origin_lat, self.merged.origin_lon).inverse(x, y)
         if move_sid:
@@ -472,6 +473,21 @@ def sighting_problem(object_name, position, confidence) -> str:
 
 def _finite_number(v) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
+
+
+SIGHTING_SNAP_M = 0.5      # a sighting this close outside an area (a thing on a shelf in the wall line) is in it
+
+
+def _near_area(osm_map, p, level: str):
+    """The area (rooms before structures) whose outline is nearest ``p``, within SIGHTING_SNAP_M, on ``level``."""
+    best = None
+    for a in osm_map.areas.values():
+        if (level and level not in a.levels) or len(a.polygon) < 3:
+            continue
+        d = boundary_distance(p, a.polygon)
+        if d <= SIGHTING_SNAP_M and (best is None or (a.is_structure, d) < best[0]):
+            best = ((a.is_structure, d), a)
+    return best[1] if best else None
 
 
 def map_level(osm_map, level: str) -> str:
