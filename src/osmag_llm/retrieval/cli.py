@@ -85,7 +85,8 @@ def cmd_rooms(args) -> int:
     from ..log_text import log_text     # a name with a line break stays on its row
     for r in rows:
         src = "named" if r["named"] else ("described" if r["described"] else "inferred")
-        print("%-9s %-28s L%-5s %-9s %s" % (r["room_id"], log_text(r["name"])[:28], log_text(";".join(r["levels"])), src,
+        name, levels = log_text(r["name"])[:28], log_text(";".join(r["levels"]))
+        print("%-9s %-28s L%-5s %-9s %s" % (r["room_id"], name, levels, src,
                                             ", ".join("%s %.2f" % (t, p) for t, p in r["types"].items())))
     return 0
 
