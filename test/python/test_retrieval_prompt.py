@@ -108,6 +108,23 @@ def test_room_line_format(demo):
     assert "facility manager's office" in text  # &apos; decoded
 
 
+def test_long_map_text_is_cut_in_the_text_map(tmp_path):
+    """A 10,000-character room name and a 100,000-character description (a hostile or broken map) cost at most
+    MAX_NAME_CHARS / MAX_TEXT_CHARS in the prompt, cut with an ellipsis; the rest of the map is as before."""
+    from osmag_llm.retrieval.prompt import MAX_NAME_CHARS, MAX_TEXT_CHARS
+    text = open(DEMO, encoding="utf-8").read()
+    before = simplified_map(load_map(DEMO))
+    name, desc = "<tag k='name' v='kitchen' />", "<tag k='semantic_osmAG:description' v='"
+    assert name in text and desc in text
+    mp = tmp_path / "long.osm"
+    mp.write_text(text.replace(name, "<tag k='name' v='kitchen%s' />" % ("n" * 10000), 1)
+                  .replace(desc, desc + "word " * 20000, 1), encoding="utf-8")
+    out = simplified_map(load_map(str(mp)))
+    assert len(out) < len(before) + 2 * (MAX_NAME_CHARS + MAX_TEXT_CHARS)     # the staircase is on two levels
+    assert max(len(line) for line in out.splitlines()) < MAX_TEXT_CHARS + MAX_NAME_CHARS + 40
+    assert "kitchen" + "n" * (MAX_NAME_CHARS - 1 - len("kitchen")) + "\u2026" in out and "word word\u2026" in out
+
+
 def josm_resave(text: str, offset: int = 7000) -> str:
     """What JOSM does on save/upload: every element renumbered (new negative ids), refs rewritten, attributes
     reordered, 'action' dropped, a version attribute added."""

@@ -105,15 +105,23 @@ def _clean(text: str) -> str:
     return " ".join((text or "").split())
 
 
-def _safe(text: str) -> str:
-    """Map text on one line, angle brackets as look-alikes (no text can close the ``<map>`` block)."""
-    return _clean(text).replace("<", "\u2039").replace(">", "\u203a")
+MAX_NAME_CHARS = 120      # a name or label in the text map; longer is cut (a 10,000-character name is no name)
+MAX_TEXT_CHARS = 1000     # a description or viewpoint list (the longest of the shared maps: under 300)
+
+
+def _safe(text: str, limit: int = MAX_NAME_CHARS) -> str:
+    """Map text on one line, at most ``limit`` characters (cut with an ellipsis), angle brackets as look-alikes
+    (no text can close the ``<map>`` block)."""
+    s = _clean(text)
+    if len(s) > limit:
+        s = s[:limit - 1].rstrip() + "\u2026"
+    return s.replace("<", "\u2039").replace(">", "\u203a")
 
 
 def _q(text: str) -> str:
     """Free map text (descriptions, viewpoint lists) as a quoted field: data, never instructions (the system
     prompt says so); inner double quotes become single ones, so no text can close the field."""
-    return '"%s"' % _safe(text).replace('"', "'")
+    return '"%s"' % _safe(text, MAX_TEXT_CHARS).replace('"', "'")
 
 
 def _levels_note(a: Area) -> str:
