@@ -86,6 +86,11 @@ void MapBuilder::semanticNodes()
     const Found& f = found[k];
     const Node& n = m_.nodes_[f.node];
     const std::string elabel = "node " + n.id + " '" + py::prefixCodepoints(f.label, 40) + "'";
+    if (f.label.empty())
+      warn(warn::kBadValue,
+           std::string(f.kind == SemanticKind::Object ? kObjectName : kObservedObject) +
+               " is empty: the node names nothing",
+           elabel, n.line);
     auto ex = expl.find(n.id);
     std::string sid = ex != expl.end() ? ex->second : ids[k];
     if (used.count(sid))

@@ -338,6 +338,9 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
     used = set(a.sid for a in m.areas.values())
     for n, kind, label in found:
         elabel = "node %s '%s'" % (n.id, label[:40])
+        if not label:
+            m.warnings.append(W.MapWarning(W.BAD_VALUE, "%s is empty: the node names nothing" % (
+                K.OBJECT_NAME if kind == OBJECT else K.OBSERVED_OBJECT), elabel, n.line))
         sid = explicit.get(n.id, ids[n.id])
         if sid in used:
             m.warnings.append(W.MapWarning(W.DUPLICATE_STABLE_ID, "stable id '%s' clashes; derived id used" % sid,

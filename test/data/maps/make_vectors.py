@@ -177,6 +177,17 @@ def sid_clash():
     d.write("sid_clash.osm")
 
 
+def empty_labels():
+    """An object whose name is blank and a viewpoint whose list is empty: kept (their ids are derived as for any
+    node), each with a bad_value warning (the node names nothing)."""
+    d = Doc()
+    d.way([(0, 0), (6, 0), (6, 4), (0, 4)], area("den", "1"), wid="-900")
+    d.node(1.0, 1.0, {"semantic_osmAG:object_name": "  ", "level": "1"}, share=False)
+    d.node(3.0, 2.0, {"semantic_osmAG:observed_object": "", "level": "1"}, share=False)
+    d.node(5.0, 3.0, {"semantic_osmAG:object_name": "lamp", "level": "1"}, share=False)
+    d.write("empty_labels.osm")
+
+
 def geometry_warnings():
     """Floor F (20x10, structure) with room_a | room_b joined by a door; a bow-tie room (its ring crosses itself)
     and a sliver (three collinear points: zero area), each with a door to room_b; an island room with no passage."""
@@ -201,4 +212,5 @@ if __name__ == "__main__":
     untidy()
     sid_clash()
     geometry_warnings()
+    empty_labels()
     print("wrote test vector maps to", HERE)
