@@ -110,8 +110,12 @@ private:
   int inferParent(size_t child) const;
   std::vector<int> wallCandidates(const Passage& p) const;
   std::vector<int> sideAreas(const Passage& p) const;
-  /// The smallest area containing p on the first of `levels` that has one (any level when `levels` is empty).
+  /// The smallest area containing p on the first of `levels` that has one (any level when `levels` is empty);
+  /// a level as the areas spell it ("1.0" -> "1": levels.py level_speller).
   int areaOnLevels(const Point& p, const std::vector<std::string>& levels) const;
+  /// Takes the areas' levels as they are now (resolvePassages and semanticNodes start with it, as Python's do).
+  void resetSpeller();
+  std::string spell(const std::string& level) const;
   void resolvePassages();
   // loader.py
   void inheritAreaLevels();
@@ -122,6 +126,9 @@ private:
       const std::vector<std::tuple<std::string, const Tags*, std::string, int>>& elems);
   void semanticNodes();
   void finish();
+
+  std::vector<std::string> area_levels_;  // sorted, distinct (resetSpeller)
+  mutable std::unordered_map<std::string, std::string> spelled_;
 
   const Node& nodeAt(int i) const { return m_.nodes_[static_cast<size_t>(i)]; }
 

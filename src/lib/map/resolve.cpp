@@ -254,13 +254,40 @@ std::vector<int> MapBuilder::sideAreas(const Passage& p) const
   return out;
 }
 
+void MapBuilder::resetSpeller()
+{
+  std::set<std::string> have;
+  for (const Area& a : m_.areas_)
+    have.insert(a.levels.begin(), a.levels.end());
+  area_levels_.assign(have.begin(), have.end());
+  spelled_.clear();
+}
+
+std::string MapBuilder::spell(const std::string& level) const
+{
+  if (std::binary_search(area_levels_.begin(), area_levels_.end(), level))
+    return level;
+  auto it = spelled_.find(level);
+  if (it != spelled_.end())
+    return it->second;
+  std::string out = level;
+  for (const std::string& lv : area_levels_)
+    if (sameLevel(lv, level))
+    {
+      out = lv;
+      break;
+    }
+  spelled_.emplace(level, out);
+  return out;
+}
+
 int MapBuilder::areaOnLevels(const Point& p, const std::vector<std::string>& levels) const
 {
   if (levels.empty())
     return m_.areaAt(p);
   for (const std::string& level : levels)
   {
-    const int hit = m_.areaAt(p, level);
+    const int hit = m_.areaAt(p, spell(level));
     if (hit >= 0)
       return hit;
   }
@@ -269,6 +296,7 @@ int MapBuilder::areaOnLevels(const Point& p, const std::vector<std::string>& lev
 
 void MapBuilder::resolvePassages()
 {
+  resetSpeller();
   for (Passage& p : m_.passages_)
   {
     const std::vector<std::string> lv = splitLevels(p.level_raw);

@@ -42,6 +42,7 @@ std::vector<std::string> splitObserved(const std::string& text)
 
 void MapBuilder::semanticNodes()
 {
+  resetSpeller();  // "1.0" lies on level "1" (containment)
   struct Found
   {
     size_t node;

@@ -188,6 +188,18 @@ def empty_labels():
     d.write("empty_labels.osm")
 
 
+def level_spelling():
+    """Rooms on level "1"; an object tagged level "1.0" without a parent and a door tagged "1.0" naming no rooms:
+    the object lies in its room by containment and the door joins both rooms by its sides, as if tagged "1"."""
+    d = Doc()
+    d.way([(0, 0), (4, 0), (4, 1), (4, 2), (4, 4), (0, 4)], area("west", "1"), wid="-910")
+    d.way([(4, 0), (8, 0), (8, 4), (4, 4), (4, 2), (4, 1)], area("east", "1"), wid="-911")
+    d.way([(4, 1), (4, 2)], {"osmAG:type": "passage", "name": "door", "level": "1.0"}, close=False, wid="-912",
+          scope="door")         # its own nodes: only the probes either side can find its rooms
+    d.node(6.0, 3.0, {"semantic_osmAG:object_name": "chair", "level": "1.0"}, share=False)
+    d.write("level_spelling.osm")
+
+
 def geometry_warnings():
     """Floor F (20x10, structure) with room_a | room_b joined by a door; a bow-tie room (its ring crosses itself)
     and a sliver (three collinear points: zero area), each with a door to room_b; an island room with no passage."""
@@ -213,4 +225,5 @@ if __name__ == "__main__":
     sid_clash()
     geometry_warnings()
     empty_labels()
+    level_spelling()
     print("wrote test vector maps to", HERE)
