@@ -3,7 +3,7 @@
 Ordering is numeric where the level parses as a number, and by text after all numeric levels otherwise.
 """
 import math
-from typing import Callable, Dict, Iterable, List, Tuple
+from typing import Callable, Dict, Iterable, List, Optional, Tuple
 
 DEFAULT_LEVEL = "0"
 
@@ -57,17 +57,17 @@ def on_level(levels: Iterable[str], level: str) -> bool:
     return any(same_level(lv, level) for lv in levels)
 
 
-def level_speller(present: Iterable[str]) -> Callable[[str], str]:
-    """A function giving a level as the map spells it among ``present`` (the areas' levels): itself when present,
-    else the first present level (string order) that is the same level ("1.0" -> "1"), else itself.  The loaders
-    use it for containment, so a node or passage tagged "1.0" lies in the rooms of level "1" (C++:
-    ``MapBuilder::areaOnLevels``)."""
+def level_speller(present: Iterable[str]) -> Callable[[Optional[str]], Optional[str]]:
+    """A function giving a level as the map spells it among ``present`` (the areas' levels): itself when present
+    (or None), else the first present level (string order) that is the same level ("1.0" -> "1"), else itself.
+    The loaders use it for containment, so a node or passage tagged "1.0" lies in the rooms of level "1" (C++:
+    ``MapBuilder::spell``); the observations record a sighting's level with it."""
     have = sorted(set(present))
     exact = set(have)
     cache = {}  # type: Dict[str, str]
 
-    def spell(level: str) -> str:
-        if level in exact:
+    def spell(level: Optional[str]) -> Optional[str]:
+        if level is None or level in exact:
             return level
         if level not in cache:
             cache[level] = next((lv for lv in have if same_level(lv, level)), level)

@@ -18,7 +18,7 @@ from .checks import check_map
 from .errors import MapError
 from .geo import LocalTangentPlane
 from .geometry import polygon_area, point_in_polygon
-from .levels import DEFAULT_LEVEL, level_speller, split_levels
+from .levels import DEFAULT_LEVEL, split_levels
 from .model import (BY_ID, BY_NAME, CONTAINED, INFERRED, NONE, OBJECT, UNRESOLVED, VIEWPOINT, Area, Furniture, Node,
                     OsmagMap, Passage, SemanticNode)
 from .resolve import describe_failure, resolve_parents, resolve_passages, resolve_ref
@@ -336,7 +336,7 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
     explicit = _explicit_ids(m, [(n.id, n.tags, "node %s" % n.id, n.line) for n, _, _ in found
                                  if K.STABLE_ID in n.tags])
     used = set(a.sid for a in m.areas.values())
-    spell = level_speller(lv for a in m.areas.values() for lv in a.levels)   # "1.0" lies on level "1"
+    spell = m.level_speller()       # "1.0" lies on level "1"
     for n, kind, label in found:
         elabel = "node %s '%s'" % (n.id, label[:40])
         if not label:
@@ -360,7 +360,7 @@ def _semantic_nodes(m: OsmagMap, path: str) -> None:
         else:
             cand = None
             for lv in (levels or [None]):
-                cand = m.area_at(p, spell(lv) if lv is not None else None)
+                cand = m.area_at(p, spell(lv))
                 if cand is not None:
                     break
             if cand is not None:

@@ -3,7 +3,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
 from .geometry import Point, point_in_polygon, polygon_area, boundary_distance
-from .levels import levels_overlap, sorted_levels
+from .levels import level_speller, levels_overlap, sorted_levels
 
 # How a reference (parent / from / to / room) was resolved.
 BY_ID = "id"
@@ -197,6 +197,10 @@ class OsmagMap:
         for p in self.passages.values():
             lv.update(p.levels)
         return sorted_levels(lv)
+
+    def level_speller(self):
+        """A level as the areas spell it now ("1.0" -> "1"; :func:`.levels.level_speller`), for containment."""
+        return level_speller(lv for a in self.areas.values() for lv in a.levels)
 
     def areas_on_level(self, level: str) -> List[Area]:
         return [a for a in self.areas.values() if level in a.levels]

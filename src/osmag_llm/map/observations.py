@@ -32,7 +32,7 @@ from . import semantic_keys as K
 from .errors import MapError
 from .geo import LocalTangentPlane
 from .geometry import boundary_distance
-from .levels import on_level, same_level
+from .levels import on_level
 from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
 
 LAST_SEEN = 'semantic_osmAG:last_seen'
@@ -381,7 +381,7 @@ class Observations(object):
         bad = unknown_level(self.merged, level)
         if bad:
             raise ValueError('sighting of %r: %s' % (object_name, bad))
-        level = map_level(self.merged, level)
+        level = self.merged.level_speller()(level)      # as the map spells it ("1.0" -> "1")
         area = self.merged.area_at((x, y), level or None) or _near_area(self.merged, (x, y), level)
         if area is None:
             raise ValueError('sighting of %r: (%.2f, %.2f) is in no area%s of the map (nor within %.1f m of one)'
@@ -488,15 +488,6 @@ def _near_area(osm_map, p, level: str):
         if d <= SIGHTING_SNAP_M and (best is None or (a.is_structure, d) < best[0]):
             best = ((a.is_structure, d), a)
     return best[1] if best else None
-
-
-def map_level(osm_map, level: str) -> str:
-    """``level`` as the map spells it ("1.0" on a map whose areas say "1": "1"); unchanged when the map has no
-    such level."""
-    for lv in osm_map.levels():
-        if same_level(lv, level):
-            return lv
-    return level
 
 
 def unknown_level(osm_map, level: str) -> str:

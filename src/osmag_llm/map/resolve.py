@@ -10,7 +10,7 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 from . import errors as W
 from .geometry import boundary_distance, interior_point, point_in_or_on, point_in_polygon
-from .levels import level_speller, levels_overlap, split_levels
+from .levels import levels_overlap, split_levels
 from .model import BY_ID, BY_NAME, INFERRED, NONE, UNRESOLVED, Area, OsmagMap, Passage
 
 ON_BOUNDARY_TOL = 0.15      # m: passage end point counts as on an area's wall
@@ -147,7 +147,7 @@ def _wall_candidates(m: OsmagMap, p: Passage) -> List[Tuple[tuple, str]]:
 SIDE_PROBES = (0.05, 0.2, 0.5)   # m: probe distances either side of a passage's midpoint
 
 
-def _side_areas(m: OsmagMap, p: Passage, spell: Callable[[str], str]) -> List[str]:
+def _side_areas(m: OsmagMap, p: Passage, spell: Callable[[Optional[str]], Optional[str]]) -> List[str]:
     """The smallest area on each side of the passage (probes at the midpoint +- the normal).  In real maps a
     passage lies on a room's wall and the other side is either the neighbour room (shared wall) or the floor
     structure around the rooms (corridor space that is not an area of its own)."""
@@ -164,7 +164,7 @@ def _side_areas(m: OsmagMap, p: Passage, spell: Callable[[str], str]) -> List[st
             q = (mx + sgn * d * nx, my + sgn * d * ny)
             hit = None
             for level in (lv or [None]):
-                hit = m.area_at(q, spell(level) if level is not None else None)
+                hit = m.area_at(q, spell(level))
                 if hit is not None:
                     break
             if hit is not None:
@@ -175,7 +175,7 @@ def _side_areas(m: OsmagMap, p: Passage, spell: Callable[[str], str]) -> List[st
 
 
 def resolve_passages(m: OsmagMap) -> None:
-    spell = level_speller(lv for a in m.areas.values() for lv in a.levels)
+    spell = m.level_speller()
     for p in m.passages.values():
         lv = split_levels(p.level_raw)
         fid, fhow = resolve_ref(m, p.from_ref, lv)
