@@ -123,6 +123,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(osmag_test_rasterizer_maps PRIVATE
       OSMAG_SHARED_MAPS_DIR="${OSMAG_REPO_DIR}/../shared/maps"
       OSMAG_DEMO_MAP="${CMAKE_CURRENT_SOURCE_DIR}/maps/demo_building.osm"
+      OSMAG_TEST_MAPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data/maps"
       OSMAG_RENDER_PNG_DIR="${CMAKE_BINARY_DIR}/test_results/osmag_llm/render_png")
   endif()
   catkin_add_gtest(osmag_test_layer_readiness test/cpp/test_layer_readiness.cpp)  # OsmagLayer's isCurrent() rule

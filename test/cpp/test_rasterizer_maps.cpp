@@ -185,6 +185,20 @@ TEST(RasterizerMaps, SharedMapsEveryPassageConnects)
   }
 }
 
+// A door tagged "1.0" between two rooms of level "1" (test vector level_spelling) is a door of level 1's grid: it
+// was on no level the areas have, so the grid walled the rooms off from each other.
+TEST(RasterizerMaps, ADoorTaggedInAnotherSpellingOfItsLevelIsCarved)
+{
+  const osmag::Map m = osmag::loadMap(std::string(OSMAG_TEST_MAPS_DIR) + "/level_spelling.osm");
+  ASSERT_EQ(m.levels(), std::vector<std::string>({"1"}));
+  const osmag::Grid g = osmag::Rasterizer().render(osmag::fromMap(m, "1"),
+                                                   osmag::GridSpec::fit(osmag::mapExtent(m), 0.05, 0.5));
+  const LevelReport rep = checkLevel(m, "1", g);
+  EXPECT_EQ(rep.passages_checked, 1);
+  EXPECT_EQ(rep.connected, 1);
+  EXPECT_TRUE(rep.failures.empty());
+}
+
 TEST(RasterizerMaps, DemoMapClosingEveryDoorOfARoomCutsItOff)
 {
   const osmag::Map m = osmag::loadMap(OSMAG_DEMO_MAP);

@@ -360,10 +360,22 @@ void MapBuilder::inheritAreaLevels()
 
 void MapBuilder::passageLevels()
 {
+  // a tagged passage's levels as the areas spell them ("1.0" on a map of level "1" is "1": the passage is on that
+  // level for every consumer); resolvePassages set the speller up, and the areas' levels are final
   for (Passage& p : m_.passages_)
   {
     if (!p.levels.empty())
+    {
+      std::vector<std::string> spelled;
+      for (const std::string& lv : p.levels)
+      {
+        std::string s = spell(lv);
+        if (!hasLevel(spelled, s))
+          spelled.push_back(std::move(s));
+      }
+      p.levels = std::move(spelled);
       continue;
+    }
     static const std::vector<std::string> kNone;
     const std::vector<std::string>& fa = p.from >= 0 ? m_.areas_[static_cast<size_t>(p.from)].levels : kNone;
     const std::vector<std::string>& ta = p.to >= 0 ? m_.areas_[static_cast<size_t>(p.to)].levels : kNone;

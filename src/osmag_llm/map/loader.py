@@ -266,8 +266,17 @@ def _inherit_area_levels(m: OsmagMap) -> None:
 
 
 def _passage_levels(m: OsmagMap) -> None:
+    """A passage's levels as the areas spell them ("1.0" on a map of level "1" is "1", so the passage is on that
+    level for every consumer: the passages of a level, the grid's doors, ``levels()``); untagged: its areas'."""
+    spell = m.level_speller()
     for p in m.passages.values():
         if p.levels:
+            spelled = []  # type: List[str]
+            for lv in p.levels:
+                lv = spell(lv)
+                if lv not in spelled:
+                    spelled.append(lv)
+            p.levels = spelled
             continue
         fa = m.areas[p.from_area].levels if p.from_area else []
         ta = m.areas[p.to_area].levels if p.to_area else []
