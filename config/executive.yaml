@@ -53,8 +53,8 @@ sweep: true                       # last round: the remaining rooms by room-type
 sweep_points_per_room: 4          # stops that search a swept room, a grid over it (docs/executive.md; 1 = centre)
 sweep_view_radius_m: 3.5          # a stop sees this far around it (the grid's spacing: this x sqrt 2)
 sweep_corridors: false           # corridors are driven through and watched: not swept (true: swept too)
-sweep_moved_early: true          # every map node of the object searched, not there (moved): on to the sweep
-sweep_moved_by_cost: true         # a moved object (its map node searched, not there): 3x the budget's rooms compete
+sweep_moved_early: true          # every map node of the object searched, not there (moved): on to the sweep at once
+sweep_moved_by_cost: false        # a moved object (its map node searched, not there): 3x the budget's rooms compete
 twin_rooms: 5                     # other instances of an answer's object: this many rooms nearest the robot (0 = off)
 order: cost                       # cost: likelihood against travel cost | rank: the answer's order
 rank_decay: 0.6                   # likelihood of the answer's k-th room ~ rank_decay^(k-1)

@@ -395,15 +395,19 @@ def test_the_sweep_takes_the_most_probable_rooms_the_budget_can_visit():
     res, rooms = sweep_two_rooms('r15', 'find the umbrella')
     assert res.found and res.node.room_id == 'r15' and res.rooms_visited == 4
     assert 5 not in rooms                                   # the near improbable room was left out
+    # ... and when the object is in the room left out, the budget ended the search (not "not found")
+    res, rooms = sweep_two_rooms('r5', 'find the umbrella')
+    assert not res.found and res.outcome == t.BUDGET_EXHAUSTED and 'budget_rooms 4 spent' in res.message
+    assert res.rounds[-1].ended == t.ROUND_BUDGET and res.rooms_visited == 4 and 5 not in rooms
 
 
 def test_a_moved_objects_sweep_weighs_near_rooms_of_any_type():
     # moved: the map's own cup holders were searched and it was not there; it may be anywhere, and the near room
-    # (less probable by type) competes with the far one on probability against travel
-    res, rooms = sweep_two_rooms('r5', 'find the cup holder')
+    # (less probable by type) competes with the far one on probability against travel (~sweep_moved_by_cost)
+    res, rooms = sweep_two_rooms('r5', 'find the cup holder', sweep_moved_by_cost=True)
     assert res.found and res.node.room_id == 'r5' and res.rooms_visited == 4 and 15 not in rooms
-    res, rooms = sweep_two_rooms('r5', 'find the cup holder', sweep_moved_by_cost=False)
-    assert not res.found and 5 not in rooms and 15 in rooms                  # the switch off: as before
+    res, rooms = sweep_two_rooms('r5', 'find the cup holder')
+    assert not res.found and 5 not in rooms and 15 in rooms                  # the default (off): as never mapped
 
 
 def test_a_swept_room_is_searched_from_each_of_its_views_within_one_room_of_budget():
@@ -507,7 +511,8 @@ def test_usage_tags_are_read_as_the_room_typing_reads_them_and_levels_compare_as
 def test_a_moved_object_goes_to_the_sweep_once_every_map_node_of_it_was_searched():
     """The map's only cup holders (r2's two nodes) were searched in round 1 without it: the object moved, and a
     retrieval round on the map has nothing more to say, so the sweep comes next.  Another cup holder in the map
-    not searched yet, or the switch off: round 2 is a retrieval round as before."""
+    not searched yet, or the switch off: round 2 is a retrieval round as before.  The round itself ends there too:
+    its other rooms are the retriever's guesses, and the sweep orders the building's rooms from where the robot is."""
     from types import SimpleNamespace
 
     class MapRank(RankRetriever):       # a map of semantic nodes only: no rooms to type
@@ -528,6 +533,13 @@ def test_a_moved_object_goes_to_the_sweep_once_every_map_node_of_it_was_searched
     res, rt = search(['r2.n1', 'r2.n2'])
     assert res.found and res.node.room_id == 'r9' and len(rt.requests) == 1
     assert [r.source for r in res.rounds] == ['retrieval', 'sweep']
+    # the round's other rooms (r3, r4: the retriever's guesses) gave way to the sweep once r2 was searched
+    r1 = [v for v in res.visits if v.round == 1]
+    assert [(v.node.node_id, v.status) for v in r1] == [('r2.n1', t.SEARCHED), ('r2.n2', t.SEARCHED)] + [
+        (n, t.SKIPPED_MOVED) for n in ('r3.n1', 'r3.n2', 'r4.n1', 'r4.n2')]
+    assert res.rounds[0].ended == t.ROUND_MOVED
+    assert 'r3' in [v.node.room_id for v in res.visits if v.round == 2]    # still a room the sweep may choose
     for nodes, cfg in ((['r2.n1', 'r2.n2', 'r12.n1'], {}), (['r2.n1', 'r2.n2'], {'sweep_moved_early': False})):
         res, rt = search(nodes, **cfg)
         assert len(rt.requests) == 2 and [r.source for r in res.rounds][:2] == ['retrieval', 'retrieval'], cfg
+        assert res.rounds[0].ended == t.ROUND_EXHAUSTED and t.SKIPPED_MOVED not in [v.status for v in res.visits]

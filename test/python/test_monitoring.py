@@ -29,8 +29,8 @@ def test_every_executive_status_has_a_colour():
     from osmag_llm.executive import types as t
     statuses = [getattr(t, k) for k in dir(t) if k.isupper() and isinstance(getattr(t, k), str)
                 and k in ("FOUND", "SEARCHED", "APPROACH_FAILED", "NAV_FAILED", "DETECT_FAILED", "SKIPPED_LEVEL",
-                          "SKIPPED_REVISIT", "PENDING", "INTERRUPTED", "SKIPPED_BUDGET")]
-    assert len(statuses) == 10
+                          "SKIPPED_REVISIT", "PENDING", "INTERRUPTED", "SKIPPED_BUDGET", "SKIPPED_MOVED")]
+    assert len(statuses) == 11
     for s in statuses:
         assert s in colors.STATUS, s
     assert colors.status_rgb(t.FOUND) == colors.rgb("found")

@@ -81,6 +81,23 @@ class SimSearchRounds(unittest.TestCase):
         err = math.hypot(p.x - truth.x, p.y - truth.y)
         self.assertLessEqual(err, tol, 'found at (%.2f, %.2f), truth (%.2f, %.2f)' % (p.x, p.y, truth.x, truth.y))
 
+    def back_to_start(self):
+        """Drive the robot to the world's start pose (move_base), so a case does not depend on where the case
+        before it ended (the budget case ends in whichever rooms its search chose)."""
+        from geometry_msgs.msg import PoseStamped
+        from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+        mb = actionlib.SimpleActionClient('move_base', MoveBaseAction)
+        self.assertTrue(mb.wait_for_server(rospy.Duration(10.0)), 'no move_base')
+        goal = MoveBaseGoal(target_pose=PoseStamped())
+        goal.target_pose.header.frame_id = 'osmag'
+        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = self.world.start.x, self.world.start.y
+        goal.target_pose.pose.orientation.z = math.sin(0.5 * self.world.start.yaw)
+        goal.target_pose.pose.orientation.w = math.cos(0.5 * self.world.start.yaw)
+        mb.send_goal(goal)
+        self.assertTrue(mb.wait_for_result(rospy.Duration(120.0)), 'not back at the start')
+        x, y = self.robot_xy()
+        self.assertLess(math.hypot(x - self.world.start.x, y - self.world.start.y), 0.5)
+
     def found_visit(self, r):
         lines = [v for v in r.visits if ': found' in v]
         self.assertEqual(len(lines), 1, r.visits)
@@ -121,6 +138,7 @@ class SimSearchRounds(unittest.TestCase):
 
     def test_c_moved_object_found_in_a_later_round(self):
         from osmag_llm.map.observations import MISSED_COUNT, SEEN_BY, load_map_with_observations
+        self.back_to_start()
         r, took = self.search('find the kettle')
         self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, r.message)
         self.assertEqual(r.node.room_name, 'lounge')

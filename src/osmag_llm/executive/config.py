@@ -26,8 +26,8 @@ class ExecutiveConfig:
     sweep_points_per_room: int = 4          # stops that search a swept room (coverage.py; 1 = its centre only)
     sweep_view_radius_m: float = 3.5        # a stop sees this far around it (coverage grid spacing r * sqrt 2)
     sweep_corridors: bool = False           # sweep corridors too (else only without the watch on the way)
-    sweep_moved_early: bool = True          # every map node of the object searched, not there: no more retrieval rounds
-    sweep_moved_by_cost: bool = True        # a moved object: the sweep's rooms are not cut to the most probable first
+    sweep_moved_early: bool = True          # every map node of the object searched, not there: on to the sweep
+    sweep_moved_by_cost: bool = False       # a moved object: the sweep's rooms are not cut to the most probable first
     twin_rooms: int = 5                     # rooms with other instances of an answer's object (twins.py; 0 = off)
     order: str = 'cost'                     # cost: likelihood against travel cost; rank: the answer's order
     rank_decay: float = 0.6                 # likelihood of the answer's k-th room ~ rank_decay ** (k - 1)

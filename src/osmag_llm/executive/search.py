@@ -245,6 +245,7 @@ class SearchExecutive(object):
                 break                   # (a moved object, every map node of it searched: on to the sweep)
         if cfg.sweep and not (cfg.max_nodes > 0 and len(res.visits) >= cfg.max_nodes) and \
                 not st.budget_spent(self.cfg):
+            cut = False
             self._check(stop, 'the sweep')
             swept = self.retriever.sweep_rooms(query, res.object_name, self.current_level() or '',
                                                list(st.rooms_searched), stop.remaining(cfg.retrieve_timeout_s))
@@ -257,6 +258,7 @@ class SearchExecutive(object):
             if st.budget_rooms > 0:
                 left = max(0, st.budget_rooms - len(st.rooms_started))
                 moved = cfg.sweep_moved_by_cost and map_node_missed(res.visits, res.object_name)
+                cut = len(swept) > left * (MOVED_SWEEP_FACTOR if moved else 1)
                 swept = swept[:left * (MOVED_SWEEP_FACTOR if moved else 1)]
             swept = [(v, p) for n, p in swept       # each room's stops, that cover it (coverage.py)
                      for v in self.retriever.room_views(n, cfg.sweep_view_radius_m, cfg.sweep_points_per_room)]
@@ -268,6 +270,9 @@ class SearchExecutive(object):
                 if self._search_round(rd, [n for n, _ in swept], res, stop, st,
                                       dict((n.room_id, p) for n, p in swept)):
                     return
+            if cut and res.rounds:      # rooms were left that the budget could not visit: it ended the search
+                self._budget_end(res, st, res.rounds[-1], stop)
+                return
         self._conclude(res, st)
 
     def _with_twins(self, nodes, object_name, query, st):
@@ -345,8 +350,25 @@ class SearchExecutive(object):
                 if g.room_id not in st.rooms_searched and any(
                         c.visit.status in (t.SEARCHED, t.FOUND) for c in g.items):
                     st.rooms_searched.append(g.room_id)
+                if (groups or part is here and there) and self._moved_now(rd, res):
+                    self._skip_moved(visits)
+                    rd.ended = t.ROUND_MOVED
+                    return False
         rd.ended = t.ROUND_EXHAUSTED
         return False
+
+    def _moved_now(self, rd, res):
+        """True in a retrieval round once every node of the map that is the object was searched without seeing it
+        (``~sweep_moved_early``): it moved, and the round's other rooms (the retriever's guesses) give way to the
+        sweep, which orders the rooms of the building by probability and travel from here."""
+        return self.cfg.sweep and self.cfg.sweep_moved_early and rd.source == 'retrieval' and \
+            map_exhausted(self.retriever.map, res.visits, res.object_name)
+
+    @staticmethod
+    def _skip_moved(visits):
+        for v in visits:
+            if v.status == t.PENDING:
+                v.status, v.message = t.SKIPPED_MOVED, 'the object moved (every map node of it searched): the sweep'
 
     def _robot_pose(self, st):
         try:

@@ -47,11 +47,13 @@ SKIPPED_REVISIT = 'skipped_already_searched'
 PENDING = 'pending'
 INTERRUPTED = 'interrupted'         # preempted or timed out during this node
 SKIPPED_BUDGET = 'skipped_budget'   # not searched: the budget was spent
+SKIPPED_MOVED = 'skipped_moved'     # not searched: the object moved, the sweep took over (~sweep_moved_early)
 
 # ---- how a retrieval round ended (SearchResult.rounds) -----------------------------------------------------------
 ROUND_FOUND = 'found'
 ROUND_EXHAUSTED = 'nodes exhausted'
 ROUND_BUDGET = 'budget spent'
+ROUND_MOVED = 'object moved'        # every map node of the object searched: on to the sweep
 ROUND_EMPTY = 'no new node'
 ROUND_INTERRUPTED = 'interrupted'
 ROUND_SYSTEM = 'system unavailable'

@@ -57,7 +57,7 @@ STATUS = {
     'pending': 'pending', 'current': 'current', 'found': 'found', 'not_found': 'searched',
     'approach_failed': 'failed', 'navigation_failed': 'failed', 'detection_failed': 'failed',
     'skipped_other_level': 'skipped', 'skipped_already_searched': 'skipped', 'skipped_budget': 'skipped',
-    'interrupted': 'pending',
+    'skipped_moved': 'skipped', 'interrupted': 'pending',
 }
 
 
