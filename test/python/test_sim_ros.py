@@ -24,6 +24,30 @@ def test_response_node_conversion():
     assert n.levels() == ['1', '2'] and n.raw is m
 
 
+def test_a_goal_ends_when_its_action_server_goes_away():
+    """The navigator (or detector) dies mid-goal: the wait ends once its connections were gone for the wait
+    (lost_after_s), not at the goal's timeout; a server that stays connected is waited for as before."""
+    import time
+    from osmag_llm.executive.ros_steps import _ServerWatch, _wait
+
+    class Client(object):
+        def __init__(self, alive_for):
+            self.t0, self.alive_for = time.monotonic(), alive_for
+
+        def get_state(self):
+            return 1                     # ACTIVE: the goal never ends by itself
+
+        def wait_for_server(self, timeout):
+            return time.monotonic() - self.t0 < self.alive_for
+
+    t0 = time.monotonic()
+    w = _ServerWatch(Client(0.5), (3, 4), 1.0)
+    assert _wait(w, 30.0, lambda: False) == 'done' and w.lost
+    assert 1.4 <= time.monotonic() - t0 < 4.0
+    w = _ServerWatch(Client(1e9), (3, 4), 1.0)
+    assert _wait(w, 2.5, lambda: False) == 'timeout' and not w.lost
+
+
 def test_map_to_osmag_parameter():
     from osmag_llm.sim.ros_node import _Fatal, read_transform
     t = read_transform({'x': 1.0, 'y': 2.0, 'yaw': 0.5}, '~map_to_osmag')

@@ -32,6 +32,31 @@ def _wait(fn_done, timeout_s, should_stop, poll=0.02):
         time.sleep(poll)
 
 
+class _ServerWatch(object):
+    """``done()`` for :func:`_wait` on an action goal that also notices the server going away: its connections are
+    checked once a second (actionlib's ``wait_for_server``), and ``lost`` is set once they were gone for
+    ``lost_after_s`` (a dead navigator used to cost the whole ``navigation_timeout_s``, 120 s, per node)."""
+
+    def __init__(self, client, done_states, lost_after_s):
+        self.client, self.done_states, self.lost_after_s = client, done_states, max(1.0, float(lost_after_s))
+        self.lost = False
+        self._next = time.monotonic() + 1.0
+        self._gone_since = None
+
+    def __call__(self):
+        if self.client.get_state() in self.done_states:
+            return True
+        now = time.monotonic()
+        if now >= self._next:
+            self._next = now + 1.0
+            if self.client.wait_for_server(rospy.Duration(0.01)):
+                self._gone_since = None
+            else:
+                self._gone_since = self._gone_since or now
+                self.lost = now - self._gone_since >= self.lost_after_s
+        return self.lost
+
+
 def _yaw_of(q):
     return yaw_of(q)
 
@@ -278,12 +303,16 @@ class RosNavigator(Navigator):
         self.client.send_goal(goal)
         done = (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED, actionlib.GoalStatus.REJECTED,
                 actionlib.GoalStatus.PREEMPTED, actionlib.GoalStatus.RECALLED, actionlib.GoalStatus.LOST)
-        state = _wait(lambda: self.client.get_state() in done, timeout_s, should_stop)
-        if state != 'done':
+        watch = _ServerWatch(self.client, done, self.wait_server_s)
+        state = _wait(watch, timeout_s, should_stop)
+        if state != 'done' or watch.lost:
             self.client.cancel_goal()
             if state == 'stopped':
                 self._settle(done)
                 raise t.Preempted('while driving to (%.2f, %.2f) in %s' % (x, y, frame))
+            if watch.lost:
+                raise t.SystemUnavailable('the %s action server went away while driving (no connection for %.0f s)'
+                                          % (name, watch.lost_after_s))
             return t.NavResult(False, 'move_base did not arrive within %.0f s' % timeout_s)
         st = self.client.get_state()
         text = self.client.get_goal_status_text()
@@ -354,11 +383,15 @@ class RosDetector(Detector):
         self.client.send_goal(goal)
         done = (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED, actionlib.GoalStatus.REJECTED,
                 actionlib.GoalStatus.PREEMPTED, actionlib.GoalStatus.RECALLED, actionlib.GoalStatus.LOST)
-        state = _wait(lambda: self.client.get_state() in done, timeout_s + 5.0, should_stop)
-        if state != 'done':
+        watch = _ServerWatch(self.client, done, self.wait_server_s)
+        state = _wait(watch, timeout_s + 5.0, should_stop)
+        if state != 'done' or watch.lost:
             self.client.cancel_goal()
             if state == 'stopped':
                 raise t.Preempted('while detecting')
+            if watch.lost:
+                raise t.SystemUnavailable('the %s action server went away while detecting (no connection for %.0f s)'
+                                          % (name, watch.lost_after_s))
             return t.DetectResult(False, False, 'TIMEOUT', 'detect_object did not answer within %.0f s' % timeout_s)
         st = self.client.get_state()
         r = self.client.get_result()
