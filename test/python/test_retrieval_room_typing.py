@@ -105,6 +105,19 @@ def test_exclusions_searched_rooms_and_robot_level(rt):
     assert any("robot level 9" in n for n in res.notes)
 
 
+def test_long_exclusion_lists_take_linear_time(rt):
+    """40,000 unknown exclusions and searched rooms (a hostile or runaway client) took 8 s each, quadratic; now
+    the answer is the same as without them, well inside a second."""
+    import time
+    base = rt.retrieve("coffee machine")
+    first = base.nodes[0]
+    junk = ["x%d" % i for i in range(40000)]
+    t0 = time.monotonic()
+    res = rt.retrieve("coffee machine", exclude=junk + [first.node_id] + junk[:100], searched=junk)
+    assert time.monotonic() - t0 < 2.0
+    assert res.outcome == base.outcome and first.node_id not in [n.node_id for n in res.nodes]
+
+
 def test_viewpoint_specificity(rt):
     """Viewpoints listing the object: fewer items and the object earlier first."""
     off = rt.offline()
