@@ -32,12 +32,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), 'src'))
 
 from osmag_llm.evaluation.metrics import Episode, spl, success_rate  # noqa: E402
+from osmag_llm.evaluation.queries import KINDS  # noqa: E402
 from osmag_llm.executive import types as t  # noqa: E402
 from osmag_llm.executive.approach import MapApproacher  # noqa: E402
 from osmag_llm.executive.config import ExecutiveConfig  # noqa: E402
 from osmag_llm.executive.interfaces import Detector, Navigator, PathLengths, Retriever  # noqa: E402
 from osmag_llm.executive.local import LocalRetriever, room_response_node  # noqa: E402
 from osmag_llm.executive.observe import ObservationRecorder  # noqa: E402
+from osmag_llm.map.xml_io import output_problem, write_atomic  # noqa: E402
 from osmag_llm.executive.search import SearchExecutive  # noqa: E402
 from osmag_llm.map.walls import segment_blocked  # noqa: E402
 from osmag_llm.sim.world import load_world  # noqa: E402
@@ -271,16 +273,60 @@ def summary(rows, second):
     return '\n'.join(out)
 
 
+BENCH_FILES = ('map.osm', 'queries.json', 'manifest.json', 'world.yaml')
+
+
+def _range(text):
+    v = float(text)
+    if not math.isfinite(v) or v <= 0:
+        raise argparse.ArgumentTypeError('must be a finite number > 0, got %r' % text)
+    return v
+
+
+def _check_args(a):
+    """ValueError (one line) for a directory that is no benchmark, or a --json that is an input or cannot be
+    written: checked before the minutes of the run, not after."""
+    for d in a.dirs:
+        missing = [f for f in ('queries.json', 'world.yaml') if not os.path.isfile(os.path.join(d, f))]
+        if missing:
+            raise ValueError('%s: not a benchmark directory of osmag benchmark make (no %s)' % (d, ', '.join(missing)))
+    if a.json:
+        if output_problem(a.json):
+            raise ValueError('--json %s: %s' % (a.json, output_problem(a.json)))
+        for d in a.dirs:
+            for f in BENCH_FILES:
+                path = os.path.join(d, f)
+                if os.path.exists(path) and os.path.realpath(path) == os.path.realpath(a.json):
+                    raise ValueError('--json %s: is the benchmark\'s %s (an input); refusing to overwrite it'
+                                     % (a.json, f))
+
+
 def main(argv=None):
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        sys.stderr.write('bench_search: interrupted\n')
+        return 130
+    except (ValueError, OSError) as e:
+        sys.stderr.write('bench_search: error: %s\n' % e)
+        return 2
+
+
+def _main(argv):
     ap = argparse.ArgumentParser(prog='bench_search', description=__doc__.split('\n')[0])
     ap.add_argument('dirs', nargs='+', help='benchmark directories of osmag benchmark make')
-    ap.add_argument('--kinds', nargs='+', default=['static', 'relocated', 'unmapped'])
-    ap.add_argument('--range', type=float, default=4.0, help='detector range, m (default 4)')
+    ap.add_argument('--kinds', nargs='+', default=['static', 'relocated', 'unmapped'], choices=KINDS,
+                    help='query kinds (default: static relocated unmapped)')
+    ap.add_argument('--range', type=_range, default=4.0, help='detector range, m (default 4)')
     ap.add_argument('--json', help='write every episode as JSON')
     ap.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
                     help='executive parameter of the search arm (repeatable), e.g. --set max_rounds=2')
     ap.add_argument('--arms', nargs='+', default=['search', 'first', 'sweep'], choices=sorted(ARMS))
     a = ap.parse_args(argv)
+    bad = [kv for kv in a.set if '=' not in kv]
+    if bad:
+        raise ValueError('--set %s: expected KEY=VALUE' % bad[0])
+    _check_args(a)
     over = dict(kv.split('=', 1) for kv in a.set)
     ARMS['search'] = ExecutiveConfig.from_dict(over)
     global RUN_ARMS
@@ -298,8 +344,7 @@ def main(argv=None):
     print('\n%d episodes per arm, %d queries skipped (no goal object on the start level), %.0f s'
           % (len([r for r in rows if r['arm'] == 'search']), skipped, time.monotonic() - t0))
     if a.json:
-        with open(a.json, 'w') as f:
-            json.dump({'episodes': rows, 'second': second}, f, indent=1)
+        write_atomic(a.json, json.dumps({'episodes': rows, 'second': second}, indent=1).encode())
     return 0
 
 

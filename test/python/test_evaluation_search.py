@@ -265,7 +265,10 @@ def test_eval_sim_search_missing_planner_is_one_line(tmp_path):
 
 @pytest.mark.parametrize("args,needle", [(["--start", "1,2,9"], "--start '1,2,9': expected x,y,level with level"),
                                          (["--start-room", "nowhere@1"], "--start-room 'nowhere@1': no area"),
-                                         (["--jobs", "0"], "--jobs must be in [1, 64]")])
+                                         (["--jobs", "0"], "--jobs must be in [1, 64]"),
+                                         # outputs that cannot be written: refused before the run, not after it
+                                         (["--json", "/tmp"], "/tmp: is a directory"),
+                                         (["--markdown", "/proc/no/such/t.md"], "no directory /proc/no/such")])
 def test_eval_sim_search_start_errors_are_one_line(plan_binary, args, needle):
     py = os.path.join(REPO, ".ws", "venv", "bin", "python")
     if not os.path.exists(py):

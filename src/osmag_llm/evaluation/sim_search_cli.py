@@ -143,7 +143,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 def _main(a) -> int:
-    from ..map.xml_io import write_atomic
+    from ..map.xml_io import output_problem, write_atomic
     from ..retrieval.embedder import ModelDirError
     from .metrics import label_matches
     from .planner_client import PlannerError, find_planner
@@ -162,6 +162,8 @@ def _main(a) -> int:
         if out and os.path.exists(out) and any(os.path.exists(p) and os.path.samefile(out, p)
                                                for p in (a.world, a.queries)):
             raise UsageError("%s: is an input; refusing to overwrite it" % out)
+        if out and output_problem(out):          # before the run, not after its minutes
+            raise UsageError("%s: %s" % (out, output_problem(out)))
     if a.png:
         from .plots import plots_available
         if plots_available(a.png):

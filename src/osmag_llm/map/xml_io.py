@@ -150,6 +150,19 @@ def _clean_stale_temps(path: str) -> None:
             pass   # alive under another user
 
 
+def output_problem(path: str) -> Optional[str]:
+    """Why :func:`write_atomic` could not write ``path`` (a directory, no writable directory to hold it), or None:
+    for tools to check their outputs before a long run rather than after it."""
+    if os.path.isdir(path):
+        return "is a directory"
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        return "no directory %s" % parent
+    if not os.access(parent, os.W_OK | os.X_OK):
+        return "cannot write in %s" % parent
+    return None
+
+
 def write_atomic(path: str, data: bytes, mode_from: Optional[str] = None) -> None:
     """Write ``data`` to ``path`` via a temporary file in the same directory and an atomic rename.
 
