@@ -210,6 +210,29 @@ def test_the_recorder_moves_the_missed_node_and_reports_failures(files):
         ObservationRecorder(mp, op, 1.5)
 
 
+def test_the_same_thing_seen_again_from_another_node_updates_its_node(files):
+    """The kettle seen again where the map has it, but from another response node (the pantry's water cooler) and
+    with no miss of its node in this search: its node is updated (seen, same id), not joined by a new one at the
+    same spot, search after search.  Seen farther than SAME_THING_M away, it is another kettle: a new node."""
+    from osmag_llm.executive.observe import SAME_THING_M
+    mp, op = files
+    rec = ObservationRecorder(mp, op, 0.5, 'exec')
+    m = rec.obs.merged
+    k = m.semantic_nodes[KETTLE]
+    kettles = lambda mm: sorted(sid for sid, n in mm.semantic_nodes.items() if n.label == 'kettle')  # noqa: E731
+    before = kettles(m)
+    cooler = ResponseNode(m.areas[k.room].sid, 'pantry', '1', 'o888e20', 'object', 'water cooler', k.x + 2, k.y)
+    for _ in range(3):
+        rec.seen(cooler, 'kettle', (k.x + 0.3, k.y, 0.8), '1', 0.9)
+        assert rec.commit() == ''
+    mm = O.load_map_with_observations(mp, op)
+    assert kettles(mm) == before and abs(mm.semantic_nodes[KETTLE].x - (k.x + 0.3)) < 0.01
+    assert mm.semantic_nodes[KETTLE].tags[O.SEEN_BY] == 'exec'
+    rec.seen(cooler, 'kettle', (k.x + 0.3 + SAME_THING_M + 0.5, k.y, 0.8), '1', 0.9)
+    assert rec.commit() == ''
+    assert len(kettles(O.load_map_with_observations(mp, op))) == len(before) + 1
+
+
 def test_names_object():
     assert O.names_object('kettle', 'kettle') and O.names_object('electric kettle', 'kettles')
     assert O.names_object('measuring cup', 'cup') and not O.names_object('cup holder', 'measuring cup')

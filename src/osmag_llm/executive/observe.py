@@ -7,12 +7,14 @@ preemption) writes the observations file atomically:
   weight);
 * the object seen at or above ``min_confidence`` -> the node missed in this search that names it moves there (a
   moved object keeps its stable id); else the response node it was seen from, when that is an object node naming
-  it; else a new object node.
+  it; else the map's object node of it within ``SAME_THING_M`` of the sighting (the same thing seen again); else a
+  new object node.
 A refused or failed write returns the reason (the search result carries it) and keeps the file as it was.
 :meth:`ObservationRecorder.follow` hands the merged map (map + observations) to the executive's other readers of
 the map (the retriever's sweep, views and twins; the map approach poses) at once and after every commit.
 """
 import logging
+import math
 from typing import Callable, List, Optional, Tuple
 
 from osmag_llm.map.observations import Observations, map_version, names_object, sighting_problem, unknown_level
@@ -21,6 +23,7 @@ from .interfaces import ObservationSink
 
 log = logging.getLogger('osmag_llm.executive')
 Position = Tuple[float, float, float]
+SAME_THING_M = 1.0      # a sighting this near a map node of the same object updates that node (no new node)
 
 
 class ObservationRecorder(ObservationSink):
@@ -102,6 +105,25 @@ class ObservationRecorder(ObservationSink):
             return False
         return True
 
+    def _same_thing(self, seen) -> str:
+        """The map's object node naming the object within ``SAME_THING_M`` of where it was seen (same level), the
+        nearest; '' when none.  Seen again from another response node (the kettle from the pantry's water
+        cooler), it is that thing seen again, not a new one: each such search used to add a node."""
+        node, obj, pos, level, _, frame = seen
+        try:
+            pos = self.to_map(frame or node.frame_id, pos) if self.to_map is not None else pos
+        except ValueError:
+            pos = None
+        if pos is None:
+            return ''
+        m = self.obs.merged
+        spell = m.level_speller()
+        lv = spell(_sighting_level(node, level))
+        near = [(math.hypot(n.x - pos[0], n.y - pos[1]), sid) for sid, n in m.semantic_nodes.items()
+                if n.kind == 'object' and names_object(n.label, obj) and (not lv or spell(n.level) == lv)]
+        near = [d_sid for d_sid in near if d_sid[0] <= SAME_THING_M]
+        return min(near)[1] if near else ''
+
     def commit(self) -> str:
         misses, seen, item_misses = self._misses, self._seen, self._item_misses
         self._misses, self._seen, self._item_misses = [], None, []
@@ -117,6 +139,8 @@ class ObservationRecorder(ObservationSink):
                     move = cands[0]
                 elif node.kind == 'object' and names_object(node.label, obj):
                     move = node.node_id
+                else:
+                    move = self._same_thing(seen)
             if seen is not None and not self._record_sighting(seen, move):
                 move = ''                       # refused: the node it would have moved is missed like the rest
             for sid in misses:
