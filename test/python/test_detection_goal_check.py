@@ -15,6 +15,12 @@ def test_good_goals_pass():
     assert goal_error("watch", [], "", (0, 0, 0), 3600.0) is None
 
 
+def test_the_object_is_checked_when_given():
+    assert goal_error("", [], "", (0, 0, 0), 1.0, "kettle") is None
+    assert "object is empty" in goal_error("", [], "", (0, 0, 0), 1.0, "  ")
+    assert "at most 200 characters, got 100000" in goal_error("", [], "", (0, 0, 0), 1.0, "x" * 100000)
+
+
 @pytest.mark.parametrize("args,needle", [
     (("peek", [], "", (0, 0, 0), 1.0), "mode"),
     (("", [0.0, NAN], "", (0, 0, 0), 1.0), "pan_angles[1]"),

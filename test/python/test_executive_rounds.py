@@ -177,6 +177,15 @@ def test_bad_budgets_are_bad_goal(field, value):
     assert rt.requests == [] and nav.goals == []
 
 
+def test_an_object_name_too_long_for_the_detector_is_bad_goal():
+    b = Building()
+    ex, res, rt, nav, _ = run(b, ['r1'], object_name='x' * 100000)
+    assert res.outcome == t.BAD_GOAL and 'object must be at most 200 characters, got 100000' in res.message
+    assert rt.requests == [] and nav.goals == []
+    ex, res, rt, nav, _ = run(b, ['r1'], object_name='cup holder')
+    assert res.outcome != t.BAD_GOAL
+
+
 class CountingLengths(PathLengths):
     def __init__(self, unreachable=()):
         self.calls, self.unreachable = [], set(unreachable)

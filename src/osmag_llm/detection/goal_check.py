@@ -1,6 +1,7 @@
 """Validation of a ``DetectObject`` goal before anything moves (ROS-free; the action server calls it first).
 
-A goal is refused with outcome ``BAD_GOAL`` (and the head, camera and detector untouched) when: the mode is not
+A goal is refused with outcome ``BAD_GOAL`` (and the head, camera and detector untouched) when: the object is
+blank or longer than :data:`MAX_OBJECT_CHARS`; the mode is not
 ``''``/``look``/``watch``; ``timeout_s`` is not finite or outside [0, :data:`MAX_TIMEOUT_S`]; a pan angle is not
 finite or beyond ±:data:`MAX_PAN_RAD`, or there are more than :data:`MAX_PAN_ANGLES`; a look hint (a frame id is
 set) has a coordinate that is not finite or beyond ±:data:`MAX_HINT_M`.  Before: a NaN look hint became NaN joint
@@ -14,6 +15,7 @@ MAX_TIMEOUT_S = 3600.0
 MAX_PAN_RAD = 2.0 * math.pi
 MAX_PAN_ANGLES = 64
 MAX_HINT_M = 1.0e5
+MAX_OBJECT_CHARS = 200     # the detector's and verifier's prompt (a 100 kB name filled the logs with megabytes)
 
 
 def _finite(v) -> bool:
@@ -24,8 +26,13 @@ def _finite(v) -> bool:
 
 
 def goal_error(mode: str, pan_angles: Sequence[float], hint_frame: str, hint_point: Sequence[float],
-               timeout_s: float) -> Optional[str]:
-    """None for a usable goal, else one line saying which field is wrong and why."""
+               timeout_s: float, obj: Optional[str] = None) -> Optional[str]:
+    """None for a usable goal, else one line saying which field is wrong and why (``obj``: the goal's object,
+    checked when given)."""
+    if obj is not None and not obj.strip():
+        return "object is empty: say what to look for"
+    if obj is not None and len(obj) > MAX_OBJECT_CHARS:
+        return "object must be at most %d characters, got %d" % (MAX_OBJECT_CHARS, len(obj))
     if mode not in MODES:
         return "mode must be '', 'look' or 'watch', got %r" % (mode[:40] if isinstance(mode, str) else mode)
     if not _finite(timeout_s) or not 0.0 <= float(timeout_s) <= MAX_TIMEOUT_S:

@@ -183,7 +183,8 @@ class DetectionServer(object):
     def _refuse_bad_goal(goal):
         """A BAD_GOAL result for an unusable goal (detection/goal_check.py), before anything moves; else None."""
         p = goal.look_hint.point
-        err = goal_error(goal.mode, goal.pan_angles, goal.look_hint.header.frame_id, (p.x, p.y, p.z), goal.timeout_s)
+        err = goal_error(goal.mode, goal.pan_angles, goal.look_hint.header.frame_id, (p.x, p.y, p.z), goal.timeout_s,
+                         goal.object)
         if err is None:
             return None
         rospy.logwarn('detection: goal refused (BAD_GOAL): %s', err)

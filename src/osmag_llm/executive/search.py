@@ -30,6 +30,7 @@ from .twins import with_twins
 
 log = logging.getLogger('osmag_llm.executive')
 MOVED_SWEEP_FACTOR = 3             # a moved object's sweep: this many times the budget's rooms compete (cost order)
+MAX_OBJECT_CHARS = 200            # a goal's object name (the detector's prompt): longer is BAD_GOAL
 OTHER_LEVEL_POSE = 'other level'   # Pose2D.source of a node's position, before the robot is on its level
 
 
@@ -125,6 +126,8 @@ class SearchExecutive(object):
         start = self.clock()
         res = t.SearchResult()
         bad = check_budget(budget_rooms, budget_distance_m, timeout_s)
+        if not bad and len(object_name or '') > MAX_OBJECT_CHARS:     # it goes to every detection goal and log line
+            bad = 'object must be at most %d characters, got %d' % (MAX_OBJECT_CHARS, len(object_name))
         if bad:
             res.outcome, res.message = t.BAD_GOAL, 'bad goal: %s' % bad
             self._progress(t.DONE, -1, res)
