@@ -164,6 +164,7 @@ private:
   double resolution_ = 0.05, wall_thickness_ = 0.1, controller_frequency_ = 10.0,
          tf_timeout_ = 1.0, map_timeout_ = 5.0, sensor_rate_ = 5.0, obstacles_rate_ = 1.0;
   int max_points_ = 20000;
+  int path_lengths_max_goals_ = 256;  // a bigger osmag/path_lengths request is refused (planning holds the loop)
   std::vector<std::string> cloud_topics_, scan_topics_;
   nav::CostParams cost_;
   nav::PlanOptions popt_;

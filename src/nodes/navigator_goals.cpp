@@ -120,6 +120,10 @@ bool Navigator::onPathLengths(osmag_llm::PathLengths::Request& req, osmag_llm::P
     ROS_WARN("osmag_navigator: path_lengths: %s", why.c_str());
     return true;
   };
+  // planning runs under the control loop's lock (~1-10 ms per goal): an unbounded request stalled the robot
+  if (req.goals.size() > static_cast<size_t>(path_lengths_max_goals_))
+    return fail(std::to_string(req.goals.size()) + " goals, more than ~path_lengths_max_goals (" +
+                std::to_string(path_lengths_max_goals_) + "): ask in batches");
   if (!req.goal_levels.empty() && req.goal_levels.size() != req.goals.size())
     return fail("goal_levels has " + std::to_string(req.goal_levels.size()) + " entries for " +
                 std::to_string(req.goals.size()) + " goals: give none or one per goal");

@@ -110,6 +110,10 @@ void Navigator::readParams()
   action_name_ = param<std::string>(pnh_, "action_name", "move_base");
   approach_service_ = param<std::string>(pnh_, "approach_service", "osmag/approach_pose");
   path_lengths_service_ = param<std::string>(pnh_, "path_lengths_service", "osmag/path_lengths");
+  path_lengths_max_goals_ = param<int>(pnh_, "path_lengths_max_goals", 256);
+  if (path_lengths_max_goals_ < 1)
+    throw std::invalid_argument("~path_lengths_max_goals must be >= 1, got " +
+                                std::to_string(path_lengths_max_goals_));
   simple_goal_topic_ = param<std::string>(pnh_, "simple_goal_topic", "move_base_simple/goal");
 
   cost_.robot_radius = param<double>(pnh_, "robot_radius", 0.30);

@@ -165,6 +165,12 @@ class NavigatorTest(unittest.TestCase):
         self.assertFalse(bad.success)
         self.assertIn('goal_levels', bad.message)
         self.assertEqual(0, len(bad.lengths))
+        # more goals than ~path_lengths_max_goals (256): refused at once (planning them held the control loop)
+        t0 = time.monotonic()
+        big = lengths(PathLengthsRequest(start=start, goals=[goals[0]] * 257))
+        self.assertFalse(big.success)
+        self.assertIn('more than ~path_lengths_max_goals (256)', big.message)
+        self.assertLess(time.monotonic() - t0, 2.0)
 
     def test_5_move_base_simple_goal_is_accepted(self):
         r = self.robot
