@@ -48,6 +48,28 @@ def test_a_goal_ends_when_its_action_server_goes_away():
     assert _wait(w, 2.5, lambda: False) == 'timeout' and not w.lost
 
 
+def test_path_lengths_are_asked_in_batches_the_navigator_accepts(monkeypatch):
+    """600 candidates (an unlimited budget on a 150-room building, 4 views a room) in batches of 256, the
+    navigator's ~path_lengths_max_goals: one request of 600 is refused there, and the cost order fell back to
+    straight lines."""
+    from types import SimpleNamespace
+    from osmag_llm.executive import ros_steps
+    from osmag_llm.executive.types import Pose2D
+    monkeypatch.setattr(ros_steps.rospy, 'wait_for_service', lambda *a, **k: None)
+    sizes = []
+
+    def proxy(req):
+        sizes.append(len(req.goals))
+        assert len(req.goal_levels) in (0, len(req.goals))
+        return SimpleNamespace(success=len(req.goals) <= 256, message='too many',
+                               lengths=[g.pose.position.x for g in req.goals])
+    pl = ros_steps.RosPathLengths()
+    pl.proxy = proxy
+    goals = [Pose2D(float(i), 0.0, 0.0, 'osmag') for i in range(600)]
+    assert pl.lengths(Pose2D(0.0, 0.0, 0.0, 'osmag'), goals) == [float(i) for i in range(600)]
+    assert sizes == [256, 256, 88]
+
+
 def test_map_to_osmag_parameter():
     from osmag_llm.sim.ros_node import _Fatal, read_transform
     t = read_transform({'x': 1.0, 'y': 2.0, 'yaw': 0.5}, '~map_to_osmag')

@@ -437,6 +437,9 @@ class TfOdometer(object):
         return self.total
 
 
+PATH_LENGTHS_BATCH = 256     # goals per osmag/path_lengths call (the navigator's ~path_lengths_max_goals default)
+
+
 class RosPathLengths(PathLengths):
     """``osmag/path_lengths`` (osmag_llm/PathLengths, served by osmag_navigator); raises when it does not run
     (the cost order then uses straight lines and says so once)."""
@@ -466,12 +469,18 @@ class RosPathLengths(PathLengths):
             o = m.pose.orientation
             o.x, o.y, o.z, o.w = quaternion_from_yaw(p.yaw)
             return m
-        req = PathLengthsRequest(start=ps(start), start_level=start_level or '', goals=[ps(g) for g in goals],
-                                 goal_levels=[lv or '' for lv in (goal_levels or [])])
-        resp = call_bounded(self.proxy, req, timeout_s, self.service, RuntimeError)
-        if not resp.success:
-            raise RuntimeError('%s: %s' % (self.service, resp.message))
-        return [float(v) for v in resp.lengths]
+        levels = [lv or '' for lv in (goal_levels or [])]
+        out = []  # type: list
+        end = time.monotonic() + timeout_s
+        for k in range(0, max(1, len(goals)), PATH_LENGTHS_BATCH):   # the navigator's ~path_lengths_max_goals
+            req = PathLengthsRequest(start=ps(start), start_level=start_level or '',
+                                     goals=[ps(g) for g in goals[k:k + PATH_LENGTHS_BATCH]],
+                                     goal_levels=levels[k:k + PATH_LENGTHS_BATCH])
+            resp = call_bounded(self.proxy, req, max(0.05, end - time.monotonic()), self.service, RuntimeError)
+            if not resp.success:
+                raise RuntimeError('%s: %s' % (self.service, resp.message))
+            out += [float(v) for v in resp.lengths]
+        return out
 
 
 class RosSystemCheck(SystemCheck):
