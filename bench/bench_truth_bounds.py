@@ -60,6 +60,10 @@ def main() -> int:
     args = ap.parse_args()
     if args.budget < 1:
         ap.error("--budget must be >= 1, got %d" % args.budget)
+    for path in args.maps:          # before the table: a missing map is one line, not a header and a line
+        if not os.path.isfile(path):
+            sys.stderr.write("bench_truth_bounds: %s: no such map file\n" % path)
+            return 1
     if not args.json:
         print("%-32s %5s %6s %10s %6s %14s %6s %20s" % ("map", "seed", "rooms", "searchable", "moved",
                                                         "moved ceiling", "never", "never-mapped ceiling"))
@@ -83,4 +87,8 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        sys.stderr.write("bench_truth_bounds: interrupted\n")
+        sys.exit(130)

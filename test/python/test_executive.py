@@ -241,6 +241,10 @@ def test_total_timeout():
     res = ex.run('cup', should_stop=stop.is_set)
     assert res.outcome == t.TIMEOUT and 'total_timeout_s 32' in res.message
     assert len(ex.navigator.goals) == 3                # 15 s per node: the fourth starts after 45 s > 32 s
+    # the goal's own timeout is named as such, and a small one is not rounded to "0 s"
+    ex, world, stop, _ = make([node(i) for i in range(1, 5)], cfg=cfg)
+    res = ex.run('cup', should_stop=stop.is_set, timeout_s=0.25)
+    assert res.outcome == t.TIMEOUT and "longer than the goal's timeout_s 0.25 s" in res.message, res.message
 
 
 def test_retrieval_failures_and_bad_queries():

@@ -138,6 +138,7 @@ class SearchExecutive(object):
         deadline = start + total if total > 0 else float('inf')
         stop = Stop(self.clock, deadline, should_stop or (lambda: False), self._odo, dist)
         self._total = total
+        self._total_name = "the goal's timeout_s" if float(timeout_s) else 'total_timeout_s'
         try:
             self._run(query, mode, object_name, res, stop, rooms)
         except t.Preempted as exc:
@@ -178,8 +179,8 @@ class SearchExecutive(object):
             res.outcome, res.message = t.PREEMPTED, 'preempted' + (': %s' % message if message else '')
         elif stop.expired():
             res.outcome = t.TIMEOUT
-            res.message = 'the search took longer than total_timeout_s %.0f s%s' % (
-                self._total, ' (%s)' % message if message else '')
+            res.message = 'the search took longer than %s %.3g s%s' % (
+                self._total_name, self._total, ' (%s)' % message if message else '')
         else:
             res.outcome, res.message = t.PREEMPTED, message or 'preempted'
         res.found = False
