@@ -21,6 +21,7 @@ from osmag_llm.pose import angle_diff
 
 from . import types as t
 from .config import ExecutiveConfig, _as_bool  # noqa: F401 - ExecutiveConfig is imported from here by its users
+from .goal import goal_problem, object_of_query  # noqa: F401 - object_of_query is imported from here too
 from .interfaces import (Approacher, Detector, EuclideanPathLengths, LookHint, Navigator, ObservationSink, PathLengths,
                          RetrieveRequest, Retriever, SystemCheck)
 from .local import drop_transit
@@ -30,31 +31,7 @@ from .twins import with_twins
 
 log = logging.getLogger('osmag_llm.executive')
 MOVED_SWEEP_FACTOR = 3             # a moved object's sweep: this many times the budget's rooms compete (cost order)
-MAX_OBJECT_CHARS = 200            # a goal's object name (the detector's prompt): longer is BAD_GOAL
 OTHER_LEVEL_POSE = 'other level'   # Pose2D.source of a node's position, before the robot is on its level
-
-
-def object_of_query(query: str, room_names=()) -> str:
-    """The object to look for in a query: fillers and levels removed, and a trailing room phrase ("in the kitchen")
-    when it names one of ``room_names`` or shares a word with one: "find the pillow in the living room" -> "pillow".
-    """
-    from osmag_llm.retrieval.query import BadQuery, accept_room, parse_query, reject_rooms
-    try:
-        pq = parse_query(query)
-    except BadQuery:
-        return query.strip()
-    names = [n.lower().replace('_', ' ') for n in room_names if n]
-    room_words = set(w for n in names for w in n.split() if len(w) > 2)
-    generic = {'room', 'rooms', 'area', 'the', 'floor', 'level'}
-    for start, phrase in pq.candidates:
-        low = phrase.lower()
-        words = set(low.split())
-        if any(low == n or low in n or n in low for n in names) or (words & room_words) - generic:
-            accept_room(pq, start, phrase)
-            break
-    else:
-        reject_rooms(pq)        # no tail names a room: "cup of coffee" stays whole
-    return pq.object.strip() or query.strip()
 
 
 def look_hint(node: t.ResponseNode, pose: t.Pose2D, cfg: ExecutiveConfig) -> LookHint:
@@ -66,19 +43,6 @@ def look_hint(node: t.ResponseNode, pose: t.Pose2D, cfg: ExecutiveConfig) -> Loo
         d = cfg.viewpoint_hint_distance_m
         return (pose.frame_id, (pose.x + d * math.cos(pose.yaw), pose.y + d * math.sin(pose.yaw), cfg.hint_height_m))
     return None
-
-
-def check_budget(budget_rooms, budget_distance_m, timeout_s=0.0) -> str:
-    """'' when the goal's budget fields are usable, else why not (BAD_GOAL)."""
-    for name, v in (('budget_rooms', budget_rooms), ('budget_distance_m', budget_distance_m),
-                    ('timeout_s', timeout_s)):
-        try:
-            f = float(v)
-        except (TypeError, ValueError):
-            return '%s must be a number, got %r' % (name, v)
-        if not math.isfinite(f) or f < 0:
-            return '%s must be finite and >= 0 (0 = the default), got %r' % (name, v)
-    return ''
 
 
 class SearchExecutive(object):
@@ -125,9 +89,7 @@ class SearchExecutive(object):
         or inf -> BAD_GOAL."""
         start = self.clock()
         res = t.SearchResult()
-        bad = check_budget(budget_rooms, budget_distance_m, timeout_s)
-        if not bad and len(object_name or '') > MAX_OBJECT_CHARS:     # it goes to every detection goal and log line
-            bad = 'object must be at most %d characters, got %d' % (MAX_OBJECT_CHARS, len(object_name))
+        bad = goal_problem(budget_rooms, budget_distance_m, timeout_s, object_name)
         if bad:
             res.outcome, res.message = t.BAD_GOAL, 'bad goal: %s' % bad
             self._progress(t.DONE, -1, res)
