@@ -15,6 +15,7 @@ import time
 
 import rospy
 
+from osmag_llm.log_text import log_text
 from osmag_llm.pose import quaternion_from_yaw, yaw_of
 from osmag_llm.ros_logging import RosLogHandler
 
@@ -282,8 +283,9 @@ class ExecutiveNode(object):
                              odometer=self.odometer, current_level=lambda: self.level, on_progress=self._progress,
                              path_lengths=self.path_lengths, observations=self.observations,
                              system_check=self.system_check)
-        rospy.loginfo('search_executive: goal %r (mode %r, object %r, budget %d rooms / %.1f m)', goal.query,
-                      goal.mode or self.mode, goal.object, goal.budget_rooms, goal.budget_distance_m)
+        rospy.loginfo("search_executive: goal '%s' (mode '%s', object '%s', budget %d rooms / %.1f m)",
+                      log_text(goal.query), log_text(goal.mode or self.mode), log_text(goal.object),
+                      goal.budget_rooms, goal.budget_distance_m)
         self.operator_goal = False
 
         def should_stop():
@@ -319,8 +321,9 @@ class ExecutiveNode(object):
                                                                n.room_name, n.label[:40], v.status,
                                                            ' - %s' % v.message if v.message else ''))
         log = rospy.loginfo if res.outcome in (t.SUCCESS, t.PREEMPTED) else rospy.logwarn
-        log('search_executive: %r -> %s in %.1f s, %.1f m, %d/%d nodes visited: %s', goal.query, res.outcome_name,
-            res.elapsed_s, res.path_length_m, res.nodes_visited, len(res.visits), res.message)
+        log("search_executive: '%s' -> %s in %.1f s, %.1f m, %d/%d nodes visited: %s", log_text(goal.query),
+            res.outcome_name, res.elapsed_s, res.path_length_m, res.nodes_visited, len(res.visits),
+            log_text(res.message, 2000))
         if res.outcome == t.SUCCESS:
             self.server.set_succeeded(out, res.message)
         elif res.outcome == t.PREEMPTED:
