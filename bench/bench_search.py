@@ -31,6 +31,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), 'src'))
 
+from osmag_llm.evaluation.cli import refuse_inputs  # noqa: E402
 from osmag_llm.evaluation.metrics import Episode, spl, success_rate  # noqa: E402
 from osmag_llm.evaluation.queries import KINDS  # noqa: E402
 from osmag_llm.executive import types as t  # noqa: E402
@@ -294,11 +295,7 @@ def _check_args(a):
         if output_problem(a.json):
             raise ValueError('--json %s: %s' % (a.json, output_problem(a.json)))
         for d in a.dirs:
-            for f in BENCH_FILES:
-                path = os.path.join(d, f)
-                if os.path.exists(path) and os.path.realpath(path) == os.path.realpath(a.json):
-                    raise ValueError('--json %s: is the benchmark\'s %s (an input); refusing to overwrite it'
-                                     % (a.json, f))
+            refuse_inputs({'--json': a.json}, dict(("benchmark's %s" % f, os.path.join(d, f)) for f in BENCH_FILES))
 
 
 def main(argv=None):

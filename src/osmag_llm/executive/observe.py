@@ -88,15 +88,24 @@ class ObservationRecorder(ObservationSink):
             return
         self._seen = (node, object_name, tuple(position), level, confidence, frame_id)
 
-    def _record_sighting(self, seen, move: str) -> bool:
-        """The sighting into the observations (True), or a note and a warning when it cannot be recorded (no
-        transform into the map frame, a position in no area, ...): the search's misses are still written."""
-        node, obj, pos, level, conf, frame = seen
+    def _map_position(self, seen):
+        """(x, y, z) of the sighting in the map frame and '', or None and why not (no transform)."""
+        node, _, pos, _, _, frame = seen
         try:
             if self.to_map is not None:
                 pos = self.to_map(frame or node.frame_id, pos)
+        except ValueError as exc:
+            return None, str(exc)
+        return (pos, '') if pos is not None else (None, 'no transform of the detection into the map frame')
+
+    def _record_sighting(self, seen, pos, why: str, move: str) -> bool:
+        """The sighting at map position ``pos`` into the observations (True), or a note and a warning when it
+        cannot be recorded (``why``: no transform; a position in no area, ...): the search's misses are still
+        written."""
+        node, obj, _, level, conf, _ = seen
+        try:
             if pos is None:
-                raise ValueError('no transform of the detection into the map frame')
+                raise ValueError(why)
             self.obs.seen(obj, pos[0], pos[1], _sighting_level(node, level), conf, self.observer, move_sid=move,
                           z=pos[2])
         except ValueError as exc:
@@ -105,23 +114,20 @@ class ObservationRecorder(ObservationSink):
             return False
         return True
 
-    def _same_thing(self, seen) -> str:
-        """The map's object node naming the object within ``SAME_THING_M`` of where it was seen (same level), the
-        nearest; '' when none.  Seen again from another response node (the kettle from the pantry's water
-        cooler), it is that thing seen again, not a new one: each such search used to add a node."""
-        node, obj, pos, level, _, frame = seen
-        try:
-            pos = self.to_map(frame or node.frame_id, pos) if self.to_map is not None else pos
-        except ValueError:
-            pos = None
+    def _same_thing(self, seen, pos) -> str:
+        """The map's object node naming the object within ``SAME_THING_M`` of ``pos`` (same level), the nearest;
+        '' when none.  Seen again from another response node (the kettle from the pantry's water cooler), it is
+        that thing seen again, not a new one: each such search used to add a node."""
         if pos is None:
             return ''
+        node, obj, _, level, _, _ = seen
         m = self.obs.merged
         spell = m.level_speller()
         lv = spell(_sighting_level(node, level))
-        near = [(math.hypot(n.x - pos[0], n.y - pos[1]), sid) for sid, n in m.semantic_nodes.items()
-                if n.kind == 'object' and names_object(n.label, obj) and (not lv or spell(n.level) == lv)]
-        near = [d_sid for d_sid in near if d_sid[0] <= SAME_THING_M]
+        near = [(d, sid) for d, sid in ((math.hypot(n.x - pos[0], n.y - pos[1]), sid)
+                                        for sid, n in m.semantic_nodes.items()
+                                        if n.kind == 'object' and names_object(n.label, obj)
+                                        and (not lv or spell(n.level) == lv)) if d <= SAME_THING_M]
         return min(near)[1] if near else ''
 
     def commit(self) -> str:
@@ -131,6 +137,7 @@ class ObservationRecorder(ObservationSink):
             return ''
         try:
             move = ''
+            pos, why = self._map_position(seen) if seen is not None else (None, '')
             if seen is not None:
                 node, obj = seen[0], seen[1]
                 cands = [sid for sid in misses if sid in self.obs.merged.semantic_nodes and
@@ -140,8 +147,8 @@ class ObservationRecorder(ObservationSink):
                 elif node.kind == 'object' and names_object(node.label, obj):
                     move = node.node_id
                 else:
-                    move = self._same_thing(seen)
-            if seen is not None and not self._record_sighting(seen, move):
+                    move = self._same_thing(seen, pos)
+            if seen is not None and not self._record_sighting(seen, pos, why, move):
                 move = ''                       # refused: the node it would have moved is missed like the rest
             for sid in misses:
                 if sid != move:

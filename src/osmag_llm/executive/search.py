@@ -224,8 +224,9 @@ class SearchExecutive(object):
             if st.budget_rooms > 0:
                 left = max(0, st.budget_rooms - len(st.rooms_started))
                 moved = cfg.sweep_moved_by_cost and map_node_missed(res.visits, res.object_name)
-                cut = len(swept) > left * (MOVED_SWEEP_FACTOR if moved else 1)
-                swept = swept[:left * (MOVED_SWEEP_FACTOR if moved else 1)]
+                keep = left * (MOVED_SWEEP_FACTOR if moved else 1)
+                cut = len(swept) > keep
+                swept = swept[:keep]
             swept = [(v, p) for n, p in swept       # each room's stops, that cover it (coverage.py)
                      for v in self.retriever.room_views(n, cfg.sweep_view_radius_m, cfg.sweep_points_per_room)]
             if cfg.max_nodes > 0:
