@@ -54,6 +54,8 @@
   <depend>liboctomap-dev</depend>
   <depend>zlib</depend>
   <depend>geographiclib</depend>
+  <!-- headers for the map model's compiled Python module (optional: built when found) -->
+  <build_depend>python3-dev</build_depend>
 
   <!-- Python libraries used by the ROS-free core (src/osmag_llm) -->
   <exec_depend>python3-lxml</exec_depend>

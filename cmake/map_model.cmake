@@ -62,6 +62,47 @@ target_link_libraries(osmag_dump osmag_map)
 add_executable(osmag_bench_map_parse bench/bench_map_parse.cpp)
 target_link_libraries(osmag_bench_map_parse osmag_map)
 
+# osmag_map_native (src/lib/map/py_native.cpp): a CPython extension module through which the Python map model uses
+# this library's XML reader and stable-id hash (src/osmag_llm/map/native.py finds it beside the binaries). Built for
+# the interpreter catkin uses (PYTHON_EXECUTABLE: /usr/bin/python3) when its headers are installed (python3-dev),
+# and for each interpreter in OSMAG_NATIVE_PYTHONS (tools/setup.sh: the Python 3.8 venv of the tests). Without it
+# the Python model is the same, a second or two slower on a large map (lxml and pure Python).
+set(OSMAG_NATIVE_PYTHONS "" CACHE STRING "more Python interpreters to build the osmag_map_native module for")
+function(_osmag_native_module python target)
+  execute_process(COMMAND ${python} -c
+      "import sysconfig; print(sysconfig.get_paths()['include']); print(sysconfig.get_config_var('EXT_SUFFIX'))"
+    OUTPUT_VARIABLE cfg OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc ERROR_QUIET)
+  if(rc EQUAL 0)
+    string(REPLACE "\n" ";" cfg "${cfg}")
+    list(GET cfg 0 inc)
+    list(GET cfg 1 suffix)
+  endif()
+  if(NOT rc EQUAL 0 OR NOT EXISTS "${inc}/Python.h")
+    message(STATUS "osmag_llm: no Python headers for '${python}' (python3-dev): its map model reads through lxml "
+      "alone")
+    return()
+  endif()
+  add_library(${target} MODULE ${_osmag_map_dir}/py_native.cpp)
+  target_include_directories(${target} PRIVATE ${_osmag_map_dir})
+  target_include_directories(${target} SYSTEM PRIVATE ${inc})
+  target_link_libraries(${target} osmag_map)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # the file is named for its interpreter (osmag_map_native.cpython-311-x86_64-linux-gnu.so): no other
+  # interpreter loads it
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME osmag_map_native PREFIX "" SUFFIX "${suffix}"
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${target} LIBRARY DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  message(STATUS "osmag_llm: map model module for ${python} (osmag_map_native${suffix})")
+endfunction()
+if(PYTHON_EXECUTABLE)
+  _osmag_native_module(${PYTHON_EXECUTABLE} osmag_map_native)
+endif()
+set(_osmag_k 0)
+foreach(_py ${OSMAG_NATIVE_PYTHONS})
+  math(EXPR _osmag_k "${_osmag_k} + 1")
+  _osmag_native_module(${_py} osmag_map_native_${_osmag_k})
+endforeach()
+
 install(TARGETS osmag_core osmag_map
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

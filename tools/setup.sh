@@ -168,6 +168,12 @@ step_build() {
   fi
   command -v catkin_make >/dev/null || die "catkin_make not found (run tools/setup.sh deps)"
   local args=(-DPYTHON_EXECUTABLE="$ROS_PY" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -j"$JOBS")
+  # the map model's compiled module also for the Python 3.8 venv, so that its tests run it as the robot will
+  if [ -x "$WS/venv38/bin/python" ]; then
+    args+=(-DOSMAG_NATIVE_PYTHONS="$WS/venv38/bin/python")
+  else
+    args+=(-DOSMAG_NATIVE_PYTHONS=)
+  fi
   # shellcheck disable=SC2206
   [ -n "${OSMAG_CMAKE_ARGS:-}" ] && args+=(${OSMAG_CMAKE_ARGS})
   # catkin_make re-runs CMake only when these arguments change; CMake re-runs by itself

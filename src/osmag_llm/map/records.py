@@ -3,9 +3,10 @@
 Two sources give the same records:
 
 - :func:`records_from_tree` walks a parsed lxml tree (maps merged with observations, callers holding a tree);
-- :func:`stream_records` reads the bytes through libxml2's SAX interface (an lxml parser target: no tree, no
-  element objects) and takes each element's line from a scan of the bytes for the start tags: a 50,000-room map
-  (49 MB) costs ~0.5 GB in all instead of the ~0.93 GB of its tree alone, and is read faster.  It answers ``None``
+- :func:`stream_records` reads the bytes without a tree: through the C++ model's XML reader (:mod:`.native`, the
+  compiled module, where it is built) or libxml2's SAX interface (:func:`sax_records`: an lxml parser target, no
+  element objects, each element's line from a scan of the bytes for the start tags): a 50,000-room map (49 MB)
+  costs ~0.5 GB in all instead of the ~0.93 GB of its tree alone, and is read faster.  It answers ``None``
   for input it cannot read exactly (a comment, CDATA, DOCTYPE or processing instruction after the declaration, a
   namespace, a lone CR, a non-ASCII-compatible encoding) and for input the whole-tree reader must judge (a syntax
   error, any error libxml2 logs without raising it, such as an undeclared namespace prefix, a root that is not
@@ -24,6 +25,7 @@ from typing import Callable, List, NamedTuple, Optional
 
 from lxml import etree
 
+from . import native
 from .xml_io import parse_osm_bytes, parser_options
 
 
@@ -189,14 +191,35 @@ def _streamable(data: bytes) -> bool:
 
 
 def stream_records(data: bytes, path: str) -> Optional[Records]:
-    """Records of ``data`` read by libxml2's SAX interface (no tree), or ``None`` when the whole-tree reader must
-    decide (see the module docstring).  The caller has refused empty input, a DOCTYPE in the prolog and NUL bytes.
+    """Records of ``data`` read without a tree, or ``None`` when the whole-tree reader must decide (see the module
+    docstring).  The caller has refused empty input, a DOCTYPE in the prolog and NUL bytes.
+
+    Read by the C++ model's XML reader where the compiled module is there (:mod:`.native`; it accepts the language
+    of libxml2 and declines the rest), else by :func:`sax_records`."""
+    if not _streamable(data):
+        return None
+    got = native.read(data, NodeRec, WayRec)
+    if got is None:
+        return sax_records(data, path)
+    return Records(got[0], got[1], _root_line(data), _nd_line_reader(data, path))
+
+
+def _root_line(data: bytes) -> int:
+    return 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
+
+
+def _nd_line_reader(data: bytes, path: str) -> Callable[[int, int], Optional[int]]:
+    def nd_line(w: int, k: int) -> Optional[int]:
+        return records_from_tree(parse_osm_bytes(data, path)).nd_line(w, k)
+    return nd_line
+
+
+def sax_records(data: bytes, path: str) -> Optional[Records]:
+    """Records of streamable ``data`` (:func:`stream_records`) read by libxml2's SAX interface, or ``None``.
 
     Entities: the input holds no DOCTYPE (so no entity declarations), so only XML's predefined entities and
     character references occur; the target parser resolves them (``resolve_entities``: without it, libxml2's SAX
     interface hands ``&amp;`` over as ``&#38;``)."""
-    if not _streamable(data):
-        return None
     lines = start_tag_lines(data)
     opts = parser_options()
     opts["resolve_entities"] = True
@@ -209,9 +232,4 @@ def stream_records(data: bytes, path: str) -> Optional[Records]:
         return None       # e.g. an undeclared namespace prefix: logged, not raised, by a target parser
     if root_tag != "osm" or seen != len(lines):
         return None
-    root_line = 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
-
-    def nd_line(w: int, k: int) -> Optional[int]:
-        return records_from_tree(parse_osm_bytes(data, path)).nd_line(w, k)
-
-    return Records(nodes, ways, root_line, nd_line)
+    return Records(nodes, ways, _root_line(data), _nd_line_reader(data, path))

@@ -1,0 +1,64 @@
+"""The map model's compiled helpers: the C++ model's own code where Python would work once per XML element or per
+byte (``src/lib/map/py_native.cpp``, the CPython extension module ``osmag_map_native``, built by catkin for the
+interpreter it uses, beside the C++ binaries):
+
+- :func:`read`: the loader's records read by the C++ model's XML reader (a 50,000-room map's 1.2 M elements in
+  about 0.4 s, against 1.3-1.6 s for lxml's SAX pass calling Python once per element);
+- :func:`fnv1a64_hex`: the stable ids' hashes.
+
+The model works without them, the same to the bit (pure Python and lxml: a Python without the module, such as
+another interpreter's, or ``OSMAG_NATIVE=0`` in the environment); ``test_map_native.py`` compares both ways.
+"""
+import importlib.machinery
+import importlib.util
+import os
+from typing import List, Optional
+
+from .. import resources
+
+MODULE = "osmag_map_native"
+#: set to 0 for the pure-Python model (comparisons, a suspected bug in the compiled one)
+ENV = "OSMAG_NATIVE"
+
+_loaded = False
+_module = None
+
+
+def module():
+    """The extension module for this interpreter, or None (not built, another interpreter's, switched off)."""
+    global _loaded, _module
+    if os.environ.get(ENV, "1").strip() == "0":
+        return None
+    if not _loaded:
+        _loaded = True
+        _module = _load()
+    return _module
+
+
+def _load():
+    for d in resources.binary_dirs():
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES[:1]:       # this interpreter's ABI tag only
+            path = os.path.join(d, MODULE + suffix)
+            if os.path.isfile(path):
+                try:
+                    loader = importlib.machinery.ExtensionFileLoader(MODULE, path)
+                    spec = importlib.util.spec_from_file_location(MODULE, path, loader=loader)
+                    mod = importlib.util.module_from_spec(spec)
+                    loader.exec_module(mod)
+                    return mod
+                except ImportError:
+                    continue              # a stale build for another library version: the next one, or lxml
+    return None
+
+
+def read(data: bytes, node_rec, way_rec) -> Optional[tuple]:
+    """``(nodes, ways)`` of the root's ``<node>`` / ``<way>`` children, or None (no module, or input the C++
+    reader refuses: lxml then reads it and reports its errors)."""
+    mod = module()
+    return None if mod is None else mod.read(data, node_rec, way_rec)
+
+
+def fnv1a64_hex(keys: List[str]) -> Optional[List[str]]:
+    """``"%016x"`` of the FNV-1a-64 hash of each key's UTF-8 (:func:`.stable_id.fnv1a64`), or None (no module)."""
+    mod = module()
+    return None if mod is None else mod.fnv1a64_hex(keys)

@@ -1,0 +1,189 @@
+"""The map model's compiled helpers (osmag_llm.map.native, src/lib/map/py_native.cpp; issue #13 "Scale"): built for
+the ROS Python beside the C++ tools, and the same to the bit as the pure-Python model they stand in for: the records
+of the C++ model's XML reader equal lxml's (or it declines, and never accepts what lxml refuses), the models loaded
+with and without the module are equal, and the stable ids' hashes are Python's."""
+import glob
+import os
+import random
+import subprocess
+import sys
+
+import pytest
+
+from osmag_llm.map import MapError, load_map_bytes, native
+from osmag_llm.map import records as R
+from osmag_llm.map.stable_id import fnv1a64
+from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
+from osmag_llm.resources import find_binary
+from test_map_records import _everything, _variants
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEMO = os.path.join(REPO, "maps", "demo_building.osm")
+SHARED = os.path.join(REPO, "..", "shared", "maps")
+
+needs_module = pytest.mark.skipif(native.module() is None, reason="osmag_map_native is not built for this Python")
+
+
+def test_the_module_is_built_for_the_ros_python_and_the_test_venv():
+    """Where catkin built the C++ tools, it built the module for the ROS Python (/usr/bin/python3, or a venv of
+    it) and for the Python 3.8 test venv (tools/setup.sh): the Python loader must not silently lose it."""
+    if find_binary("osmag_dump") is None:
+        pytest.skip("the C++ tools are not built")
+    venv38 = os.path.join(REPO, ".ws", "venv38")
+    if os.path.realpath(sys.base_prefix) != "/usr" and os.path.realpath(sys.prefix) != os.path.realpath(venv38):
+        pytest.skip("neither the ROS Python nor .ws/venv38 (%s)" % sys.prefix)
+    assert native.module() is not None
+
+
+def _sax_or_tree(data):
+    """The records the pure-Python reader gives (the SAX pass, else the whole tree), or "error"."""
+    got = R.sax_records(data, "m")
+    if got is not None:
+        return got
+    try:
+        return R.records_from_tree(parse_osm_bytes(data, "m"))
+    except MapError:
+        return "error"
+
+
+def _agree(data):
+    """Checks the C++ reader on one input as the loader calls it: "read" (the same records as lxml), "declined"
+    (lxml reads it, the C++ reader leaves it to lxml), "error" (both refuse) or "skipped" (never reaches it)."""
+    try:
+        check_osm_bytes(data, "m")
+    except MapError:
+        return "skipped"
+    if not R._streamable(data):
+        return "skipped"
+    got = native.read(data, R.NodeRec, R.WayRec)
+    want = _sax_or_tree(data)
+    if want == "error":
+        assert got is None
+        return "error"
+    if got is None:
+        return "declined"
+    nodes, ways = got
+    assert nodes == want.nodes and ways == want.ways
+    assert all(type(n) is R.NodeRec for n in nodes) and all(type(w) is R.WayRec for w in ways)
+    return "read"
+
+
+def _mutants(base, n, seed):
+    rng = random.Random(seed)
+    for _ in range(n):
+        b = bytearray(base)
+        k = rng.randrange(4)
+        if k == 0:
+            b = b[:rng.randrange(len(b))]
+        elif k == 1:
+            for _ in range(rng.randint(1, 4)):
+                b[rng.randrange(len(b))] = rng.choice(b"<>'\"&=\n\t /x0:")
+        elif k == 2:
+            i = rng.randrange(len(b))
+            b[i:i] = rng.choice([b"<", b"'", b"&", b"&amp;", b"&#38;", b"&#x41;", b"&#0;", b"&bogus;", b"\t", b"\n",
+                                 b"<nd ref='1'/>", b"<tag k='level' v='2'/>", b"<tag v='x'/>", b"<a:b/>",
+                                 b"<node id='9' lat='1' lon='2'/>", b"</node>", b"<way>", b"\xc3\xa9", b"\xff",
+                                 b" k='dup'"])
+        else:
+            i = rng.randrange(len(b))
+            j = min(len(b), i + rng.randrange(200))
+            b[i:j] = b[i:j].replace(b"'", b'"')
+        yield bytes(b)
+
+
+@needs_module
+@pytest.mark.parametrize("name", sorted(_variants()))
+def test_records_of_the_variants_are_lxmls(name):
+    assert _agree(_variants()[name]) != "declined"
+
+
+@needs_module
+def test_records_of_mutated_maps_are_lxmls_or_declined():
+    """Random mutations of the demo map: the C++ reader reads what lxml reads, the same records, and declines
+    every input lxml refuses (the loader then reports lxml's error)."""
+    base = open(DEMO, "rb").read()
+    seen = [_agree(d) for d in _mutants(base, 400, 11)]
+    assert seen.count("declined") == 0          # the C++ reader accepts libxml2's language, no less
+    assert seen.count("read") >= 60 and seen.count("error") >= 100
+
+
+@needs_module
+def test_records_of_every_map_here_are_lxmls():
+    paths = [DEMO] + sorted(glob.glob(os.path.join(REPO, "test", "data", "**", "*.osm"), recursive=True))
+    paths += sorted(glob.glob(os.path.join(SHARED, "*.osm")))
+    seen = []
+    for p in paths:
+        with open(p, "rb") as f:
+            seen.append(_agree(f.read()))
+    assert seen.count("read") >= 10 and seen.count("declined") == 0
+
+
+def _both(data, monkeypatch):
+    out = []
+    for flag in ("1", "0"):
+        monkeypatch.setenv(native.ENV, flag)
+        try:
+            out.append(_everything(load_map_bytes(data)))
+        except MapError as e:
+            out.append("error: %s" % e)
+    monkeypatch.delenv(native.ENV)
+    return out
+
+
+@needs_module
+def test_models_with_and_without_the_module_are_equal(monkeypatch, tmp_path):
+    """The whole model (ids, coordinates, warnings, lines, tags) of a 2,000-room synthetic building by name and
+    by id, the demo map and the shared maps, loaded with the module and without it."""
+    datas = []
+    for refs in ("name", "id"):
+        out = tmp_path / ("b_%s.osm" % refs)
+        subprocess.run([sys.executable, os.path.join(REPO, "bench", "make_bench_map.py"), str(out), "--rooms", "2000",
+                        "--levels", "2", "--refs", refs], check=True, stdout=subprocess.DEVNULL)
+        datas.append(out.read_bytes())
+    datas.append(open(DEMO, "rb").read())
+    for p in sorted(glob.glob(os.path.join(SHARED, "*.osm"))):
+        with open(p, "rb") as f:
+            datas.append(f.read())
+    for data in datas:
+        with_module, without = _both(data, monkeypatch)
+        assert with_module == without
+
+
+@needs_module
+def test_an_error_is_lxmls_with_the_module(monkeypatch):
+    base = open(DEMO, "rb").read()
+    for bad in (base.replace(b"</way>", b"</wayy>", 1), base.replace(b"</osm>", b"<a:b/></osm>"),
+                base.replace(b"<node id=", b"<node xid=", 1), base[:len(base) // 2]):
+        with_module, without = _both(bad, monkeypatch)
+        assert with_module == without
+        if bad is not base:
+            assert with_module.startswith("error: ") or bad.count(b"xid")
+
+
+@needs_module
+def test_hashes_are_pythons():
+    rng = random.Random(5)
+    alphabet = "abc|,.0123456789 é漢\U0001F600-"
+    keys = ["", "area|Kitchen|1|31.1795000,121.5910000"] + [
+        "".join(rng.choice(alphabet) for _ in range(rng.randrange(80))) for _ in range(2000)]
+    assert native.fnv1a64_hex(keys) == ["%016x" % fnv1a64(k) for k in keys]
+
+
+@needs_module
+def test_bad_arguments_are_type_errors():
+    mod = native.module()
+    with pytest.raises(TypeError):
+        mod.read(b"<osm/>", dict, R.WayRec)
+    with pytest.raises(TypeError):
+        mod.read("<osm/>", R.NodeRec, R.WayRec)
+    with pytest.raises(TypeError):
+        mod.fnv1a64_hex(("a", "b"))
+    with pytest.raises(TypeError):
+        mod.fnv1a64_hex(["a", 1])
+    assert mod.read(b"<osm", R.NodeRec, R.WayRec) is None
+
+
+def test_switched_off_by_the_environment(monkeypatch):
+    monkeypatch.setenv(native.ENV, "0")
+    assert native.module() is None
+    assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None and native.fnv1a64_hex(["a"]) is None
