@@ -86,7 +86,8 @@ function(_osmag_native_module python target)
   target_include_directories(${target} PRIVATE ${_osmag_map_dir})
   target_include_directories(${target} SYSTEM PRIVATE ${inc})
   target_link_libraries(${target} osmag_map)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # -ffp-contract=off: enu_many must round as Python does, with no multiply-add fused (aarch64 fuses by default)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -ffp-contract=off)
   # the file is named for its interpreter (osmag_map_native.cpython-311-x86_64-linux-gnu.so): no other
   # interpreter loads it
   set_target_properties(${target} PROPERTIES OUTPUT_NAME osmag_map_native PREFIX "" SUFFIX "${suffix}"

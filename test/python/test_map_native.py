@@ -1,10 +1,11 @@
 """The map model's compiled helpers (osmag_llm.map.native, src/lib/map/py_native.cpp; issue #13 "Scale"): built for
 the ROS Python beside the C++ tools, and the same to the bit as the pure-Python model they stand in for: the records
 of the C++ model's XML reader equal lxml's (or it declines, and never accepts what lxml refuses), the models loaded
-with and without the module are equal, and the stable ids' hashes are Python's."""
+with and without the module are equal, the stable ids' hashes and the ENU coordinates are Python's."""
 import glob
 import os
 import random
+import struct
 import subprocess
 import sys
 
@@ -12,6 +13,7 @@ import pytest
 
 from osmag_llm.map import MapError, load_map_bytes, native
 from osmag_llm.map import records as R
+from osmag_llm.map.geo import LocalTangentPlane
 from osmag_llm.map.stable_id import fnv1a64
 from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
 from osmag_llm.resources import find_binary
@@ -170,6 +172,29 @@ def test_hashes_are_pythons():
 
 
 @needs_module
+def test_enu_is_pythons_to_the_bit(monkeypatch):
+    """forward_many through the module and in Python: the same floats, bit for bit (ids, grids and the C++
+    agreement depend on the coordinates), at origins over the globe and at the range's ends."""
+    rng = random.Random(9)
+    for lat0, lon0 in ((31.1795, 121.591), (0.0, 0.0), (-89.9, 179.9), (89.99, -180.0), (45.0, -73.5)):
+        ltp = LocalTangentPlane(lat0, lon0)
+        pts = [(rng.uniform(-90, 90), rng.uniform(-180, 180)) for _ in range(3000)]
+        pts += [(lat0 + rng.uniform(-1e-3, 1e-3), lon0 + rng.uniform(-1e-3, 1e-3)) for _ in range(3000)]
+        pts += [(90.0, 180.0), (-90.0, -180.0), (0.0, 0.0), (1e-310, -1e-310), (45, 90), (lat0, lon0)]
+        fast = ltp.forward_many(pts)
+        monkeypatch.setenv(native.ENV, "0")
+        slow = ltp.forward_many(pts)
+        monkeypatch.delenv(native.ENV)
+        assert fast == slow
+        assert [struct.pack("<dd", *p) for p in fast] == [struct.pack("<dd", *p) for p in slow]   # -0.0 too
+    consts = (1.0, 2.0, 3.0, 0.5, 0.5, 0.5, 0.5, 6378137.0, 0.0066)
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        assert native.enu_many([(0.0, 0.0)] * 70 + [(bad, 0.0)], consts) is None
+    with pytest.raises(ValueError):               # what Python says, through the fallback
+        ltp.forward_many([(0.0, 0.0)] * 70 + [(float("inf"), 0.0)])
+
+
+@needs_module
 def test_bad_arguments_are_type_errors():
     mod = native.module()
     with pytest.raises(TypeError):
@@ -181,9 +206,16 @@ def test_bad_arguments_are_type_errors():
     with pytest.raises(TypeError):
         mod.fnv1a64_hex(["a", 1])
     assert mod.read(b"<osm", R.NodeRec, R.WayRec) is None
+    with pytest.raises(TypeError):
+        mod.enu_many([(1.0,)], (0.0,) * 9)
+    with pytest.raises(TypeError):
+        mod.enu_many([("1", 2.0)], (0.0,) * 9)
+    with pytest.raises(TypeError):
+        mod.enu_many([(1.0, 2.0)], (0.0,) * 8)
 
 
 def test_switched_off_by_the_environment(monkeypatch):
     monkeypatch.setenv(native.ENV, "0")
     assert native.module() is None
     assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None and native.fnv1a64_hex(["a"]) is None
+    assert native.enu_many([(0.0, 0.0)], (0.0,) * 9) is None

@@ -28,7 +28,14 @@ def _side(a, b, c) -> float:
 
 
 def _cross(p1, p2, q1, q2) -> bool:
-    d1, d2 = _side(p1, p2, q1), _side(p1, p2, q2)
+    """The edges p1-p2 and q1-q2 cross: each one's end points strictly on both sides of the other's line.  The
+    first test is :func:`_side` inlined (the same arithmetic, bit for bit: it runs for every pair of edges)."""
+    dx, dy = p2[0] - p1[0], p2[1] - p1[1]
+    n = (dx * dx + dy * dy) ** 0.5
+    if n == 0.0:
+        return False                       # both sides 0: not a crossing
+    d1 = (dx * (q1[1] - p1[1]) - dy * (q1[0] - p1[0])) / n
+    d2 = (dx * (q2[1] - p1[1]) - dy * (q2[0] - p1[0])) / n
     if not ((d1 > CROSS_TOL and d2 < -CROSS_TOL) or (d1 < -CROSS_TOL and d2 > CROSS_TOL)):
         return False
     d3, d4 = _side(q1, q2, p1), _side(q1, q2, p2)
@@ -82,7 +89,9 @@ def _groups(m: OsmagMap, level: str, order: Dict[str, int]) -> Tuple[Dict[str, s
         if p.from_area in parent and p.to_area in parent and p.from_area != p.to_area:
             ra, rb = _find(parent, p.from_area), _find(parent, p.to_area)
             if ra != rb:
-                parent[max(ra, rb, key=lambda x: order[x])] = min(ra, rb, key=lambda x: order[x])
+                if order[rb] < order[ra]:
+                    ra, rb = rb, ra
+                parent[rb] = ra            # the root first in file order stays the root
     size = {}  # type: Dict[str, int]
     for aid in parent:
         r = _find(parent, aid)

@@ -168,13 +168,12 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
                            "way %s" % wid)
         referenced.update(refs)
         name = tags.get(K.NAME, "")
-        elabel = "way %s '%s'" % (wid, name) if name else "way %s" % wid
         wtype = tags.get(K.TYPE, "")
         line = rec.line
         if wtype == "area":
-            _add_area(m, wid, name, elabel, refs, tags, line, path, ring_means)
+            _add_area(m, wid, name, refs, tags, line, path, ring_means)
         elif wtype == "passage":
-            _add_passage(m, wid, name, elabel, refs, tags, line, path)
+            _add_passage(m, wid, name, refs, tags, line, path)
         elif any(k.startswith(K.FURNITURE_PREFIX) for k in tags):
             pts = [(m.nodes[r].x, m.nodes[r].y) for r in refs]
             closed = len(refs) > 2 and refs[0] == refs[-1]
@@ -201,7 +200,12 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
     return m
 
 
-def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path, ring_means: Dict[str, tuple]) -> None:
+def _way_label(wid: str, name: str) -> str:
+    """A way as messages name it (built only for a message: 100,000 ways at 50,000 rooms)."""
+    return "way %s '%s'" % (wid, name) if name else "way %s" % wid
+
+
+def _add_area(m: OsmagMap, wid, name, refs, tags, line, path, ring_means: Dict[str, tuple]) -> None:
     """Adds the area of a way; ``ring_means[wid]``: the mean lat / lon of its distinct ring nodes (its stable id's
     key)."""
     if len(refs) >= 2 and refs[0] == refs[-1]:
@@ -209,38 +213,45 @@ def _add_area(m: OsmagMap, wid, name, elabel, refs, tags, line, path, ring_means
     else:
         ring = list(refs)
         if ring:
-            m.warnings.append(W.MapWarning(W.UNCLOSED_RING, "area ring is not closed; closed it", elabel, line))
-    distinct = [r for i, r in enumerate(ring) if not i or ring[i - 1] != r]      # repeated nodes in a row: once
-    if len(distinct) > 1 and distinct[0] == distinct[-1]:
-        distinct.pop()
+            m.warnings.append(W.MapWarning(W.UNCLOSED_RING, "area ring is not closed; closed it",
+                                           _way_label(wid, name), line))
+    if len(set(ring)) == len(ring):
+        distinct = ring                      # nearly every ring: no node twice
+    else:
+        distinct = [r for i, r in enumerate(ring) if not i or ring[i - 1] != r]  # repeated nodes in a row: once
+        if len(distinct) > 1 and distinct[0] == distinct[-1]:
+            distinct.pop()
     nodes = m.nodes
     ring_nodes = [nodes[r] for r in distinct]
     pts = [(q.x, q.y) for q in ring_nodes]
     if len(set(pts)) < 3:
-        raise MapError("area has %d distinct points, needs at least 3" % len(set(pts)), path, line, elabel)
-    level = tags.get(K.LEVEL, "")
-    a = Area(id=wid, name=name, level_raw=level.strip(), levels=split_levels(level),
-             area_type=tags.get(K.AREA_TYPE, ""), usage=tags.get(K.AREA_USAGE, ""), height=None,
-             node_ids=distinct, polygon=pts, tags=tags, line=line, parent_ref=tags.get(K.PARENT, "").strip(),
-             description=tags.get(K.DESCRIPTION, ""))
-    a.height = _float_tag(m, tags, K.HEIGHT, elabel, line)
-    a.area_m2 = polygon_area(pts)
-    m.areas[wid] = a
+        raise MapError("area has %d distinct points, needs at least 3" % len(set(pts)), path, line,
+                       _way_label(wid, name))
+    get = tags.get
+    level = get(K.LEVEL, "")
+    height = _float_tag(m, tags, K.HEIGHT, _way_label(wid, name), line) if K.HEIGHT in tags else None
+    # positional, in Area's field order (a keyword call costs more, 50,000 times)
+    m.areas[wid] = Area(wid, name, level.strip(), split_levels(level), get(K.AREA_TYPE, ""), get(K.AREA_USAGE, ""),
+                        height, distinct, pts, tags, line, get(K.PARENT, "").strip(), None, NONE, "",
+                        get(K.DESCRIPTION, ""), polygon_area(pts))
     n = len(ring_nodes)           # summed in ring order: the key's digits depend on it
     ring_means[wid] = (sum([q.lat for q in ring_nodes]) / n, sum([q.lon for q in ring_nodes]) / n)
 
 
-def _add_passage(m: OsmagMap, wid, name, elabel, refs, tags, line, path) -> None:
+def _add_passage(m: OsmagMap, wid, name, refs, tags, line, path) -> None:
     if len(refs) < 2 or refs[0] == refs[-1] and len(set(refs)) < 2:
-        raise MapError("passage has %d distinct nodes, needs 2" % len(set(refs)), path, line, elabel)
+        raise MapError("passage has %d distinct nodes, needs 2" % len(set(refs)), path, line,
+                       _way_label(wid, name))
     if len(refs) > 2:
         m.warnings.append(W.MapWarning(W.PASSAGE_EXTRA_NODES, "passage has %d nodes; its end points are used"
-                                       % len(refs), elabel, line))
+                                       % len(refs), _way_label(wid, name), line))
     a, b = m.nodes[refs[0]], m.nodes[refs[-1]]
-    m.passages[wid] = Passage(id=wid, name=name, level_raw=tags.get(K.LEVEL, "").strip(),
-                              levels=split_levels(tags.get(K.LEVEL, "")), passage_type=tags.get(K.PASSAGE_TYPE, ""),
-                              node_ids=[refs[0], refs[-1]], a=(a.x, a.y), b=(b.x, b.y), tags=tags, line=line,
-                              from_ref=tags.get(K.FROM, "").strip(), to_ref=tags.get(K.TO, "").strip())
+    get = tags.get
+    level = get(K.LEVEL, "")
+    # positional, in Passage's field order (a keyword call costs more, 50,000 times)
+    m.passages[wid] = Passage(wid, name, level.strip(), split_levels(level), get(K.PASSAGE_TYPE, ""),
+                              [refs[0], refs[-1]], (a.x, a.y), (b.x, b.y), tags, line, get(K.FROM, "").strip(),
+                              get(K.TO, "").strip())
 
 
 def _inherit_area_levels(m: OsmagMap) -> None:

@@ -4,7 +4,9 @@ interpreter it uses, beside the C++ binaries):
 
 - :func:`read`: the loader's records read by the C++ model's XML reader (a 50,000-room map's 1.2 M elements in
   about 0.4 s, against 1.3-1.6 s for lxml's SAX pass calling Python once per element);
-- :func:`fnv1a64_hex`: the stable ids' hashes.
+- :func:`fnv1a64_hex`: the stable ids' hashes;
+- :func:`enu_many`: :meth:`.geo.LocalTangentPlane.forward_many`'s arithmetic, the same operations in the same
+  order on the same libm.
 
 The model works without them, the same to the bit (pure Python and lxml: a Python without the module, such as
 another interpreter's, or ``OSMAG_NATIVE=0`` in the environment); ``test_map_native.py`` compares both ways.
@@ -62,3 +64,10 @@ def fnv1a64_hex(keys: List[str]) -> Optional[List[str]]:
     """``"%016x"`` of the FNV-1a-64 hash of each key's UTF-8 (:func:`.stable_id.fnv1a64`), or None (no module)."""
     mod = module()
     return None if mod is None else mod.fnv1a64_hex(keys)
+
+
+def enu_many(lat_lon: list, constants: tuple) -> Optional[list]:
+    """:meth:`.geo.LocalTangentPlane.forward_many` of ``lat_lon`` with its ``constants`` (origin ECEF, sin / cos of
+    the origin's lon and lat, a, e2), or None (no module, or a value that is not finite)."""
+    mod = module()
+    return None if mod is None else mod.enu_many(lat_lon, constants)
