@@ -10,6 +10,8 @@ import contextlib
 import gc
 import hashlib
 import math
+from itertools import chain
+from operator import attrgetter
 from typing import Dict, List, Optional, Tuple
 
 from . import errors as W
@@ -143,30 +145,27 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
                                        % ids[0], "<osm>", recs.root_line))
     m.origin_lat, m.origin_lon = origin_el
     ltp = LocalTangentPlane(m.origin_lat, m.origin_lon)
-    xy = ltp.forward_many(list(zip(lats, lons)))
-    m.nodes = {rec.id: Node(rec.id, lat, lon, x, y, rec.tags, rec.line)
-               for rec, lat, lon, (x, y) in zip(recs.nodes, lats, lons, xy)}
+    xs, ys = zip(*ltp.forward_many(list(zip(lats, lons))))
+    # every node through map() in C: only Node's own __init__ runs in Python (207,000 nodes at 50,000 rooms)
+    m.nodes = dict(zip(ids, map(Node, ids, lats, lons, xs, ys, map(attrgetter("tags"), recs.nodes),
+                                map(attrgetter("line"), recs.nodes))))
 
     # ---- ways -------------------------------------------------------------------------------------------------
-    referenced = set()
-    way_ids = set()
     ring_means = {}  # type: Dict[str, tuple]
     nodes = m.nodes
     has_node = nodes.__contains__
+    wids = [rec.id for rec in recs.ways]
+    referenced = set(chain.from_iterable([rec.refs for rec in recs.ways]))
+    # every way has an id, no id twice, every reference a node: checked for all ways at once; else way by way, in
+    # file order with the building (the first error is the same either way)
+    checked = all(wids) and len(set(wids)) == len(wids) and all(map(has_node, referenced))
+    way_ids = set()
     for w, rec in enumerate(recs.ways):
         wid = rec.id
-        if not wid:
-            raise MapError("way without id", path, rec.line, "way")
-        if wid in way_ids:
-            raise MapError("duplicate way id", path, rec.line, "way %s" % wid)
-        way_ids.add(wid)
         tags = rec.tags
         refs = rec.refs
-        if not all(map(has_node, refs)):
-            k = next(k for k, ref in enumerate(refs) if ref not in nodes)
-            raise MapError("references node %s which does not exist" % refs[k], path, recs.nd_line(w, k),
-                           "way %s" % wid)
-        referenced.update(refs)
+        if not checked:
+            _check_way(recs, w, way_ids, nodes, path)
         name = tags.get(K.NAME, "")
         wtype = tags.get(K.TYPE, "")
         line = rec.line
@@ -183,8 +182,10 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
                                          tags.get("osmAG:furniture_type", ""), refs, pts, closed, tags,
                                          tags.get(K.PARENT, ""), line)
 
-    for nid, node in m.nodes.items():
-        if nid not in referenced and not node.tags:
+    loose = nodes.keys() - referenced
+    for nid in filter(loose.__contains__, ids):         # file order, the scan in C
+        node = nodes[nid]
+        if not node.tags:
             m.warnings.append(W.MapWarning(W.UNREFERENCED_NODE, "untagged node used by no way", "node %s" % nid,
                                            node.line))
 
@@ -198,6 +199,21 @@ def _build(recs: Records, path: str, data: bytes, tree) -> OsmagMap:
     _semantic_nodes(m, path)
     check_map(m)
     return m
+
+
+def _check_way(recs: Records, w: int, way_ids: set, nodes: Dict[str, Node], path: str) -> None:
+    """Way ``w`` has an id, not one of ``way_ids`` (it is added), and each of its references is a node."""
+    rec = recs.ways[w]
+    wid = rec.id
+    if not wid:
+        raise MapError("way without id", path, rec.line, "way")
+    if wid in way_ids:
+        raise MapError("duplicate way id", path, rec.line, "way %s" % wid)
+    way_ids.add(wid)
+    if not all(map(nodes.__contains__, rec.refs)):
+        k = next(k for k, ref in enumerate(rec.refs) if ref not in nodes)
+        raise MapError("references node %s which does not exist" % rec.refs[k], path, recs.nd_line(w, k),
+                       "way %s" % wid)
 
 
 def _way_label(wid: str, name: str) -> str:
