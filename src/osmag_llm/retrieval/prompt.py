@@ -181,9 +181,10 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
             if a.id not in seen:
                 seen.add(a.id)
                 visit(a, lv, depth)
-                kids = [c for c in sorted(children.get(a.id, []), key=order)
-                        if area_on(c, lv) and (keep is None or c.id in keep)]
-                stack.extend((c, depth + 1) for c in reversed(kids))
+                kids = children.get(a.id)
+                if kids:                                 # most areas are rooms without children
+                    kids = [c for c in sorted(kids, key=order) if area_on(c, lv) and (keep is None or c.id in keep)]
+                    stack.extend((c, depth + 1) for c in reversed(kids))
 
     def visit(a: Area, lv: str, depth: int) -> None:
         pad = "  " * min(depth, MAX_INDENT)  # bounded: text stays linear in the map on absurdly deep nesting
