@@ -14,7 +14,7 @@ import pytest
 from osmag_llm.map import MapError, load_map_bytes, native
 from osmag_llm.map import records as R
 from osmag_llm.map.geo import LocalTangentPlane
-from osmag_llm.map.stable_id import fnv1a64
+from osmag_llm.map.stable_id import assign_ids, fnv1a64
 from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
 from osmag_llm.resources import find_binary
 from test_map_records import _everything, _variants
@@ -172,6 +172,31 @@ def test_hashes_are_pythons():
 
 
 @needs_module
+def test_stable_ids_are_pythons(monkeypatch):
+    """assign_ids through the C++ model and in Python: the same ids, for keys that repeat (-2, -3 in element id
+    order: ids numeric, padded, signed, with '_' or white space, or text) and 60,000 distinct keys (about 100 of
+    them share six digits and grow)."""
+    rng = random.Random(13)
+    ids = ["%d" % i for i in range(-30, 30)] + ["007", "+5", " 12", "1_000", "12\t", "x", "", "a1", "-0", "00",
+                                                 "\x1c3", "1__0", "9" * 30, "-" + "9" * 25]
+    cases = []
+    for _ in range(40):
+        n = rng.randrange(65, 400)
+        eids = rng.sample(ids + ["w%d" % k for k in range(1000)], n)
+        keys = {e: "k%d" % rng.randrange(n // 3) for e in eids}
+        cases.append((keys, {e: rng.choice("ovr") for e in eids}))
+    big = {"%d" % -k: "area|r%d|1|%.7f,%.7f" % (k, rng.uniform(31, 32), rng.uniform(121, 122)) for k in range(60000)}
+    cases.append((big, dict.fromkeys(big, "r")))
+    for keys, prefixes in cases:
+        fast = assign_ids(keys, prefixes)
+        monkeypatch.setenv(native.ENV, "0")
+        slow = assign_ids(keys, prefixes)
+        monkeypatch.delenv(native.ENV)
+        assert fast == slow
+    assert max(len(v) for v in fast.values()) > 7          # the big case grew some ids
+
+
+@needs_module
 def test_enu_is_pythons_to_the_bit(monkeypatch):
     """forward_many through the module and in Python: the same floats, bit for bit (ids, grids and the C++
     agreement depend on the coordinates), at origins over the globe and at the range's ends."""
@@ -207,6 +232,10 @@ def test_bad_arguments_are_type_errors():
         mod.fnv1a64_hex(["a", 1])
     assert mod.read(b"<osm", R.NodeRec, R.WayRec) is None
     with pytest.raises(TypeError):
+        mod.assign_ids(["1", "2"], ["a"], ["r", "r"])
+    with pytest.raises(TypeError):
+        mod.assign_ids(["1"], [1], ["r"])
+    with pytest.raises(TypeError):
         mod.enu_many([(1.0,)], (0.0,) * 9)
     with pytest.raises(TypeError):
         mod.enu_many([("1", 2.0)], (0.0,) * 9)
@@ -218,4 +247,4 @@ def test_switched_off_by_the_environment(monkeypatch):
     monkeypatch.setenv(native.ENV, "0")
     assert native.module() is None
     assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None and native.fnv1a64_hex(["a"]) is None
-    assert native.enu_many([(0.0, 0.0)], (0.0,) * 9) is None
+    assert native.enu_many([(0.0, 0.0)], (0.0,) * 9) is None and native.assign_ids(["1"], ["k"], ["r"]) is None

@@ -12,6 +12,8 @@
 //     decides which input reaches it (records.py: input the streaming reader can read exactly).
 //   fnv1a64_hex(keys: list of str) -> list of str
 //     "%016x" of the FNV-1a-64 hash of each key's UTF-8 (the stable ids' hash, stable_id.h).
+//   assign_ids(element_ids: list of str, keys: list of str, prefixes: list of str) -> list of str
+//     stable_id.py assign_ids through the C++ model's assignStableIds (stable_id.h), the same ids.
 //   enu_many(points: list of (lat, lon) float tuples, constants: 9 floats) -> list of (x, y) | None
 //     src/osmag_llm/map/geo.py LocalTangentPlane.forward_many, the same operations in the same order on the same
 //     libm (bit for bit; the target is compiled with -ffp-contract=off so no multiply-add is fused); None when a
@@ -24,6 +26,7 @@
 #include <new>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/stable_id.h"
@@ -280,6 +283,69 @@ PyObject* fnv1a64Hex(PyObject*, PyObject* keys)
   return out;
 }
 
+/// The UTF-8 of each str of `list` (n items) into `out`; false on a Python error.
+bool utf8List(PyObject* list, Py_ssize_t n, std::vector<std::string>* out, const char* what)
+{
+  if (!PyList_Check(list) || PyList_GET_SIZE(list) != n)
+  {
+    PyErr_Format(PyExc_TypeError, "assign_ids: %s must be a list of %zd str", what, n);
+    return false;
+  }
+  out->resize(static_cast<size_t>(n));
+  for (Py_ssize_t i = 0; i < n; ++i)
+  {
+    Py_ssize_t size = 0;
+    const char* utf8 = PyUnicode_AsUTF8AndSize(PyList_GET_ITEM(list, i), &size);
+    if (utf8 == nullptr)
+      return false;
+    (*out)[static_cast<size_t>(i)].assign(utf8, static_cast<size_t>(size));
+  }
+  return true;
+}
+
+PyObject* assignIds(PyObject*, PyObject* args)
+{
+  PyObject *eids, *keys, *prefixes;
+  if (!PyArg_ParseTuple(args, "O!OO:assign_ids", &PyList_Type, &eids, &keys, &prefixes))
+    return nullptr;
+  const Py_ssize_t n = PyList_GET_SIZE(eids);
+  std::vector<std::string> e, k, p;
+  if (!utf8List(eids, n, &e, "element_ids") || !utf8List(keys, n, &k, "keys") ||
+      !utf8List(prefixes, n, &p, "prefixes"))
+    return nullptr;
+  std::vector<osmag::StableIdRequest> req(static_cast<size_t>(n));
+  for (size_t i = 0; i < req.size(); ++i)
+  {
+    req[i].element_id = std::move(e[i]);
+    req[i].key = std::move(k[i]);
+    req[i].prefix = std::move(p[i]);
+  }
+  std::vector<std::string> ids;
+  try
+  {
+    ids = osmag::assignStableIds(req);
+  }
+  catch (const std::bad_alloc&)
+  {
+    return PyErr_NoMemory();
+  }
+  PyObject* out = PyList_New(n);
+  if (out == nullptr)
+    return nullptr;
+  for (Py_ssize_t i = 0; i < n; ++i)
+  {
+    const std::string& id = ids[static_cast<size_t>(i)];
+    PyObject* o = PyUnicode_DecodeUTF8(id.data(), static_cast<Py_ssize_t>(id.size()), "strict");
+    if (o == nullptr)
+    {
+      Py_DECREF(out);
+      return nullptr;
+    }
+    PyList_SET_ITEM(out, i, o);
+  }
+  return out;
+}
+
 /// The float of a tuple item (a float or an int, as Python's arithmetic takes them); false on a Python error.
 bool number(PyObject* o, double* v)
 {
@@ -345,6 +411,8 @@ PyMethodDef kMethods[] = {
      "file's bytes, read by the C++ model's XML reader; None when it refuses the input."},
     {"fnv1a64_hex", fnv1a64Hex, METH_O,
      "fnv1a64_hex(keys) -> list of str: '%016x' of the FNV-1a-64 hash of each key's UTF-8 (stable ids)."},
+    {"assign_ids", assignIds, METH_VARARGS,
+     "assign_ids(element_ids, keys, prefixes) -> list of str: stable ids (stable_id.py assign_ids)."},
     {"enu_many", enuMany, METH_VARARGS,
      "enu_many(points, (ox, oy, oz, sin lon0, cos lon0, sin lat0, cos lat0, a, e2)) -> list of (x, y) or None: "
      "geo.LocalTangentPlane.forward_many, bit for bit."},

@@ -4,7 +4,8 @@ interpreter it uses, beside the C++ binaries):
 
 - :func:`read`: the loader's records read by the C++ model's XML reader (a 50,000-room map's 1.2 M elements in
   about 0.4 s, against 1.3-1.6 s for lxml's SAX pass calling Python once per element);
-- :func:`fnv1a64_hex`: the stable ids' hashes;
+- :func:`fnv1a64_hex`: the stable ids' hashes, :func:`assign_ids`: the stable ids (the C++ model's
+  ``assignStableIds``);
 - :func:`enu_many`: :meth:`.geo.LocalTangentPlane.forward_many`'s arithmetic, the same operations in the same
   order on the same libm.
 
@@ -64,6 +65,13 @@ def fnv1a64_hex(keys: List[str]) -> Optional[List[str]]:
     """``"%016x"`` of the FNV-1a-64 hash of each key's UTF-8 (:func:`.stable_id.fnv1a64`), or None (no module)."""
     mod = module()
     return None if mod is None else mod.fnv1a64_hex(keys)
+
+
+def assign_ids(element_ids: List[str], keys: List[str], prefixes: List[str]) -> Optional[List[str]]:
+    """:func:`.stable_id.assign_ids` of these parallel lists (element ids ASCII: C++ reads only ASCII digits as
+    numbers), or None (no module)."""
+    mod = module()
+    return None if mod is None else mod.assign_ids(element_ids, keys, prefixes)
 
 
 def enu_many(lat_lon: list, constants: tuple) -> Optional[list]:

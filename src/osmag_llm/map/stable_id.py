@@ -42,6 +42,12 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     Distinct keys whose leading digits clash get more digits until they differ.  Elements with the very same
     key (a duplicate: same label, level and place) share the base id and get ``-2``, ``-3``, ... in element id order.
     """
+    if len(keys) > NATIVE_MIN_KEYS:
+        eids = list(keys)
+        if all(map(str.isascii, eids)):       # Python's int() also reads other scripts' digits; C++ does not
+            got = native.assign_ids(eids, [keys[e] for e in eids], [prefixes[e] for e in eids])
+            if got is not None:
+                return dict(zip(eids, got))
     pairs = {e: (prefixes[e], keys[e]) for e in keys}
     unique = list(set(pairs.values()))
     hexes = native.fnv1a64_hex([u[1] for u in unique]) if len(unique) > NATIVE_MIN_KEYS else None
