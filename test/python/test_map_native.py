@@ -17,7 +17,7 @@ from osmag_llm.map.geo import LocalTangentPlane
 from osmag_llm.map.stable_id import assign_ids, fnv1a64
 from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
 from osmag_llm.resources import find_binary
-from test_map_records import _everything, _variants
+from test_map_records import _everything, _variants, mutants
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEMO = os.path.join(REPO, "maps", "demo_building.osm")
@@ -70,29 +70,6 @@ def _agree(data):
     return "read"
 
 
-def _mutants(base, n, seed):
-    rng = random.Random(seed)
-    for _ in range(n):
-        b = bytearray(base)
-        k = rng.randrange(4)
-        if k == 0:
-            b = b[:rng.randrange(len(b))]
-        elif k == 1:
-            for _ in range(rng.randint(1, 4)):
-                b[rng.randrange(len(b))] = rng.choice(b"<>'\"&=\n\t /x0:")
-        elif k == 2:
-            i = rng.randrange(len(b))
-            b[i:i] = rng.choice([b"<", b"'", b"&", b"&amp;", b"&#38;", b"&#x41;", b"&#0;", b"&bogus;", b"\t", b"\n",
-                                 b"<nd ref='1'/>", b"<tag k='level' v='2'/>", b"<tag v='x'/>", b"<a:b/>",
-                                 b"<node id='9' lat='1' lon='2'/>", b"</node>", b"<way>", b"\xc3\xa9", b"\xff",
-                                 b" k='dup'"])
-        else:
-            i = rng.randrange(len(b))
-            j = min(len(b), i + rng.randrange(200))
-            b[i:j] = b[i:j].replace(b"'", b'"')
-        yield bytes(b)
-
-
 @needs_module
 @pytest.mark.parametrize("name", sorted(_variants()))
 def test_records_of_the_variants_are_lxmls(name):
@@ -104,7 +81,7 @@ def test_records_of_mutated_maps_are_lxmls_or_declined():
     """Random mutations of the demo map: the C++ reader reads what lxml reads, the same records, and declines
     every input lxml refuses (the loader then reports lxml's error)."""
     base = open(DEMO, "rb").read()
-    seen = [_agree(d) for d in _mutants(base, 400, 11)]
+    seen = [_agree(d) for d in mutants(base, 400, 11)]
     assert seen.count("declined") == 0          # the C++ reader accepts libxml2's language, no less
     assert seen.count("read") >= 60 and seen.count("error") >= 100
 

@@ -92,24 +92,37 @@ def test_streaming_reader_declines_what_it_cannot_read_exactly():
         assert stream_records(v[name], name) is not None, name
 
 
-def test_mutated_maps_agree():
-    """Random byte mutations of the demo map (truncation, flipped bytes, inserted markup): same model or the same
-    error from both readers."""
-    base = open(DEMO, "rb").read()
-    rng = random.Random(7)
-    streamed = 0
-    for _ in range(120):
+def mutants(base, n, seed):
+    """``n`` random mutations of ``base``: truncated, bytes flipped, markup / references / bytes inserted, quotes
+    swapped."""
+    rng = random.Random(seed)
+    for _ in range(n):
         b = bytearray(base)
-        k = rng.randrange(3)
+        k = rng.randrange(4)
         if k == 0:
             b = b[:rng.randrange(len(b))]
         elif k == 1:
             for _ in range(rng.randint(1, 4)):
-                b[rng.randrange(len(b))] = rng.choice(b"<>'&=\n\r /x0")
+                b[rng.randrange(len(b))] = rng.choice(b"<>'\"&=\n\t /x0:")
+        elif k == 2:
+            i = rng.randrange(len(b))
+            b[i:i] = rng.choice([b"<", b"'", b"&", b"&amp;", b"&#38;", b"&#x41;", b"&#0;", b"&bogus;", b"\t", b"\n",
+                                 b"<nd ref='1'/>", b"<tag k='level' v='2'/>", b"<tag v='x'/>", b"<a:b/>",
+                                 b"<node id='9' lat='1' lon='2'/>", b"</node>", b"<way>", b"\xc3\xa9", b"\xff",
+                                 b" k='dup'"])
         else:
             i = rng.randrange(len(b))
-            b[i:i] = rng.choice([b"<", b"'", b"&", b"&amp;", b"<nd ref='1'/>", b"<tag k='level' v='2'/>", b"\n"])
-        data = bytes(b)
+            j = min(len(b), i + rng.randrange(200))
+            b[i:j] = b[i:j].replace(b"'", b'"')
+        yield bytes(b)
+
+
+def test_mutated_maps_agree():
+    """Random byte mutations of the demo map (truncation, flipped bytes, inserted markup): same model or the same
+    error from both readers."""
+    base = open(DEMO, "rb").read()
+    streamed = 0
+    for data in mutants(base, 200, 7):
         try:
             parse_osm_bytes(data)
         except MapError:
