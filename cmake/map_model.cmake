@@ -62,7 +62,7 @@ target_link_libraries(osmag_dump osmag_map)
 add_executable(osmag_bench_map_parse bench/bench_map_parse.cpp)
 target_link_libraries(osmag_bench_map_parse osmag_map)
 
-# osmag_map_native (src/lib/map/py_native.cpp): a CPython extension module through which the Python map model uses
+# osmag_map_native (src/lib/map/py_native.cpp, py_native_twins.cpp): a CPython extension module through which the Python map model uses
 # this library's XML reader and stable-id hash (src/osmag_llm/map/native.py finds it beside the binaries). Built for
 # the interpreter catkin uses (PYTHON_EXECUTABLE: /usr/bin/python3) when its headers are installed (python3-dev),
 # and for each interpreter in OSMAG_NATIVE_PYTHONS (tools/setup.sh: the Python 3.8 venv of the tests). Without it
@@ -82,11 +82,11 @@ function(_osmag_native_module python target)
       "alone")
     return()
   endif()
-  add_library(${target} MODULE ${_osmag_map_dir}/py_native.cpp)
+  add_library(${target} MODULE ${_osmag_map_dir}/py_native.cpp ${_osmag_map_dir}/py_native_twins.cpp)
   target_include_directories(${target} PRIVATE ${_osmag_map_dir})
   target_include_directories(${target} SYSTEM PRIVATE ${inc})
   target_link_libraries(${target} osmag_map)
-  # -ffp-contract=off: enu_many must round as Python does, with no multiply-add fused (aarch64 fuses by default)
+  # -ffp-contract=off: the twins must round as Python does, with no multiply-add fused (aarch64 fuses by default)
   target_compile_options(${target} PRIVATE -Wall -Wextra -ffp-contract=off)
   # the file is named for its interpreter (osmag_map_native.cpython-311-x86_64-linux-gnu.so): no other
   # interpreter loads it

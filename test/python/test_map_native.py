@@ -1,8 +1,9 @@
 """The map model's compiled helpers (osmag_llm.map.native, src/lib/map/py_native.cpp; issue #13 "Scale"): built for
 the ROS Python beside the C++ tools, and the same to the bit as the pure-Python model they stand in for: the records
 of the C++ model's XML reader equal lxml's (or it declines, and never accepts what lxml refuses), the models loaded
-with and without the module are equal, the stable ids' hashes and the ENU coordinates are Python's."""
+with and without the module are equal, the stable ids, their hashes, the ENU coordinates and the ring crossings are Python's."""
 import glob
+import math
 import os
 import random
 import struct
@@ -13,6 +14,7 @@ import pytest
 
 from osmag_llm.map import MapError, load_map_bytes, native
 from osmag_llm.map import records as R
+from osmag_llm.map.checks import CROSS_TOL, SMALL_RING, self_intersects
 from osmag_llm.map.geo import LocalTangentPlane
 from osmag_llm.map.stable_id import assign_ids, fnv1a64
 from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
@@ -173,6 +175,34 @@ def test_stable_ids_are_pythons(monkeypatch):
     assert max(len(v) for v in fast.values()) > 7          # the big case grew some ids
 
 
+def _rings(rng):
+    """Rings of 0-40 vertices: random (most cross), star-shaped (none cross), on a coarse grid (touching and
+    collinear edges, repeated vertices), and one vertex moved off a rectangle's edge by about the tolerance."""
+    out = [[], [(0.0, 0.0)], [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]]
+    for _ in range(3000):
+        n = rng.randrange(4, 41)
+        kind = rng.randrange(4)
+        if kind == 0:
+            out.append([(rng.uniform(-10, 10), rng.uniform(-10, 10)) for _ in range(n)])
+        elif kind == 1:
+            angles = sorted(rng.uniform(0, 2 * math.pi) for _ in range(n))
+            out.append([(math.cos(t) * rng.uniform(1, 5), math.sin(t) * rng.uniform(1, 5)) for t in angles])
+        elif kind == 2:
+            out.append([(float(rng.randrange(4)), float(rng.randrange(4))) for _ in range(n)])
+        else:
+            eps = rng.choice([0.0, 5e-7, 1e-6, 2e-6, -2e-6])
+            out.append([(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, eps), (0.0, 1.0)][:max(4, min(n, 5))])
+    return out
+
+
+@needs_module
+def test_ring_crossings_are_pythons():
+    rings = _rings(random.Random(17))
+    want = [self_intersects(r) for r in rings]
+    assert native.self_intersecting(rings, CROSS_TOL, SMALL_RING) == want
+    assert 300 < sum(want) < len(want) - 300          # both answers are common
+
+
 @needs_module
 def test_enu_is_pythons_to_the_bit(monkeypatch):
     """forward_many through the module and in Python: the same floats, bit for bit (ids, grids and the C++
@@ -213,6 +243,10 @@ def test_bad_arguments_are_type_errors():
     with pytest.raises(TypeError):
         mod.assign_ids(["1"], [1], ["r"])
     with pytest.raises(TypeError):
+        mod.self_intersecting([[(1.0, 2.0, 3.0)] * 4], 1e-6, 8)
+    with pytest.raises(TypeError):
+        mod.self_intersecting([((0.0, 0.0),) * 4], 1e-6, 8)
+    with pytest.raises(TypeError):
         mod.enu_many([(1.0,)], (0.0,) * 9)
     with pytest.raises(TypeError):
         mod.enu_many([("1", 2.0)], (0.0,) * 9)
@@ -225,3 +259,4 @@ def test_switched_off_by_the_environment(monkeypatch):
     assert native.module() is None
     assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None and native.fnv1a64_hex(["a"]) is None
     assert native.enu_many([(0.0, 0.0)], (0.0,) * 9) is None and native.assign_ids(["1"], ["k"], ["r"]) is None
+    assert native.self_intersecting([], 1e-6, 8) is None

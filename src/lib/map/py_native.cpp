@@ -14,14 +14,10 @@
 //     "%016x" of the FNV-1a-64 hash of each key's UTF-8 (the stable ids' hash, stable_id.h).
 //   assign_ids(element_ids: list of str, keys: list of str, prefixes: list of str) -> list of str
 //     stable_id.py assign_ids through the C++ model's assignStableIds (stable_id.h), the same ids.
-//   enu_many(points: list of (lat, lon) float tuples, constants: 9 floats) -> list of (x, y) | None
-//     src/osmag_llm/map/geo.py LocalTangentPlane.forward_many, the same operations in the same order on the same
-//     libm (bit for bit; the target is compiled with -ffp-contract=off so no multiply-add is fused); None when a
-//     value is not finite (Python's math.sin raises there).
+//   self_intersecting(...), enu_many(...): compiled twins of Python functions (py_native_twins.cpp).
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
-#include <cmath>
 #include <cstdio>
 #include <new>
 #include <string>
@@ -30,6 +26,7 @@
 
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/stable_id.h"
+#include "py_native.h"
 #include "xml_io.h"
 
 namespace
@@ -346,65 +343,6 @@ PyObject* assignIds(PyObject*, PyObject* args)
   return out;
 }
 
-/// The float of a tuple item (a float or an int, as Python's arithmetic takes them); false on a Python error.
-bool number(PyObject* o, double* v)
-{
-  *v = PyFloat_AsDouble(o);
-  return !(*v == -1.0 && PyErr_Occurred());
-}
-
-PyObject* enuMany(PyObject*, PyObject* args)
-{
-  PyObject* pts;
-  double ox, oy, oz, sl, cl, sp, cp, a, e2;
-  if (!PyArg_ParseTuple(args, "O!(ddddddddd):enu_many", &PyList_Type, &pts, &ox, &oy, &oz, &sl, &cl, &sp, &cp, &a,
-                        &e2))
-    return nullptr;
-  const double deg_to_rad = M_PI / 180.0;  // math.radians: x * (pi / 180)
-  const Py_ssize_t n = PyList_GET_SIZE(pts);
-  PyObject* out = PyList_New(n);
-  if (out == nullptr)
-    return nullptr;
-  for (Py_ssize_t i = 0; i < n; ++i)
-  {
-    PyObject* p = PyList_GET_ITEM(pts, i);
-    double lat, lon;
-    if (!PyTuple_Check(p) || PyTuple_GET_SIZE(p) != 2)
-    {
-      Py_DECREF(out);
-      PyErr_SetString(PyExc_TypeError, "enu_many: points must be (lat, lon) tuples");
-      return nullptr;
-    }
-    if (!number(PyTuple_GET_ITEM(p, 0), &lat) || !number(PyTuple_GET_ITEM(p, 1), &lon))
-    {
-      Py_DECREF(out);
-      return nullptr;
-    }
-    if (!std::isfinite(lat) || !std::isfinite(lon))
-    {
-      Py_DECREF(out);
-      Py_RETURN_NONE;
-    }
-    // forward_many's lines, term by term in Python's (left to right) order
-    const double phi = lat * deg_to_rad, lam = lon * deg_to_rad;
-    const double sphi = std::sin(phi), cphi = std::cos(phi);
-    const double nn = a / std::sqrt(1.0 - e2 * sphi * sphi);
-    const double dx = nn * cphi * std::cos(lam) - ox;
-    const double dy = nn * cphi * std::sin(lam) - oy;
-    const double dz = nn * (1.0 - e2) * sphi - oz;
-    const double x = -sl * dx + cl * dy;
-    const double y = -sp * cl * dx - sp * sl * dy + cp * dz;
-    PyObject* xy = Py_BuildValue("(dd)", x, y);
-    if (xy == nullptr)
-    {
-      Py_DECREF(out);
-      return nullptr;
-    }
-    PyList_SET_ITEM(out, i, xy);
-  }
-  return out;
-}
-
 PyMethodDef kMethods[] = {
     {"read", read, METH_VARARGS,
      "read(data, node_rec, way_rec) -> (nodes, ways) or None: the root's <node> / <way> records of an OSM "
@@ -413,7 +351,9 @@ PyMethodDef kMethods[] = {
      "fnv1a64_hex(keys) -> list of str: '%016x' of the FNV-1a-64 hash of each key's UTF-8 (stable ids)."},
     {"assign_ids", assignIds, METH_VARARGS,
      "assign_ids(element_ids, keys, prefixes) -> list of str: stable ids (stable_id.py assign_ids)."},
-    {"enu_many", enuMany, METH_VARARGS,
+    {"self_intersecting", osmag::pynative::selfIntersecting, METH_VARARGS,
+     "self_intersecting(rings, tol, small_ring) -> list of bool: checks.self_intersects of each ring."},
+    {"enu_many", osmag::pynative::enuMany, METH_VARARGS,
      "enu_many(points, (ox, oy, oz, sin lon0, cos lon0, sin lat0, cos lat0, a, e2)) -> list of (x, y) or None: "
      "geo.LocalTangentPlane.forward_many, bit for bit."},
     {nullptr, nullptr, 0, nullptr}};

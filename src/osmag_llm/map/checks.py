@@ -11,6 +11,7 @@ of their levels in order).
 from typing import Dict, List, Optional, Tuple
 
 from . import errors as W
+from . import native
 from .model import OsmagMap
 
 MIN_AREA_M2 = 1e-3
@@ -102,11 +103,15 @@ def _groups(m: OsmagMap, level: str, order: Dict[str, int]) -> Tuple[Dict[str, s
 
 def check_map(m: OsmagMap) -> None:
     """Appends the warnings above to ``m.warnings``."""
-    for a in m.areas.values():
+    areas = list(m.areas.values())
+    crossed = native.self_intersecting([a.polygon for a in areas], CROSS_TOL, SMALL_RING) if len(areas) > 64 else None
+    if crossed is None:
+        crossed = [self_intersects(a.polygon) for a in areas]
+    for a, crosses in zip(areas, crossed):
         if a.area_m2 < MIN_AREA_M2:
             m.warnings.append(W.MapWarning(W.ZERO_AREA, "polygon encloses (nearly) no area (under %g m2)"
                                            % MIN_AREA_M2, a.label(), a.line))
-        if self_intersects(a.polygon):
+        if crosses:
             m.warnings.append(W.MapWarning(W.SELF_INTERSECTING, "polygon edges cross (self-intersecting ring)",
                                            a.label(), a.line))
     order = {aid: i for i, aid in enumerate(m.areas)}

@@ -6,8 +6,8 @@ interpreter it uses, beside the C++ binaries):
   about 0.4 s, against 1.3-1.6 s for lxml's SAX pass calling Python once per element);
 - :func:`fnv1a64_hex`: the stable ids' hashes, :func:`assign_ids`: the stable ids (the C++ model's
   ``assignStableIds``);
-- :func:`enu_many`: :meth:`.geo.LocalTangentPlane.forward_many`'s arithmetic, the same operations in the same
-  order on the same libm.
+- :func:`enu_many`: :meth:`.geo.LocalTangentPlane.forward_many`'s arithmetic, and :func:`self_intersecting`:
+  :func:`.checks.self_intersects`' tests, the same operations in the same order on the same libm.
 
 The model works without them, the same to the bit (pure Python and lxml: a Python without the module, such as
 another interpreter's, or ``OSMAG_NATIVE=0`` in the environment); ``test_map_native.py`` compares both ways.
@@ -72,6 +72,13 @@ def assign_ids(element_ids: List[str], keys: List[str], prefixes: List[str]) -> 
     numbers), or None (no module)."""
     mod = module()
     return None if mod is None else mod.assign_ids(element_ids, keys, prefixes)
+
+
+def self_intersecting(rings: list, tol: float, small_ring: int) -> Optional[List[bool]]:
+    """:func:`.checks.self_intersects` of each ring (lists of (x, y) tuples) with its constants, or None (no
+    module)."""
+    mod = module()
+    return None if mod is None else mod.self_intersecting(rings, tol, small_ring)
 
 
 def enu_many(lat_lon: list, constants: tuple) -> Optional[list]:
