@@ -1,7 +1,8 @@
 """The map model's compiled helpers (osmag_llm.map.native, src/lib/map/py_native.cpp; issue #13 "Scale"): built for
 the ROS Python beside the C++ tools, and the same to the bit as the pure-Python model they stand in for: the records
 of the C++ model's XML reader equal lxml's (or it declines, and never accepts what lxml refuses), the models loaded
-with and without the module are equal, the stable ids, their hashes, the ENU coordinates and the ring crossings are Python's."""
+with and without the module are equal, and the stable ids, their hashes, the ENU coordinates and the ring
+crossings are Python's."""
 import glob
 import math
 import os
