@@ -168,8 +168,15 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
         if a.parent is not None and a.parent in m.areas:
             children.setdefault(a.parent, []).append(a)
 
+    level_keys = {}  # type: Dict[str, tuple]
+
     def order(a: Area):
-        return (not a.is_structure, level_sort_key(a.levels[0]) if a.levels else (0, 0.0, ""), a.name, a.sid)
+        if not a.levels:
+            return (not a.is_structure, (0, 0.0, ""), a.name, a.sid)
+        lk = level_keys.get(a.levels[0])
+        if lk is None:                           # a few distinct levels, 50,000 areas: each key parsed once
+            lk = level_keys[a.levels[0]] = level_sort_key(a.levels[0])
+        return (not a.is_structure, lk, a.name, a.sid)
 
     def area_on(a: Area, lv: str) -> bool:
         return on_level(a.levels, lv)
@@ -203,7 +210,7 @@ def simplified_map(m: OsmagMap, with_nodes: bool = True, rooms: Optional[Iterabl
                     note = observation_note(s.tags)   # searches' sightings and misses (the observations file)
                     lines.append(line + (" (%s)" % _safe(note) if note else ""))
 
-    for lv in m.levels():
+    for lv in ix.levels:
         tops = [a for a in m.areas.values() if (a.parent is None or a.parent not in m.areas) and area_on(a, lv)
                 and (keep is None or a.id in keep)]
         if not tops:
