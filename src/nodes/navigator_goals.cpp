@@ -3,6 +3,8 @@
 // See navigator.h.
 #include "navigator.h"
 
+#include <cmath>
+
 namespace osmag_navigator
 {
 
@@ -30,6 +32,13 @@ bool Navigator::robotPose(nav::Pose2* out, std::string* err, double wait_s)
 bool Navigator::toGrid(const geometry_msgs::PoseStamped& in, nav::Pose2* out, std::string* err)
 {
   const std::string target = gridFrame();
+  const geometry_msgs::Point& at = in.pose.position;
+  if (!std::isfinite(at.x) || !std::isfinite(at.y) || !std::isfinite(at.z))
+  {
+    *err = "the pose's position is not finite (" + std::to_string(at.x) + ", " + std::to_string(at.y) + ", " +
+           std::to_string(at.z) + ")";
+    return false;
+  }
   geometry_msgs::PoseStamped p = in;
   if (p.header.frame_id.empty())
     p.header.frame_id = target;
