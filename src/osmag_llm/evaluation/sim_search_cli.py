@@ -147,6 +147,7 @@ def _main(a) -> int:
     from ..retrieval.embedder import ModelDirError
     from .metrics import label_matches
     from .planner_client import PlannerError, find_planner
+    from .cli import refuse_inputs
     from .queries import load_queries, parse_queries
     from .search_report import search_json, search_markdown
     from .sim_search import skipped, specs_from_queries, summary
@@ -158,10 +159,11 @@ def _main(a) -> int:
         raise UsageError("--resolution must be in [0.01, 0.5] m")
     if a.limit < 0 or a.max_nodes < 0:
         raise UsageError("--limit and --max-nodes must be >= 0")
+    try:
+        refuse_inputs({"--json": a.json, "--markdown": a.markdown}, {"world": a.world, "query file": a.queries})
+    except ValueError as e:
+        raise UsageError(str(e))
     for out in (a.json, a.markdown):
-        if out and os.path.exists(out) and any(os.path.exists(p) and os.path.samefile(out, p)
-                                               for p in (a.world, a.queries)):
-            raise UsageError("%s: is an input; refusing to overwrite it" % out)
         if out and output_problem(out):          # before the run, not after its minutes
             raise UsageError("%s: %s" % (out, output_problem(out)))
     if a.png:
