@@ -62,11 +62,12 @@ target_link_libraries(osmag_dump osmag_map)
 add_executable(osmag_bench_map_parse bench/bench_map_parse.cpp)
 target_link_libraries(osmag_bench_map_parse osmag_map)
 
-# osmag_map_native (src/lib/map/py_native.cpp, py_native_twins.cpp): a CPython extension module through which the Python map model uses
-# this library's XML reader and stable-id hash (src/osmag_llm/map/native.py finds it beside the binaries). Built for
-# the interpreter catkin uses (PYTHON_EXECUTABLE: /usr/bin/python3) when its headers are installed (python3-dev),
-# and for each interpreter in OSMAG_NATIVE_PYTHONS (tools/setup.sh: the Python 3.8 venv of the tests). Without it
-# the Python model is the same, a second or two slower on a large map (lxml and pure Python).
+# osmag_map_native (src/lib/map/py_native.cpp, py_native_twins.cpp): a CPython extension module through which the
+# Python map model uses this library's XML reader and stable ids, and compiled twins of two of its own functions
+# (src/osmag_llm/map/native.py finds it beside the binaries). Built for the interpreter catkin uses
+# (PYTHON_EXECUTABLE: /usr/bin/python3) when its headers are installed (python3-dev), and for each interpreter in
+# OSMAG_NATIVE_PYTHONS (tools/setup.sh: the Python 3.8 venv of the tests). Without it the Python model is the same,
+# a second or two slower on a large map (lxml and pure Python).
 set(OSMAG_NATIVE_PYTHONS "" CACHE STRING "more Python interpreters to build the osmag_map_native module for")
 function(_osmag_native_module python target)
   execute_process(COMMAND ${python} -c
