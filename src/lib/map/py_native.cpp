@@ -211,6 +211,10 @@ PyObject* read(PyObject*, PyObject* args)
   {
     no_memory = true;
   }
+  catch (...)  // nothing may cross into the interpreter: lxml decides what the C++ reader could not read
+  {
+    refused = true;
+  }
   Py_END_ALLOW_THREADS
   PyBuffer_Release(&buf);
   if (no_memory)
@@ -325,6 +329,11 @@ PyObject* assignIds(PyObject*, PyObject* args)
   catch (const std::bad_alloc&)
   {
     return PyErr_NoMemory();
+  }
+  catch (const std::exception& e)  // nothing may cross into the interpreter
+  {
+    PyErr_Format(PyExc_RuntimeError, "assign_ids: %s", e.what());
+    return nullptr;
   }
   PyObject* out = PyList_New(n);
   if (out == nullptr)

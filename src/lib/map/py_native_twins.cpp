@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <vector>
 
 #include "py_native.h"
@@ -136,17 +137,25 @@ PyObject* selfIntersecting(PyObject*, PyObject* args)
   if (out == nullptr)
     return nullptr;
   std::vector<Pt> poly;
-  for (Py_ssize_t i = 0; i < n; ++i)
+  try
   {
-    if (!points(PyList_GET_ITEM(rings, i), &poly))
+    for (Py_ssize_t i = 0; i < n; ++i)
     {
-      Py_DECREF(out);
-      return nullptr;
+      if (!points(PyList_GET_ITEM(rings, i), &poly))
+      {
+        Py_DECREF(out);
+        return nullptr;
+      }
+      PyObject* b = selfIntersects(poly, tol, small_ring < 0 ? 0 : static_cast<size_t>(small_ring)) ? Py_True
+                                                                                                     : Py_False;
+      Py_INCREF(b);
+      PyList_SET_ITEM(out, i, b);
     }
-    PyObject* b = selfIntersects(poly, tol, small_ring < 0 ? 0 : static_cast<size_t>(small_ring)) ? Py_True
-                                                                                                   : Py_False;
-    Py_INCREF(b);
-    PyList_SET_ITEM(out, i, b);
+  }
+  catch (const std::bad_alloc&)  // a ring's vectors; nothing may cross into the interpreter
+  {
+    Py_DECREF(out);
+    return PyErr_NoMemory();
   }
   return out;
 }
