@@ -1,7 +1,7 @@
 """The map model's compiled helpers (osmag_llm.map.native, src/lib/map/py_native.cpp; issue #13 "Scale"): built for
 the ROS Python beside the C++ tools, and the same to the bit as the pure-Python model they stand in for: the records
 of the C++ model's XML reader equal lxml's (or it declines, and never accepts what lxml refuses), the models loaded
-with and without the module are equal, and the stable ids, their hashes, the ENU coordinates and the ring
+with and without the module are equal, and the stable ids, the ENU coordinates and the ring
 crossings are Python's."""
 import glob
 import math
@@ -17,7 +17,7 @@ from osmag_llm.map import MapError, load_map_bytes, native
 from osmag_llm.map import records as R
 from osmag_llm.map.checks import CROSS_TOL, SMALL_RING, self_intersects
 from osmag_llm.map.geo import LocalTangentPlane
-from osmag_llm.map.stable_id import assign_ids, fnv1a64
+from osmag_llm.map.stable_id import assign_ids
 from osmag_llm.map.xml_io import check_osm_bytes, parse_osm_bytes
 from osmag_llm.resources import find_binary
 from test_map_records import _everything, _variants, mutants
@@ -143,15 +143,6 @@ def test_an_error_is_lxmls_with_the_module(monkeypatch):
 
 
 @needs_module
-def test_hashes_are_pythons():
-    rng = random.Random(5)
-    alphabet = "abc|,.0123456789 é漢\U0001F600-"
-    keys = ["", "area|Kitchen|1|31.1795000,121.5910000"] + [
-        "".join(rng.choice(alphabet) for _ in range(rng.randrange(80))) for _ in range(2000)]
-    assert native.fnv1a64_hex(keys) == ["%016x" % fnv1a64(k) for k in keys]
-
-
-@needs_module
 def test_stable_ids_are_pythons(monkeypatch):
     """assign_ids through the C++ model and in Python: the same ids, for keys that repeat (-2, -3 in element id
     order: ids numeric, padded, signed, with '_' or white space, or text) and 60,000 distinct keys (about 100 of
@@ -234,10 +225,6 @@ def test_bad_arguments_are_type_errors():
         mod.read(b"<osm/>", dict, R.WayRec)
     with pytest.raises(TypeError):
         mod.read("<osm/>", R.NodeRec, R.WayRec)
-    with pytest.raises(TypeError):
-        mod.fnv1a64_hex(("a", "b"))
-    with pytest.raises(TypeError):
-        mod.fnv1a64_hex(["a", 1])
     assert mod.read(b"<osm", R.NodeRec, R.WayRec) is None
     with pytest.raises(TypeError):
         mod.assign_ids(["1", "2"], ["a"], ["r", "r"])
@@ -258,6 +245,6 @@ def test_bad_arguments_are_type_errors():
 def test_switched_off_by_the_environment(monkeypatch):
     monkeypatch.setenv(native.ENV, "0")
     assert native.module() is None
-    assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None and native.fnv1a64_hex(["a"]) is None
+    assert native.read(b"<osm/>", R.NodeRec, R.WayRec) is None
     assert native.enu_many([(0.0, 0.0)], (0.0,) * 9) is None and native.assign_ids(["1"], ["k"], ["r"]) is None
     assert native.self_intersecting([], 1e-6, 8) is None

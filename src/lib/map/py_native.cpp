@@ -10,15 +10,12 @@
 //     without one), lines those of the end of each start tag.  None when the C++ reader refuses the input (any
 //     MapError): the caller then reads it with lxml, whose error messages are the Python model's.  The caller
 //     decides which input reaches it (records.py: input the streaming reader can read exactly).
-//   fnv1a64_hex(keys: list of str) -> list of str
-//     "%016x" of the FNV-1a-64 hash of each key's UTF-8 (the stable ids' hash, stable_id.h).
 //   assign_ids(element_ids: list of str, keys: list of str, prefixes: list of str) -> list of str
 //     stable_id.py assign_ids through the C++ model's assignStableIds (stable_id.h), the same ids.
 //   self_intersecting(...), enu_many(...): compiled twins of Python functions (py_native_twins.cpp).
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
-#include <cstdio>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -249,41 +246,6 @@ PyObject* read(PyObject*, PyObject* args)
   return out;
 }
 
-PyObject* fnv1a64Hex(PyObject*, PyObject* keys)
-{
-  if (!PyList_Check(keys))
-  {
-    PyErr_SetString(PyExc_TypeError, "fnv1a64_hex: keys must be a list of str");
-    return nullptr;
-  }
-  const Py_ssize_t n = PyList_GET_SIZE(keys);
-  PyObject* out = PyList_New(n);
-  if (out == nullptr)
-    return nullptr;
-  std::string key;
-  for (Py_ssize_t i = 0; i < n; ++i)
-  {
-    Py_ssize_t size = 0;
-    const char* utf8 = PyUnicode_AsUTF8AndSize(PyList_GET_ITEM(keys, i), &size);  // TypeError for a non-str
-    if (utf8 == nullptr)
-    {
-      Py_DECREF(out);
-      return nullptr;
-    }
-    key.assign(utf8, static_cast<size_t>(size));
-    char hex[17];
-    std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(osmag::fnv1a64(key)));
-    PyObject* h = PyUnicode_FromStringAndSize(hex, 16);
-    if (h == nullptr)
-    {
-      Py_DECREF(out);
-      return nullptr;
-    }
-    PyList_SET_ITEM(out, i, h);
-  }
-  return out;
-}
-
 /// The UTF-8 of each str of `list` (n items) into `out`; false on a Python error.
 bool utf8List(PyObject* list, Py_ssize_t n, std::vector<std::string>* out, const char* what)
 {
@@ -356,8 +318,6 @@ PyMethodDef kMethods[] = {
     {"read", read, METH_VARARGS,
      "read(data, node_rec, way_rec) -> (nodes, ways) or None: the root's <node> / <way> records of an OSM "
      "file's bytes, read by the C++ model's XML reader; None when it refuses the input."},
-    {"fnv1a64_hex", fnv1a64Hex, METH_O,
-     "fnv1a64_hex(keys) -> list of str: '%016x' of the FNV-1a-64 hash of each key's UTF-8 (stable ids)."},
     {"assign_ids", assignIds, METH_VARARGS,
      "assign_ids(element_ids, keys, prefixes) -> list of str: stable ids (stable_id.py assign_ids)."},
     {"self_intersecting", osmag::pynative::selfIntersecting, METH_VARARGS,
@@ -368,8 +328,8 @@ PyMethodDef kMethods[] = {
     {nullptr, nullptr, 0, nullptr}};
 
 PyModuleDef kModule = {PyModuleDef_HEAD_INIT, "osmag_map_native",
-                       "The Python map model's records and stable-id hashes computed by the C++ model.", -1, kMethods,
-                       nullptr, nullptr, nullptr, nullptr};
+                       "The Python map model's records, stable ids and two compiled twins (py_native.cpp).", -1,
+                       kMethods, nullptr, nullptr, nullptr, nullptr};
 
 }  // namespace
 

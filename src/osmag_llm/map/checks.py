@@ -104,7 +104,9 @@ def _groups(m: OsmagMap, level: str, order: Dict[str, int]) -> Tuple[Dict[str, s
 def check_map(m: OsmagMap) -> None:
     """Appends the warnings above to ``m.warnings``."""
     areas = list(m.areas.values())
-    crossed = native.self_intersecting([a.polygon for a in areas], CROSS_TOL, SMALL_RING) if len(areas) > 64 else None
+    crossed = None
+    if len(areas) > native.MIN_BATCH:
+        crossed = native.self_intersecting([a.polygon for a in areas], CROSS_TOL, SMALL_RING)
     if crossed is None:
         crossed = [self_intersects(a.polygon) for a in areas]
     for a, crosses in zip(areas, crossed):

@@ -11,7 +11,6 @@ from . import native
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
 WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
-NATIVE_MIN_POINTS = 64    # more points are converted by the compiled module (:mod:`.native`), bit for bit the same
 
 
 def geodetic_to_ecef(lat_deg: float, lon_deg: float, h: float = 0.0) -> Tuple[float, float, float]:
@@ -57,7 +56,7 @@ class LocalTangentPlane:
         ox, oy, oz = self._origin
         sl, cl, sp, cp = self._slam, self._clam, self._sphi, self._cphi
         a, e2 = WGS84_A, WGS84_E2
-        if type(lat_lon) is list and len(lat_lon) > NATIVE_MIN_POINTS:
+        if type(lat_lon) is list and len(lat_lon) > native.MIN_BATCH:   # bit for bit the same
             got = native.enu_many(lat_lon, (ox, oy, oz, sl, cl, sp, cp, a, e2))
             if got is not None:
                 return got

@@ -4,8 +4,7 @@ interpreter it uses, beside the C++ binaries):
 
 - :func:`read`: the loader's records read by the C++ model's XML reader (a 50,000-room map's 1.2 M elements in
   about 0.4 s, against 1.3-1.6 s for lxml's SAX pass calling Python once per element);
-- :func:`fnv1a64_hex`: the stable ids' hashes, :func:`assign_ids`: the stable ids (the C++ model's
-  ``assignStableIds``);
+- :func:`assign_ids`: the stable ids (the C++ model's ``assignStableIds``);
 - :func:`enu_many`: :meth:`.geo.LocalTangentPlane.forward_many`'s arithmetic, and :func:`self_intersecting`:
   :func:`.checks.self_intersects`' tests, the same operations in the same order on the same libm.
 
@@ -22,6 +21,8 @@ from .. import resources
 MODULE = "osmag_map_native"
 #: set to 0 for the pure-Python model (comparisons, a suspected bug in the compiled one)
 ENV = "OSMAG_NATIVE"
+#: batches larger than this go to the module (for fewer items, looking it up and converting costs more)
+MIN_BATCH = 64
 
 _loaded = False
 _module = None
@@ -54,35 +55,31 @@ def _load():
     return None
 
 
+def _call(name: str, *args):
+    """``module().<name>(*args)``, or None without the module."""
+    mod = module()
+    return None if mod is None else getattr(mod, name)(*args)
+
+
 def read(data: bytes, node_rec, way_rec) -> Optional[tuple]:
     """``(nodes, ways)`` of the root's ``<node>`` / ``<way>`` children, or None (no module, or input the C++
     reader refuses: lxml then reads it and reports its errors)."""
-    mod = module()
-    return None if mod is None else mod.read(data, node_rec, way_rec)
-
-
-def fnv1a64_hex(keys: List[str]) -> Optional[List[str]]:
-    """``"%016x"`` of the FNV-1a-64 hash of each key's UTF-8 (:func:`.stable_id.fnv1a64`), or None (no module)."""
-    mod = module()
-    return None if mod is None else mod.fnv1a64_hex(keys)
+    return _call("read", data, node_rec, way_rec)
 
 
 def assign_ids(element_ids: List[str], keys: List[str], prefixes: List[str]) -> Optional[List[str]]:
     """:func:`.stable_id.assign_ids` of these parallel lists (element ids ASCII: C++ reads only ASCII digits as
     numbers), or None (no module)."""
-    mod = module()
-    return None if mod is None else mod.assign_ids(element_ids, keys, prefixes)
+    return _call("assign_ids", element_ids, keys, prefixes)
 
 
 def self_intersecting(rings: list, tol: float, small_ring: int) -> Optional[List[bool]]:
     """:func:`.checks.self_intersects` of each ring (lists of (x, y) tuples) with its constants, or None (no
     module)."""
-    mod = module()
-    return None if mod is None else mod.self_intersecting(rings, tol, small_ring)
+    return _call("self_intersecting", rings, tol, small_ring)
 
 
 def enu_many(lat_lon: list, constants: tuple) -> Optional[list]:
     """:meth:`.geo.LocalTangentPlane.forward_many` of ``lat_lon`` with its ``constants`` (origin ECEF, sin / cos of
     the origin's lon and lat, a, e2), or None (no module, or a value that is not finite)."""
-    mod = module()
-    return None if mod is None else mod.enu_many(lat_lon, constants)
+    return _call("enu_many", lat_lon, constants)

@@ -17,7 +17,6 @@ from . import native
 FNV_OFFSET = 0xCBF29CE484222325
 FNV_PRIME = 0x100000001B3
 DEFAULT_DIGITS = 6
-NATIVE_MIN_KEYS = 64      # fewer keys are hashed in Python (looking for the compiled module costs more)
 
 
 def fnv1a64(text: str) -> int:
@@ -42,18 +41,14 @@ def assign_ids(keys: Dict[str, str], prefixes: Dict[str, str]) -> Dict[str, str]
     Distinct keys whose leading digits clash get more digits until they differ.  Elements with the very same
     key (a duplicate: same label, level and place) share the base id and get ``-2``, ``-3``, ... in element id order.
     """
-    if len(keys) > NATIVE_MIN_KEYS:
+    if len(keys) > native.MIN_BATCH:
         eids = list(keys)
         if all(map(str.isascii, eids)):       # Python's int() also reads other scripts' digits; C++ does not
             got = native.assign_ids(eids, [keys[e] for e in eids], [prefixes[e] for e in eids])
             if got is not None:
                 return dict(zip(eids, got))
     pairs = {e: (prefixes[e], keys[e]) for e in keys}
-    unique = list(set(pairs.values()))
-    hexes = native.fnv1a64_hex([u[1] for u in unique]) if len(unique) > NATIVE_MIN_KEYS else None
-    if hexes is None:
-        hexes = ["%016x" % fnv1a64(u[1]) for u in unique]
-    full = dict(zip(unique, hexes))
+    full = {u: "%016x" % fnv1a64(u[1]) for u in set(pairs.values())}
     shown = {u: u[0] + h[:DEFAULT_DIGITS] for u, h in full.items()}
     if len(set(len(u[0]) for u in full)) == 1:
         # One prefix length: a key alone at six digits keeps them (a longer id never equals a shorter one), so
