@@ -1,8 +1,12 @@
 // Unit tests of the map reader's building blocks: the flat XML document (attribute decoding, namespaces, the tree's
-// links), the builder's id index (dense integer and hashed ids) and the fast path of float parsing.
+// links), the builder's id index (dense integer and hashed ids) and the fast paths of float parsing and of "%.7f".
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -153,6 +157,86 @@ TEST(PyCompat, FloatFastPathAgreesWithTheGeneralOne)
     {
       EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b))) << s;
     }
+  }
+}
+
+
+bool sameDouble(double a, double b)
+{
+  return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+}
+
+TEST(PyCompat, ExactDecimalPathIsStrtod)
+{
+  // plain decimals of 1..20 integer and 0..25 fraction digits (the exact path takes <= 2^53 and <= 22 of them), and
+  // the mantissas around 2^53: parseFloat gives strtod's double, bit for bit
+  std::mt19937_64 rng(7);
+  std::vector<std::string> texts = { "9007199254740992.0", "9007199254740993.0", "900719925474099.3",
+                                     "0.9007199254740993", "1.0000000000000000000001", "0.0000000000000000000001",
+                                     "-0.0", "+0.000", "-31.1795000000", "121.5910524522", "000000000000000000001.5" };
+  for (int t = 0; t < 200000; ++t)
+  {
+    std::string s = rng() % 3 == 0 ? "-" : (rng() % 5 == 0 ? "+" : "");
+    const int ni = 1 + static_cast<int>(rng() % 20), nf = static_cast<int>(rng() % 26);
+    for (int k = 0; k < ni; ++k)
+      s += static_cast<char>('0' + rng() % 10);
+    s += '.';
+    for (int k = 0; k < nf; ++k)
+      s += static_cast<char>('0' + rng() % 10);
+    if (nf == 0)
+      s += '0';
+    texts.push_back(s);
+    // few digits far after the point: 0.000...ddd with 18..26 fraction digits
+    std::string z = "0." + std::string(17 + rng() % 6, '0');
+    for (int k = 0, nd = 1 + static_cast<int>(rng() % 4); k < nd; ++k)
+      z += static_cast<char>('0' + rng() % 10);
+    texts.push_back(z);
+  }
+  for (const std::string& s : texts)
+  {
+    double v = 0.0;
+    ASSERT_TRUE(osmag::py::parseFloat(s.data(), s.size(), &v)) << s;
+    ASSERT_TRUE(sameDouble(v, std::strtod(s.c_str(), nullptr))) << s;
+  }
+}
+
+TEST(PyCompat, Format7fIsPrintf)
+{
+  // random magnitudes, coordinates, exact ties of the 8th digit (odd multiples of 1/256: printf rounds them to
+  // even), values within an ulp of a tie, signed zeros and the fast path's bound
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> vals = { 0.0, -0.0, 1e-9, -1e-9, 0.00390625, -0.00390625, 0.01171875, 109950.99999999,
+                               109951.0, 109951.00000001, 1e300, -1e300, 5e-324, 0.05, 0.15, 0.25, 2.5e-8 };
+  for (int t = 0; t < 300000; ++t)
+  {
+    const double sign = rng() % 2 ? -1.0 : 1.0;
+    switch (t % 5)
+    {
+      case 0:
+        vals.push_back(sign * std::pow(10.0, -10.0 + 16.0 * unit(rng)));
+        break;
+      case 1:
+        vals.push_back(sign * (31.0 + unit(rng)));
+        break;
+      case 2:
+        vals.push_back(sign * static_cast<double>(2 * (rng() % 50000000) + 1) / 256.0);
+        break;
+      case 3:
+      {
+        const double tie = (static_cast<double>(rng() % 1000000000000ull) + 0.5) / 1e7;
+        vals.push_back(sign * std::nextafter(tie, rng() % 2 ? 0.0 : 1e9));
+        break;
+      }
+      default:
+        vals.push_back(sign * static_cast<double>(rng() % 2000000000000ull) / 1e7);
+    }
+  }
+  char buf[512];
+  for (double v : vals)
+  {
+    std::snprintf(buf, sizeof(buf), "%.7f", v);
+    ASSERT_EQ(osmag::py::format7f(v), std::string(buf)) << v;
   }
 }
 

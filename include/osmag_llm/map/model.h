@@ -22,7 +22,7 @@
 namespace osmag
 {
 
-using Tags = std::map<std::string, std::string>;
+using Tags = std::map<std::string, std::string, std::less<>>;  // std::less<>: find("key") builds no string
 
 /// How a reference (parent / from / to / room) was resolved.
 enum class RefHow

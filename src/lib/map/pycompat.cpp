@@ -217,6 +217,42 @@ bool parseFloat(const std::string& text, double* out)
   return end && *end == '\0';
 }
 
+namespace
+{
+
+const double kPow10[] = { 1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                          1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+
+// [+-]digits.digits (checked by the caller) with at most 2^53 as its digits and at most 22 of them after the point:
+// the value is digits / 10^k, both exact doubles, so the one IEEE division is the correctly rounded value -- what
+// strtod gives (Clinger's fast path).  Anything else returns false.
+bool exactDecimal(const char* text, size_t n, double* out)
+{
+  size_t i = text[0] == '+' || text[0] == '-' ? 1 : 0;
+  uint64_t m = 0;
+  int frac = -1;  // digits after the point, -1 before it
+  for (; i < n; ++i)
+  {
+    if (text[i] == '.')
+    {
+      frac = 0;
+      continue;
+    }
+    if (m > (uint64_t(1) << 53) / 10)
+      return false;
+    m = m * 10 + static_cast<uint64_t>(text[i] - '0');
+    if (frac >= 0)
+      ++frac;
+  }
+  if (m > (uint64_t(1) << 53) || frac > 22)
+    return false;
+  const double v = static_cast<double>(m) / kPow10[frac < 0 ? 0 : frac];
+  *out = text[0] == '-' ? -v : v;
+  return true;
+}
+
+}  // namespace
+
 bool parseFloat(const char* text, size_t n, double* out)
 {
   // The common form [+-]digits[.digits] (every coordinate of an OSM file): strtod on it directly gives what the
@@ -239,6 +275,8 @@ bool parseFloat(const char* text, size_t n, double* out)
     }
     if (plain)
     {
+      if (exactDecimal(text, n, out))
+        return true;
       std::memcpy(buf, text, n);
       buf[n] = '\0';
       *out = std::strtod(buf, nullptr);
@@ -347,6 +385,31 @@ std::string formatG(double v)
 
 std::string format7f(double v)
 {
+  // |v| < 2^40 / 10^7: r = v * 10^7 is within 2^-13 of the exact product, so unless its fraction is near .5 it
+  // rounds to the digits printf("%.7f") gives (from the exact binary value, ties to even); else printf itself.
+  const double a = std::fabs(v);
+  if (a < 109951.0)
+  {
+    const double r = a * 1e7;
+    const double ip = std::floor(r);
+    const double f = r - ip;  // exact
+    if (std::fabs(f - 0.5) > 1e-3)
+    {
+      uint64_t d = static_cast<uint64_t>(ip) + (f > 0.5 ? 1 : 0);
+      char out[32];
+      char* e = out + sizeof(out);
+      char* b = e;
+      for (int k = 0; k < 7; ++k, d /= 10)
+        *--b = static_cast<char>('0' + d % 10);
+      *--b = '.';
+      do
+        *--b = static_cast<char>('0' + d % 10);
+      while (d /= 10);
+      if (std::signbit(v))
+        *--b = '-';
+      return std::string(b, static_cast<size_t>(e - b));
+    }
+  }
   char buf[512];
   std::snprintf(buf, sizeof(buf), "%.7f", v);
   return buf;

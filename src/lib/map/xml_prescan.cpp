@@ -265,6 +265,8 @@ void PreScan::startTag()
     bool decoded = false;  // val_ holds the value (a reference or white space to normalise was met)
     while (true)
     {
+      while (!charIs(s_[r], kAttrStop))  // s_[s_.size()] is NUL, a stop
+        ++r;
       if (r >= s_.size())
         fail("AttValue: ' expected", r);
       const char c = s_[r];
@@ -353,6 +355,10 @@ void PreScan::text()
   }
   while (pos_ < s_.size() && s_[pos_] != '<')
   {
+    while (!charIs(s_[pos_], kTextStop))  // s_[s_.size()] is NUL, a stop
+      ++pos_;
+    if (pos_ >= s_.size() || s_[pos_] == '<')
+      break;
     const char c = s_[pos_];
     if (c == '&')
     {

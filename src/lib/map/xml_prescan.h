@@ -22,20 +22,64 @@ namespace detail
 
 const char* const kNotWellFormed = "not well-formed XML: ";
 
+/// Character classes of the tokenizer, one table lookup per byte.
+enum CharClass : unsigned char
+{
+  kNameStart = 1,   ///< may start a name: a letter, '_', ':' or any byte of a multi-byte UTF-8 character
+  kNameChar = 2,    ///< may follow in a name: those, digits, '.', '-'
+  kXmlSpace = 4,    ///< ' ', tab, line feed, carriage return
+  kAttrStop = 8,    ///< ends a literal run of an attribute value: quotes, '<', '&', tab, line breaks, NUL
+  kTextStop = 16,   ///< ends a run of character data: '<', '&', ']', NUL
+};
+
+struct CharTable
+{
+  unsigned char cls[256];
+};
+
+constexpr CharTable makeCharTable()
+{
+  CharTable t{};
+  for (int c = 0; c < 256; ++c)
+  {
+    const bool start = c >= 0x80 || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || c == ':';
+    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r';
+    int f = 0;
+    if (start)
+      f |= kNameStart | kNameChar;
+    if ((c >= '0' && c <= '9') || c == '.' || c == '-')
+      f |= kNameChar;
+    if (space)
+      f |= kXmlSpace;
+    if (c == '"' || c == '\'' || c == '<' || c == '&' || c == 0 || (space && c != ' '))
+      f |= kAttrStop;
+    if (c == '<' || c == '&' || c == ']' || c == 0)
+      f |= kTextStop;
+    t.cls[c] = static_cast<unsigned char>(f);
+  }
+  return t;
+}
+
+constexpr CharTable kCharTable = makeCharTable();
+
+inline bool charIs(char c, CharClass cls)
+{
+  return (kCharTable.cls[static_cast<unsigned char>(c)] & cls) != 0;
+}
+
 inline bool isXmlSpace(char c)
 {
-  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+  return charIs(c, kXmlSpace);
 }
 
 inline bool isNameStart(char c)
 {
-  const unsigned char u = static_cast<unsigned char>(c);
-  return u >= 0x80 || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || c == ':';
+  return charIs(c, kNameStart);
 }
 
 inline bool isNameChar(char c)
 {
-  return isNameStart(c) || (c >= '0' && c <= '9') || c == '.' || c == '-';
+  return charIs(c, kNameChar);
 }
 
 void appendUtf8(std::string* out, unsigned long cp);
@@ -82,9 +126,13 @@ private:
       line_ = 1;
     }
     const size_t end = p < s_.size() ? p : s_.size();
-    for (size_t i = line_pos_; i < end; ++i)
-      if (s_[i] == '\n')
-        ++line_;
+    const char* b = s_.data() + line_pos_;
+    const char* const e = s_.data() + end;
+    while ((b = static_cast<const char*>(std::memchr(b, '\n', static_cast<size_t>(e - b)))) != nullptr)
+    {
+      ++line_;
+      ++b;
+    }
     line_pos_ = end;
     return line_;
   }
