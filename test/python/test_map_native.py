@@ -6,6 +6,7 @@ crossings are Python's."""
 import glob
 import math
 import os
+import re
 import random
 import struct
 import subprocess
@@ -51,6 +52,19 @@ def _sax_or_tree(data):
         return "error"
 
 
+_PLAIN = re.compile(r"[+-]?[0-9]+(\.[0-9]+)?\Z")
+
+
+def _coords_as_read(rec):
+    """lxml's record as the C++ reader gives it: lat / lon as float(text) when the text is a plain decimal (at
+    most 63 characters) within [-90, 90] / [-180, 180], else the text."""
+    def as_read(text, limit):
+        if text is not None and len(text) < 64 and _PLAIN.match(text) and -limit <= float(text) <= limit:
+            return float(text)
+        return text
+    return rec._replace(lat=as_read(rec.lat, 90.0), lon=as_read(rec.lon, 180.0))
+
+
 def _agree(data):
     """Checks the C++ reader on one input as the loader calls it: "read" (the same records as lxml), "declined"
     (lxml reads it, the C++ reader leaves it to lxml), "error" (both refuse) or "skipped" (never reaches it)."""
@@ -68,7 +82,9 @@ def _agree(data):
     if got is None:
         return "declined"
     nodes, ways = got
-    assert nodes == want.nodes and ways == want.ways
+    assert [_coords_as_read(n) for n in want.nodes] == nodes and ways == want.ways
+    assert [(repr(n.lat), repr(n.lon)) for n in nodes] == [(repr(n.lat), repr(n.lon)) for n in
+                                                           map(_coords_as_read, want.nodes)]   # -0.0 too
     assert all(type(n) is R.NodeRec for n in nodes) and all(type(w) is R.WayRec for w in ways)
     return "read"
 
@@ -129,6 +145,31 @@ def test_models_with_and_without_the_module_are_equal(monkeypatch, tmp_path):
     for data in datas:
         with_module, without = _both(data, monkeypatch)
         assert with_module == without
+
+
+@needs_module
+@pytest.mark.parametrize("text", ["31.17951803873", "+31.17951803873", "-0.0", "0031.5", "31", "31.", ".5", " 31.5",
+                                  "31.5 ", "3_1.5", "3.1e1", "nan", "inf", "-90", "90.0000000000001", "-90.0",
+                                  "31.179518038730000000000000000001", "0." + "0" * 25 + "1", "\u0663\u0661.5",
+                                  "9007199254740993.0", "abc", ""])
+def test_odd_coordinate_texts_load_as_without_the_module(text, monkeypatch):
+    """A node's lat (and, scaled, its lon) written in every way Python's float() reads or refuses: the model, or
+    the error message quoting the text, is the same with the module (which reads plain decimals in range as
+    floats) and without it, to the bit."""
+    base = open(DEMO, "rb").read()
+    data = base.replace(b"lat='31.17951803873' lon='121.59102098088'",
+                        ("lat='%s' lon='%s'" % (text, text.replace("31", "121").replace("-9", "-18")
+                                                .replace("90.", "180."))).encode("utf-8"), 1)
+    assert data != base
+    with_module, without = _both(data, monkeypatch)
+    assert with_module == without
+    if not isinstance(with_module, str):
+        coords = []
+        for flag in ("1", "0"):
+            monkeypatch.setenv(native.ENV, flag)
+            n = load_map_bytes(data).nodes["-1001"]
+            coords.append((repr(n.lat), repr(n.lon), repr(n.x), repr(n.y)))
+        assert coords[0] == coords[1]
 
 
 @needs_module

@@ -7,7 +7,8 @@
 //     way_rec(id, tags, refs, line) (tuple subclasses: records.NodeRec / WayRec), with the values
 //     records_from_tree takes from an lxml tree: attribute values decoded (references, white space) and None when
 //     absent, a <tag> without k skipped and its v "" when absent, a way's refs the ref of each <nd> child (None
-//     without one), lines those of the end of each start tag.  None when the C++ reader refuses the input (any
+//     without one), lines those of the end of each start tag; but lat / lon as float(text) when the text is a plain
+//     decimal in range (every valid coordinate of an OSM file).  None when the C++ reader refuses the input (any
 //     MapError): the caller then reads it with lxml, whose error messages are the Python model's.  The caller
 //     decides which input reaches it (records.py: input the streaming reader can read exactly).
 //   assign_ids(element_ids: list of str, keys: list of str, prefixes: list of str) -> list of str
@@ -24,6 +25,7 @@
 #include "osmag_llm/map/errors.h"
 #include "osmag_llm/map/stable_id.h"
 #include "py_native.h"
+#include "pycompat.h"
 #include "xml_io.h"
 
 namespace
@@ -45,8 +47,8 @@ public:
   /// A tag key as a str, one object per distinct key (a map has a few dozen keys and half a million tags).
   PyObject* key(const StrRef& s)
   {
-    std::string k(s.data, s.size);
-    auto it = keys_.find(k);
+    k_.assign(s.data, s.size);  // one buffer for every lookup: no allocation per tag
+    auto it = keys_.find(k_);
     if (it != keys_.end())
     {
       Py_INCREF(it->second);
@@ -56,12 +58,13 @@ public:
     if (o == nullptr)
       return nullptr;
     Py_INCREF(o);
-    keys_.emplace(std::move(k), o);
+    keys_.emplace(k_, o);
     return o;
   }
 
 private:
   std::unordered_map<std::string, PyObject*> keys_;
+  std::string k_;
 };
 
 PyObject* text(const StrRef& s)
@@ -76,6 +79,18 @@ PyObject* attr(const XmlDoc& doc, const XmlElem& e, const char* name)
   if (v == nullptr)
     Py_RETURN_NONE;
   return text(*v);
+}
+
+/// Attribute `name` (lat or lon) as a float when it is a plain decimal within [-limit, limit]: the float Python's
+/// float() makes of it (pycompat.h), so the loader's checks pass it as they pass the text.  Else as attr: its text
+/// (which the loader's messages quote) or None.
+PyObject* coordinate(const XmlDoc& doc, const XmlElem& e, const char* name, double limit)
+{
+  const StrRef* v = doc.get(e, name);
+  double d = 0.0;
+  if (v != nullptr && osmag::py::parsePlainDecimal(v->data, v->size, &d) && d >= -limit && d <= limit)
+    return PyFloat_FromDouble(d);
+  return attr(doc, e, name);
 }
 
 /// tags[k] = v for a <tag> child (k present); false on a Python error.
@@ -146,8 +161,8 @@ bool addElement(const XmlDoc& doc, const XmlElem& el, bool is_node, PyTypeObject
   PyObject* rec;
   if (is_node)
   {
-    PyObject* lat = attr(doc, el, "lat");
-    PyObject* lon = lat != nullptr ? attr(doc, el, "lon") : nullptr;
+    PyObject* lat = coordinate(doc, el, "lat", 90.0);
+    PyObject* lon = lat != nullptr ? coordinate(doc, el, "lon", 180.0) : nullptr;
     if (lon == nullptr)
     {
       Py_XDECREF(lat);

@@ -253,37 +253,39 @@ bool exactDecimal(const char* text, size_t n, double* out)
 
 }  // namespace
 
-bool parseFloat(const char* text, size_t n, double* out)
+bool parsePlainDecimal(const char* text, size_t n, double* out)
 {
-  // The common form [+-]digits[.digits] (every coordinate of an OSM file): strtod on it directly gives what the
-  // general path gives (there the cleaned text is the same characters).  Anything else takes the general path.
+  // [+-]digits[.digits] (every coordinate of an OSM file): Python's float() of it is the correctly rounded value,
+  // which exactDecimal or else strtod gives.
   char buf[64];
-  if (n > 0 && n < sizeof(buf))
+  if (n == 0 || n >= sizeof(buf))
+    return false;
+  size_t i = text[0] == '+' || text[0] == '-' ? 1 : 0;
+  const size_t d0 = i;
+  while (i < n && text[i] >= '0' && text[i] <= '9')
+    ++i;
+  bool plain = i > d0;
+  if (plain && i < n)
   {
-    size_t i = text[0] == '+' || text[0] == '-' ? 1 : 0;
-    const size_t d0 = i;
+    plain = text[i] == '.';
+    const size_t f0 = ++i;
     while (i < n && text[i] >= '0' && text[i] <= '9')
       ++i;
-    bool plain = i > d0;
-    if (plain && i < n)
-    {
-      plain = text[i] == '.';
-      const size_t f0 = ++i;
-      while (i < n && text[i] >= '0' && text[i] <= '9')
-        ++i;
-      plain = plain && i > f0 && i == n;
-    }
-    if (plain)
-    {
-      if (exactDecimal(text, n, out))
-        return true;
-      std::memcpy(buf, text, n);
-      buf[n] = '\0';
-      *out = std::strtod(buf, nullptr);
-      return true;
-    }
+    plain = plain && i > f0 && i == n;
   }
-  return parseFloat(std::string(text, n), out);
+  if (!plain)
+    return false;
+  if (exactDecimal(text, n, out))
+    return true;
+  std::memcpy(buf, text, n);
+  buf[n] = '\0';
+  *out = std::strtod(buf, nullptr);
+  return true;
+}
+
+bool parseFloat(const char* text, size_t n, double* out)
+{
+  return parsePlainDecimal(text, n, out) || parseFloat(std::string(text, n), out);
 }
 
 bool parseIntDigits(const std::string& text, std::string* digits)

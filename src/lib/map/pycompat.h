@@ -20,6 +20,8 @@ std::string stripChars(const std::string& s, const std::string& chars);
 bool parseFloat(const std::string& s, double* out);
 /// parseFloat of the n characters at text (the common plain decimal form without a copy).
 bool parseFloat(const char* text, size_t n, double* out);
+/// float() of the n characters at text when they are [+-]digits[.digits] (at most 63 of them), else false.
+bool parsePlainDecimal(const char* text, size_t n, double* out);
 /// int(s) for the decimal form (white space around, sign, '_' between digits): on success the digits without sign,
 /// '_' and leading zeros ("0" for zero) in *digits, so that |value| compares as (length, text).
 bool parseIntDigits(const std::string& s, std::string* digits);

@@ -300,12 +300,13 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
       line += s[i] == '\n';
     throw MapError(std::string(kNotWellFormed) + "Input is not proper UTF-8, indicate encoding !", path, line);
   }
-  for (size_t i = 0; i < s.size(); ++i)
+  for (size_t i = 0, word_end = 0; i < s.size(); ++i)
   {
-    if (i + 8 <= s.size())
+    if (i >= word_end && i + 8 <= s.size())
     {
       // eight bytes at once when none is below 0x20 (tab and line breaks included) and none is 0xEF: the classic
-      // "has a byte less than n" / "has a zero byte" word tests, exact as to whether any byte qualifies
+      // "has a byte less than n" / "has a zero byte" word tests, exact as to whether any byte qualifies; else
+      // these eight bytes one by one
       uint64_t w;
       std::memcpy(&w, s.data() + i, 8);
       const uint64_t ones = 0x0101010101010101ULL, highs = 0x8080808080808080ULL;
@@ -315,6 +316,7 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
         i += 7;
         continue;
       }
+      word_end = i + 8;
     }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     const bool ctrl = c < 0x20 && c != '\t' && c != '\n' && c != '\r';

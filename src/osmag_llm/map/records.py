@@ -21,7 +21,7 @@ first error reported does not depend on the source.
 """
 import re
 from itertools import accumulate, islice, repeat
-from typing import Callable, List, NamedTuple, Optional
+from typing import Callable, List, NamedTuple, Optional, Union
 
 from lxml import etree
 
@@ -31,8 +31,8 @@ from .xml_io import parse_osm_bytes, parser_options
 
 class NodeRec(NamedTuple):
     id: Optional[str]
-    lat: Optional[str]
-    lon: Optional[str]
+    lat: Union[str, float, None]   # the attribute's text; the compiled reader gives float(text) for a plain
+    lon: Union[str, float, None]   # decimal in range (native.py), which the loader takes as it takes the text
     tags: dict
     line: Optional[int]
     xy: bool              # x and y attributes present (projected coordinates, refused with a clear error)
