@@ -223,7 +223,8 @@ PlanResult AStar::planCells(const Cell& start, const Cell& goal, const PlanOptio
     return w * v;
   };
   auto makeKey = [](double f, double gv) {
-    const uint64_t fq = static_cast<uint64_t>(std::llround(std::max(0.0, f) * 1e5));
+    // rounded to 10 um (not llround: a libm call, twice per cell; the same function at push and pop)
+    const uint64_t fq = static_cast<uint64_t>(std::max(0.0, f) * 1e5 + 0.5);
     uint64_t gq = static_cast<uint64_t>(std::max(0.0, gv) * 4e3);
     if (gq > kGMask)
       gq = kGMask;

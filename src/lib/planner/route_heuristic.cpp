@@ -165,7 +165,14 @@ float RouteHeuristic::value(int area, int li) const
   std::vector<uint8_t>& done = done_[a];
   if (done[static_cast<size_t>(li)])
     return c[static_cast<size_t>(li)];
-  done[static_cast<size_t>(li)] = 1;
+  return chained(area, li);
+}
+
+float RouteHeuristic::chained(int area, int li) const
+{
+  const size_t a = static_cast<size_t>(area);
+  std::vector<float>& c = combined_[a];
+  done_[a][static_cast<size_t>(li)] = 1;
   if (!chain_)
     return c[static_cast<size_t>(li)];
   const DoorFields::Area* ar = area_[a];
@@ -214,7 +221,6 @@ double RouteHeuristic::estimate(int index, int x, int y) const
   const int cx = static_cast<int>(std::floor(u)), cy = static_cast<int>(std::floor(v));
   const double fu = u - cx, fv = v - cy;
   const CellWindow& w = ar->window;
-  double val = value(l, li);
   if (cx >= w.x0 && cy >= w.y0 && cx + 1 <= w.x1 && cy + 1 <= w.y1)
   {
     const size_t base = static_cast<size_t>((cy - w.y0) * w.width() + (cx - w.x0));
@@ -223,12 +229,20 @@ double RouteHeuristic::estimate(int index, int x, int y) const
     const int q3 = ar->local[base + static_cast<size_t>(w.width()) + 1];
     if (q0 >= 0 && q1 >= 0 && q2 >= 0 && q3 >= 0)
     {
-      const double b = (1 - fu) * (1 - fv) * value(l, q0) + fu * (1 - fv) * value(l, q1) +
-                       (1 - fu) * fv * value(l, q2) + fu * fv * value(l, q3);
+      // the area is prepared (above): a corner's estimate is the memo, else made now
+      const std::vector<float>& c = combined_[static_cast<size_t>(l)];
+      const std::vector<uint8_t>& done = done_[static_cast<size_t>(l)];
+      const bool memo = !c.empty() && done.size() == c.size();  // else value() says why there is none
+      const auto at = [&](int q) {
+        return !memo ? value(l, q) : done[static_cast<size_t>(q)] ? c[static_cast<size_t>(q)] : chained(l, q);
+      };
+      const double b =
+          (1 - fu) * (1 - fv) * at(q0) + fu * (1 - fv) * at(q1) + (1 - fu) * fv * at(q2) + fu * fv * at(q3);
       if (std::isfinite(b))
-        val = b;
+        return b;
     }
   }
+  const double val = value(l, li);  // the cell's own coarse cell where the four corners give no estimate
   return std::isfinite(val) ? val : 0.0;
 }
 

@@ -72,6 +72,8 @@ private:
   void chainByDijkstra(int area, const DoorFields::Area& ar) const;
   /// The estimate of area `area`'s coarse cell `li` (prepares the area; memoised).
   float value(int area, int li) const;
+  /// value() of a cell of a prepared area not yet final: the chained bound in, memoised.
+  float chained(int area, int li) const;
   static int sameCell(const DoorFields::Area& ar, const DoorFields::Area& other, int li);
 
   const DoorFields* f_;
