@@ -108,7 +108,7 @@ endif()
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(osmag_test_rasterizer test/cpp/test_rasterizer.cpp)
+  catkin_add_gtest(osmag_test_rasterizer test/cpp/test_rasterizer.cpp test/cpp/test_rasterizer_passages.cpp)
   if(TARGET osmag_test_rasterizer)
     target_link_libraries(osmag_test_rasterizer osmag_rasterizer)
   endif()

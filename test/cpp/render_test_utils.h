@@ -1,4 +1,5 @@
-// Helpers of the rasterizer tests: connected components of free cells, reference rules evaluated cell by cell.
+// Helpers of the rasterizer tests: hand-made inputs (rooms, boxes, passages), connected components of free cells,
+// reference rules evaluated cell by cell.
 #ifndef OSMAG_LLM_TEST_RENDER_TEST_UTILS_H
 #define OSMAG_LLM_TEST_RENDER_TEST_UTILS_H
 
@@ -6,7 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "osmag_llm/rasterizer.h"
 
@@ -60,6 +64,70 @@ inline int labelAt(const Grid& g, const std::vector<int>& labels, double x, doub
   if (!g.spec.worldToCell(x, y, &i, &j))
     return -2;
   return labels[static_cast<std::size_t>(j) * g.spec.width + i];
+}
+
+inline RenderArea area(const std::string& id, const Polygon& poly, RenderAreaKind kind = RenderAreaKind::Room)
+{
+  RenderArea a;
+  a.id = id;
+  a.name = id;
+  a.kind = kind;
+  a.polygon = poly;
+  return a;
+}
+
+inline Polygon box(double x0, double y0, double x1, double y1)
+{
+  return Polygon{Point(x0, y0), Point(x1, y0), Point(x1, y1), Point(x0, y1)};
+}
+
+inline RenderPassage passage(const std::string& id, Point a, Point b, bool closed = false)
+{
+  RenderPassage p;
+  p.id = id;
+  p.name = "name_" + id;
+  p.a = a;
+  p.b = b;
+  p.closed = closed;
+  return p;
+}
+
+/// Rooms A = [0,4]x[0,3] and B = [4,8]x[0,3] sharing the wall x = 4.
+inline RenderInput twoRooms()
+{
+  RenderInput in;
+  in.level = "1";
+  in.areas.push_back(area("A", box(0, 0, 4, 3)));
+  in.areas.push_back(area("B", box(4, 0, 8, 3)));
+  return in;
+}
+
+/// Parallelograms A and B sharing the slanted edge (4, 0) -> (4 + d, 3) (d = 0: twoRooms' boxes).
+inline RenderInput slantedPair(double d)
+{
+  RenderInput in;
+  in.areas.push_back(area("A", Polygon{Point(0, 0), Point(4, 0), Point(4 + d, 3), Point(d, 3)}));
+  in.areas.push_back(area("B", Polygon{Point(4, 0), Point(8, 0), Point(8 + d, 3), Point(4 + d, 3)}));
+  return in;
+}
+
+inline GridSpec specFor(const RenderInput& in, double r = 0.05, double pad = 0.5)
+{
+  return GridSpec::fit(in.extent(), r, pad);
+}
+
+inline bool connected(const Grid& g, Point p, Point q, bool eight = true)
+{
+  const std::vector<int> l = freeComponents(g, eight);
+  const int a = labelAt(g, l, p.x, p.y), b = labelAt(g, l, q.x, q.y);
+  return a >= 0 && a == b;
+}
+
+inline int8_t cellAt(const Grid& g, double x, double y)
+{
+  int i, j;
+  EXPECT_TRUE(g.spec.worldToCell(x, y, &i, &j)) << x << " " << y;
+  return g.at(i, j);
 }
 
 inline bool refInPolygon(const Point& p, const Polygon& poly)

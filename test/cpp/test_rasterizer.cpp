@@ -1,6 +1,6 @@
 // gtest of osmag::Rasterizer on hand-made inputs (no map file): the pixel convention, walls where walls are,
-// passages opening exactly their segment, disconnection without a passage, children's walls under a parent,
-// closed passages, double walls, windows, and the exact rules against a cell-by-cell reference.
+// disconnection without a passage, children's walls under a parent, windows, and the exact rules against a
+// cell-by-cell reference (the passages: test_rasterizer_passages.cpp, the same binary).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,64 +28,15 @@ using osmag::kCellLethal;
 using osmag::kCellUnknown;
 using osmag::test::freeComponents;
 using osmag::test::labelAt;
+using osmag::test::area;
+using osmag::test::box;
+using osmag::test::cellAt;
+using osmag::test::connected;
+using osmag::test::passage;
+using osmag::test::slantedPair;
+using osmag::test::specFor;
+using osmag::test::twoRooms;
 
-namespace
-{
-RenderArea area(const std::string& id, const Polygon& poly, RenderAreaKind kind = RenderAreaKind::Room)
-{
-  RenderArea a;
-  a.id = id;
-  a.name = id;
-  a.kind = kind;
-  a.polygon = poly;
-  return a;
-}
-
-Polygon box(double x0, double y0, double x1, double y1)
-{
-  return Polygon{Point(x0, y0), Point(x1, y0), Point(x1, y1), Point(x0, y1)};
-}
-
-RenderPassage passage(const std::string& id, Point a, Point b, bool closed = false)
-{
-  RenderPassage p;
-  p.id = id;
-  p.name = "name_" + id;
-  p.a = a;
-  p.b = b;
-  p.closed = closed;
-  return p;
-}
-
-/// Rooms A = [0,4]x[0,3] and B = [4,8]x[0,3] sharing the wall x = 4.
-RenderInput twoRooms()
-{
-  RenderInput in;
-  in.level = "1";
-  in.areas.push_back(area("A", box(0, 0, 4, 3)));
-  in.areas.push_back(area("B", box(4, 0, 8, 3)));
-  return in;
-}
-
-GridSpec specFor(const RenderInput& in, double r = 0.05, double pad = 0.5)
-{
-  return GridSpec::fit(in.extent(), r, pad);
-}
-
-bool connected(const Grid& g, Point p, Point q, bool eight = true)
-{
-  const std::vector<int> l = freeComponents(g, eight);
-  const int a = labelAt(g, l, p.x, p.y), b = labelAt(g, l, q.x, q.y);
-  return a >= 0 && a == b;
-}
-
-int8_t cellAt(const Grid& g, double x, double y)
-{
-  int i, j;
-  EXPECT_TRUE(g.spec.worldToCell(x, y, &i, &j)) << x << " " << y;
-  return g.at(i, j);
-}
-}  // namespace
 
 // ------------------------------------------------------------------------------------------- conventions
 TEST(GridSpec, FitAlignsToResolutionAndCoversExtentWithPadding)
@@ -232,9 +183,7 @@ TEST(Rasterizer, ThinWallsAtCoarseResolutionStay4Connected)
   {
     const double d = -3.0 + 6.0 * U(rng);
     const double r = 0.03 + 0.3 * U(rng);
-    RenderInput in;
-    in.areas.push_back(area("A", Polygon{Point(0, 0), Point(4, 0), Point(4 + d, 3), Point(d, 3)}));
-    in.areas.push_back(area("B", Polygon{Point(4, 0), Point(8, 0), Point(8 + d, 3), Point(4 + d, 3)}));
+    RenderInput in = slantedPair(d);
     RenderOptions o;
     o.wall_thickness = U(rng) < 0.5 ? 0.0 : 0.1;
     Rasterizer ras(o);
@@ -331,151 +280,6 @@ TEST(Rasterizer, ExactRulesAgainstCellByCellReference)
       }
   }
   EXPECT_GT(checked, 100000u);
-}
-
-// --------------------------------------------------------------------------------------------- passages
-TEST(Rasterizer, PassageOpensExactlyItsSegment)
-{
-  for (double r : {0.05, 0.04, 0.1})
-  {
-    RenderInput in = twoRooms();
-    in.passages.push_back(passage("d", Point(4, 1.0), Point(4, 1.9)));
-    Rasterizer ras;
-    const GridSpec g = specFor(in, r);
-    const Grid grid = ras.render(in, g);
-    EXPECT_TRUE(connected(grid, Point(2, 1.5), Point(6, 1.5))) << r;
-    EXPECT_TRUE(connected(grid, Point(2, 1.5), Point(6, 1.5), false)) << "4-connected too, r " << r;
-    // the cells of the wall x = 4 (centre within 0.05 of it)
-    int opened = 0;
-    for (int j = 0; j < g.height; ++j)
-      for (int i = 0; i < g.width; ++i)
-      {
-        const double x = g.centreX(i), y = g.centreY(j);
-        if (std::fabs(x - 4.0) > std::max(0.05, 0.5 * r) + 1e-9 || y < 0.1 || y > 2.9)
-          continue;
-        if (y >= 1.0 && y <= 1.9)
-        {
-          EXPECT_EQ(grid.at(i, j), kCellFree) << "r " << r << " y " << y;
-          ++opened;
-        }
-        else
-          EXPECT_EQ(grid.at(i, j), kCellLethal) << "r " << r << " y " << y;
-      }
-    EXPECT_GT(opened, 0);
-    ASSERT_EQ(ras.carves().size(), 1u);
-    EXPECT_TRUE(ras.carves()[0].left_reaches_area);
-    EXPECT_TRUE(ras.carves()[0].right_reaches_area);
-    EXPECT_LE(ras.carves()[0].depth_left, 0.6 + 1e-9);
-  }
-}
-
-TEST(Rasterizer, PassageOpensOnlyTheWallItLiesOn)
-{
-  // corridor A below rooms B and C; the door A-B ends at the corner where the B/C wall meets the corridor wall
-  for (double r : {0.05, 0.1, 0.2})
-  {
-    RenderInput in;
-    in.areas.push_back(area("A", box(0, 0, 8, 2)));
-    in.areas.push_back(area("B", box(0, 2, 4, 5)));
-    in.areas.push_back(area("C", box(4, 2, 8, 5)));
-    in.passages.push_back(passage("ab", Point(3.1, 2), Point(4.0, 2)));
-    Rasterizer ras;
-    const Grid grid = ras.render(in, specFor(in, r));
-    const std::vector<int> l = freeComponents(grid, true);
-    const int a = labelAt(grid, l, 4, 1), b = labelAt(grid, l, 2, 3.5), c = labelAt(grid, l, 6, 3.5);
-    EXPECT_GE(a, 0);
-    EXPECT_EQ(a, b) << "r " << r;
-    EXPECT_NE(a, c) << "r " << r;
-    EXPECT_NE(b, c) << "r " << r;
-  }
-}
-
-TEST(Rasterizer, ClosedPassageBlocks)
-{
-  RenderInput in = twoRooms();
-  in.passages.push_back(passage("d", Point(4, 1.0), Point(4, 1.9), true));
-  Rasterizer ras;
-  const GridSpec g = specFor(in);
-  Grid grid = ras.render(in, g);
-  EXPECT_FALSE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-  EXPECT_EQ(cellAt(grid, 3.99, 1.45), kCellLethal);
-  EXPECT_EQ(cellAt(grid, 4.01, 1.45), kCellLethal);
-  // open it by name through setClosed
-  EXPECT_EQ(in.setClosed({"nope"}), std::vector<std::string>{"nope"});
-  EXPECT_FALSE(in.passages[0].closed);
-  grid = ras.render(in, g);
-  EXPECT_TRUE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-  EXPECT_TRUE(in.setClosed({"name_d"}).empty());
-  EXPECT_TRUE(in.passages[0].closed);
-  grid = ras.render(in, g);
-  EXPECT_FALSE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-}
-
-TEST(Rasterizer, ClosedPassageAcrossAGapStillBlocks)
-{
-  // a closed passage that does not lie on any wall (between two overlapping areas) is drawn as a wall
-  RenderInput in;
-  in.areas.push_back(area("A", box(0, 0, 4, 3)));
-  in.areas.push_back(area("corridor", box(3, 1, 7, 2)));
-  Rasterizer ras;
-  Grid open_grid = ras.render(in, specFor(in));
-  EXPECT_EQ(cellAt(open_grid, 5, 1.5), kCellFree);
-  in.passages.push_back(passage("door", Point(5, 1), Point(5, 2), true));
-  const Grid closed = ras.render(in, specFor(in));
-  EXPECT_FALSE(connected(closed, Point(1, 1.5), Point(6.5, 1.5)));
-}
-
-TEST(Rasterizer, PassageBridgesADoubleWallGap)
-{
-  // A = [0,4]x[0,3], B = [4.3,8]x[0,3]: 0.3 m of unmapped wall between them; the passage lies on A's wall
-  RenderInput in;
-  in.areas.push_back(area("A", box(0, 0, 4, 3)));
-  in.areas.push_back(area("B", box(4.3, 0, 8, 3)));
-  Rasterizer ras;
-  Grid grid = ras.render(in, specFor(in));
-  EXPECT_FALSE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-  EXPECT_EQ(cellAt(grid, 4.15, 1.5), kCellUnknown);
-  in.passages.push_back(passage("d", Point(4, 1.0), Point(4, 1.9)));
-  grid = ras.render(in, specFor(in));
-  EXPECT_TRUE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-  ASSERT_EQ(ras.carves().size(), 1u);
-  // normal of a = (4, 1) -> b = (4, 1.9) is (-1, 0): "left" is A's side, "right" is B's (0.3 m away)
-  EXPECT_TRUE(ras.carves()[0].left_reaches_area);
-  EXPECT_TRUE(ras.carves()[0].right_reaches_area);
-  EXPECT_GT(ras.carves()[0].depth_right, 0.3);
-  EXPECT_EQ(cellAt(grid, 4.15, 1.5), kCellFree) << "the gap is opened";
-  EXPECT_EQ(cellAt(grid, 4.15, 0.5), kCellUnknown) << "but only along the passage";
-  // a gap wider than max_passage_depth stays shut
-  RenderInput far;
-  far.areas.push_back(area("A", box(0, 0, 4, 3)));
-  far.areas.push_back(area("B", box(5.0, 0, 8, 3)));
-  far.passages.push_back(passage("d", Point(4, 1.0), Point(4, 1.9)));
-  grid = ras.render(far, specFor(far));
-  EXPECT_FALSE(connected(grid, Point(2, 1.5), Point(6, 1.5)));
-  EXPECT_FALSE(ras.carves()[0].right_reaches_area);
-}
-
-TEST(Rasterizer, SlantedPassageConnects)
-{
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  for (int trial = 0; trial < 50; ++trial)
-  {
-    const double d = -2.5 + 5.0 * U(rng);
-    const double r = 0.03 + 0.12 * U(rng);
-    RenderInput in;
-    in.areas.push_back(area("A", Polygon{Point(0, 0), Point(4, 0), Point(4 + d, 3), Point(d, 3)}));
-    in.areas.push_back(area("B", Polygon{Point(4, 0), Point(8, 0), Point(8 + d, 3), Point(4 + d, 3)}));
-    // a 1 m door in the middle of the shared edge
-    const double L = std::hypot(d, 3.0);
-    const double t0 = 0.5 - 0.5 / L, t1 = 0.5 + 0.5 / L;
-    in.passages.push_back(passage("d", Point(4 + t0 * d, 3 * t0), Point(4 + t1 * d, 3 * t1)));
-    Rasterizer ras;
-    GridSpec g = specFor(in, r);
-    g.origin_x += r * U(rng);
-    const Grid grid = ras.render(in, g);
-    EXPECT_TRUE(connected(grid, Point(2 + d / 2, 1.5), Point(6 + d / 2, 1.5))) << "trial " << trial;
-  }
 }
 
 // ------------------------------------------------------------------------------------------- hierarchy
