@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +27,8 @@
 #include "osmag_llm/planner/multi_level_planner.h"
 #include "plan_batch_dijkstra.h"
 #include "plan_batch_json.h"
+#include "tool_flags.h"
+#include "tool_outputs.h"
 
 using namespace osmag::nav;
 using Clock = std::chrono::steady_clock;
@@ -86,9 +87,8 @@ struct Options
 
 double toDouble(const std::string& opt, const std::string& v)
 {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (end == v.c_str() || *end != '\0' || !std::isfinite(d))
+  double d = 0.0;
+  if (!osmag::tools::finiteNumber(v, &d))
     usageError(opt + " needs a number, not '" + v + "'");
   return d;
 }
@@ -96,12 +96,9 @@ double toDouble(const std::string& opt, const std::string& v)
 /// lo < v (lo <= v when lo_inclusive) and v <= hi, else a one-line usage error naming the flag.
 void checkRange(const char* flag, double v, double lo, double hi, bool lo_inclusive)
 {
-  if ((lo_inclusive ? v < lo : v <= lo) || v > hi)
-  {
-    char buf[200];
-    std::snprintf(buf, sizeof(buf), "%s must be in %s%g, %g], not %g", flag, lo_inclusive ? "[" : "(", lo, hi, v);
-    usageError(buf);
-  }
+  const std::string problem = osmag::tools::rangeProblem(flag, v, lo, hi, lo_inclusive);
+  if (!problem.empty())
+    usageError(problem);
 }
 
 Options parse(int argc, char** argv)
@@ -173,6 +170,10 @@ Options parse(int argc, char** argv)
   checkRange("--weight", o.weight, 1.0, 10.0, true);
   if (o.radius + o.margin > 5.0)
     usageError("--robot-radius + --margin must be <= 5 m");
+  const std::string png_problem =  // before the plan: never the map, and a name the PNG writer takes
+      o.png.empty() ? "" : osmag::tools::outputProblem({ { "--png", o.png } }, { { "map", o.map } }, ".png");
+  if (!png_problem.empty())
+    usageError(png_problem);
   return o;
 }
 

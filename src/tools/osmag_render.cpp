@@ -7,6 +7,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "osmag_llm/map/errors.h"
@@ -15,6 +16,7 @@
 #include "osmag_llm/rasterizer.h"
 #include "osmag_llm/render/grid_io.h"
 #include "osmag_llm/render/render_map.h"
+#include "tool_outputs.h"
 
 namespace
 {
@@ -220,6 +222,25 @@ int main(int argc, char** argv)
   else
     fail("the map has " + std::to_string(levels.size()) + " levels (" + osmag::joinLevels(levels) +
          "): pick one with --level or use --all-levels");
+  if (write)
+  {
+    // every file this run writes, checked before any is: none is the map or a directory, no two are the same file
+    // (levels whose names differ only where safeLevel() joins them)
+    std::vector<std::pair<std::string, std::string>> outputs;
+    for (const std::string& lv : todo)
+    {
+      const std::string prefix = all_levels ? out + "_" + safeLevel(lv) : out;
+      const std::string of = all_levels ? "--out (level " + lv + ")" : "--out";
+      outputs.emplace_back(of, prefix + ".pgm");
+      outputs.emplace_back(of, prefix + ".yaml");
+      if (!png.empty())
+        outputs.emplace_back(all_levels ? "--png (level " + lv + ")" : "--png",
+                             all_levels ? png + "_" + safeLevel(lv) + ".png" : png);
+    }
+    const std::string problem = osmag::tools::outputProblem(outputs, { { "map", map_path } });
+    if (!problem.empty())
+      fail(problem);
+  }
   for (const std::string& u : osmag::unknownPassages(map, closed))
     std::fprintf(stderr, "osmag render: warning: --closed %s names no passage of the map\n", u.c_str());
 
