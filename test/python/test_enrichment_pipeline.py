@@ -135,6 +135,36 @@ def test_never_overwrites_input_without_in_place(work, capsys):
                 if s.tags.get("semantic_osmAG:source")]) == 5
 
 
+def test_never_overwrites_its_other_inputs(work, capsys):
+    """--out is none of the files read: instances, keyframes, transform pairs, an instance's point cloud."""
+    (work / "pairs.txt").write_text("0 0 2 1\n1 0 2 2\n0 1 1 1\n")
+    cases = [("instances.json", []), ("keyframes.json", ["--keyframes", str(work / "keyframes.json")]),
+             ("toaster.ply", [])]
+    for name, extra in cases:
+        before = _sha(str(work / name))
+        assert _run(work, "--out", str(work / name), *extra) == 1
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "refusing to overwrite it" in err and name in err, err
+        assert _sha(str(work / name)) == before
+    before = _sha(str(work / "pairs.txt"))
+    assert main(["enrich", str(work / "semantic.osm"), "--instances", str(work / "instances.json"),
+                 "--transform-pairs", str(work / "pairs.txt"), "--out", str(work / "pairs.txt")]) == 1
+    assert "--transform-pairs file" in capsys.readouterr().err and _sha(str(work / "pairs.txt")) == before
+    assert not (work / "semantic.enriched.osm").exists()
+
+
+@pytest.mark.parametrize("flag,value", [("--min-score", "nan"), ("--min-score", "1.5"), ("--min-size", "nan"),
+                                        ("--max-size", "-1"), ("--merge-radius", "nan"), ("--merge-radius", "-1"),
+                                        ("--kf-min-dist", "inf"), ("--timeout", "0"), ("--z-offset", "nan")])
+def test_bad_thresholds_are_refused(work, capsys, flag, value):
+    """A NaN threshold turned its filter off without a word: every numeric flag is finite and in its range."""
+    with pytest.raises(SystemExit) as e:
+        _run(work, flag, value, "--out", str(work / "o.osm"))
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument %s" % flag in err and value in err and not (work / "o.osm").exists()
+
+
 def test_json_report(work, capsys):
     assert _run(work, "--json", "--out", str(work / "o.osm")) == 0
     rep = json.loads(capsys.readouterr().out)

@@ -269,7 +269,7 @@ def test_eval_sim_search_missing_planner_is_one_line(tmp_path):
                                          # outputs that cannot be written: refused before the run, not after it
                                          (["--json", "/tmp"], "/tmp: is a directory"),
                                          (["--markdown", "/proc/no/such/t.md"], "no directory /proc/no/such"),
-                                         # an input is never an output (evaluation.cli.refuse_inputs)
+                                         # an input is never an output (cli.outputs.refuse_inputs)
                                          (["--json", os.path.join(REPO, "maps", "demo_building_queries.json")],
                                           "is the query file (an input); refusing to overwrite it")])
 def test_eval_sim_search_start_errors_are_one_line(plan_binary, args, needle):

@@ -15,6 +15,16 @@ def finite_float(text: str) -> float:
     return v
 
 
+def number_in(lo: float, hi: float = math.inf):
+    """An argparse type: a finite number in [lo, hi] ("must be in [lo, hi], got 'x'" otherwise)."""
+    def parse(text: str) -> float:
+        v = finite_float(text)
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError("must be in [%g, %g], got '%s'" % (lo, hi, text))
+        return v
+    return parse
+
+
 def max_mb(text: str) -> float:
     """A file size limit in MB: finite, > 0 and at most 1e6."""
     v = finite_float(text)

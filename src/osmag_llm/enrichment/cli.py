@@ -8,7 +8,8 @@ import os
 import sys
 
 from .instances import DEFAULT_STRUCTURAL, InstanceFilter
-from ..cli.numbers import max_mb
+from ..cli.numbers import finite_float, max_mb, number_in
+from ..cli.outputs import refuse_inputs
 
 log = logging.getLogger("osmag_llm.enrichment")
 
@@ -24,19 +25,20 @@ def add_parser(sub) -> None:
     g = sp.add_argument_group("scan -> osmag frame")
     g.add_argument("--transform", help="x,y,yaw[,scale] (m, m, rad): p_osmag = R(yaw) p_scan + (x, y) (default 0,0,0)")
     g.add_argument("--transform-pairs", help="estimate the transform from 'scan_x scan_y osmag_x osmag_y' lines")
-    g.add_argument("--z-offset", type=float, default=0.0, help="added to scan z (m)")
+    g.add_argument("--z-offset", type=finite_float, default=0.0, help="added to scan z (m)")
     g.add_argument("--floor-heights", help="LEVEL=Z,... floor height of each level (picks the level from z)")
     g = sp.add_argument_group("instances")
-    g.add_argument("--min-score", type=float, default=0.5)
-    g.add_argument("--min-size", type=float, default=0.03, help="m, largest extent (default 0.03)")
-    g.add_argument("--max-size", type=float, default=6.0, help="m, largest extent; 0 = no limit (default 6)")
-    g.add_argument("--merge-radius", type=float, default=0.5, help="m, same-label merge radius; 0 = off")
+    g.add_argument("--min-score", type=number_in(0.0, 1.0), default=0.5, help="0..1, lowest instance score kept "
+                   "(default 0.5)")
+    g.add_argument("--min-size", type=number_in(0.0), default=0.03, help="m, largest extent (default 0.03)")
+    g.add_argument("--max-size", type=number_in(0.0), default=6.0, help="m, largest extent; 0 = no limit (default 6)")
+    g.add_argument("--merge-radius", type=number_in(0.0), default=0.5, help="m, same-label merge radius; 0 = off")
     g.add_argument("--structural", default=",".join(DEFAULT_STRUCTURAL),
                    help="labels dropped as structure (comma-separated; default %(default)s)")
     g.add_argument("--source", default="mask3d", help="semantic_osmAG:source of object nodes (default mask3d)")
     g = sp.add_argument_group("viewpoints and descriptions")
-    g.add_argument("--kf-min-dist", type=float, default=0.5, help="m between kept keyframes of one heading")
-    g.add_argument("--kf-min-angle", type=float, default=30.0, help="deg between kept keyframes at one spot")
+    g.add_argument("--kf-min-dist", type=number_in(0.0), default=0.5, help="m between kept keyframes of one heading")
+    g.add_argument("--kf-min-angle", type=number_in(0.0, 360.0), default=30.0, help="deg between kept keyframes at one spot")
     g.add_argument("--vlm", choices=("none", "openai"), default="none", help="viewpoint answers (default none)")
     g.add_argument("--llm", choices=("none", "openai"), help="room descriptions (default: as --vlm; none = offline)")
     g.add_argument("--describe", choices=("touched", "missing", "all", "none"), default="touched",
@@ -45,7 +47,7 @@ def add_parser(sub) -> None:
     g.add_argument("--model", default="gpt-4o-mini", help="LLM model (descriptions)")
     g.add_argument("--vlm-model", help="VLM model (default: --model)")
     g.add_argument("--api-key-env", default="OPENAI_API_KEY", help="environment variable holding the API key")
-    g.add_argument("--timeout", type=float, default=60.0, help="s per request")
+    g.add_argument("--timeout", type=number_in(0.001, 3600.0), default=60.0, help="s per request")
     g.add_argument("--retries", type=int, default=2, help="retries on timeouts / 5xx")
     g.add_argument("--prompt-dir", help="prompt templates (default config/prompts)")
     g = sp.add_argument_group("output")
@@ -102,6 +104,9 @@ def cmd_enrich(args) -> int:
             sys.stderr.flush()
 
     out = output_path(args.map, args.out, args.in_place)
+    inputs = {"--instances file": args.instances, "--keyframes file": args.keyframes,
+              "--transform-pairs file": args.transform_pairs}
+    refuse_inputs({"--out": out}, inputs)
     al = ScanAlignment(z_offset=args.z_offset)
     if args.transform:
         al.transform = parse_transform(args.transform)
@@ -119,6 +124,7 @@ def cmd_enrich(args) -> int:
 
     m = load_map(args.map, max_bytes=int(args.max_mb * 1024 * 1024))
     instances = read_instances(args.instances) if args.instances else []
+    refuse_inputs({"--out": out}, {"point cloud of instance %s" % i.instance_id: i.points_file for i in instances})
     keyframes = read_keyframes(args.keyframes) if args.keyframes else []
     vlm = None
     if args.vlm == "openai" and keyframes:

@@ -48,6 +48,7 @@ class Instance:
     level: Optional[str] = None
     n_points: int = 0
     merged_ids: List[str] = field(default_factory=list)   # all instance ids after merging (first = instance_id)
+    points_file: str = ""                   # the point cloud it was read from ("" when none)
 
     @property
     def size(self) -> Optional[float]:
@@ -143,6 +144,7 @@ def read_instances(path: str) -> List[Instance]:
             raise EnrichInputError(path, "must be >= 0", entry, "extent")
         centroid = _vec3(it["centroid"], path, entry, "centroid") if it.get("centroid") is not None else None
         n_points = 0
+        ppath = ""
         if it.get("points") is not None:
             if not isinstance(it["points"], str) or not it["points"].strip():
                 raise EnrichInputError(path, "must be a file name (.npy or .ply)", entry, "points")
@@ -160,7 +162,7 @@ def read_instances(path: str) -> List[Instance]:
             if isinstance(level, bool) or not isinstance(level, (str, int, float)) or not str(level).strip():
                 raise EnrichInputError(path, "must be a level string such as \"1\"", entry, "level")
             level = str(level).strip()
-        out.append(Instance(iid, normalize_label(label), score, centroid, extent, level, n_points, [iid]))
+        out.append(Instance(iid, normalize_label(label), score, centroid, extent, level, n_points, [iid], ppath))
     return out
 
 

@@ -3,6 +3,7 @@ import logging
 import os
 import sys
 from ..cli.numbers import max_mb
+from ..cli.outputs import refuse_inputs
 
 
 def add_parser(sub) -> None:
@@ -32,16 +33,6 @@ def add_parser(sub) -> None:
     sp.add_argument("--max-mb", type=max_mb, default=200.0, help="refuse map files larger than this (default 200)")
     sp.add_argument("-q", "--quiet", action="store_true", help="print only the summary table, not the misses")
     sp.set_defaults(fn=cmd_eval)
-
-
-def refuse_inputs(outputs, inputs) -> None:
-    """ValueError when an output path (option -> path or None) is one of the inputs (what -> path)."""
-    for opt, out in outputs.items():
-        if not out:
-            continue
-        for what, path in inputs.items():
-            if path and os.path.exists(path) and os.path.realpath(out) == os.path.realpath(path):
-                raise ValueError("%s %s: is the %s (an input); refusing to overwrite it" % (opt, out, what))
 
 
 def cmd_eval(args) -> int:

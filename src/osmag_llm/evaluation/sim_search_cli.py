@@ -147,7 +147,7 @@ def _main(a) -> int:
     from ..retrieval.embedder import ModelDirError
     from .metrics import label_matches
     from .planner_client import PlannerError, find_planner
-    from .cli import refuse_inputs
+    from ..cli.outputs import refuse_inputs
     from .queries import load_queries, parse_queries
     from .search_report import search_json, search_markdown
     from .sim_search import skipped, specs_from_queries, summary
