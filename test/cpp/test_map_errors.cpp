@@ -133,12 +133,22 @@ TEST(HardErrors, XmlLevel)
   expectError("<x:osm/>", "Namespace prefix x on osm is not defined", 1, "");
   expectError("<osm xmlns='urn:x'/>", "root element is <{urn:x}osm>, expected <osm>", 1, "<{urn:x}osm>");
   expectError("\n<gpx/>", "root element is <gpx>, expected <osm>", 2, "<gpx>");
-  std::string deep = "<osm>";
-  for (int i = 0; i < 80; ++i)
-    deep += "<a>";
-  for (int i = 0; i < 80; ++i)
-    deep += "</a>";
-  expectError(deep + "</osm>", "Excessive depth", 1, "");
+  // libxml2's depth limit (lxml, the Python model): 257 nested elements are read, 258 are not
+  for (int n : { 256, 257 })
+  {
+    std::string deep = "<osm>";
+    for (int i = 0; i < n; ++i)
+      deep += "<a>";
+    for (int i = 0; i < n; ++i)
+      deep += "</a>";
+    if (n == 256)
+      expectError(deep + "</osm>", "no <node> elements", 1, "<osm>");
+    else
+      expectError(deep + "</osm>", "Excessive depth in document: 256", 1, "");
+  }
+  // and its name and attribute value lengths
+  expectError("<osm><" + std::string(50001, 'n') + "/></osm>", "Name too long", 1, "");
+  expectError("<osm><node v='" + std::string(10000001, 'v') + "'/></osm>", "AttValue length too long", 1, "");
 }
 
 TEST(HardErrors, DoctypeAndEntitiesAreRefused)

@@ -62,7 +62,7 @@ TEST(XmlDoc, AttributeValuesDecoded)
   const XmlDoc doc = osmag::detail::parseXml(text, "t.osm");
   const XmlElem& root = doc.root();
   EXPECT_EQ(doc.get(root, "a")->str(), "x\ny\tz");            // referenced white space stays
-  EXPECT_EQ(doc.get(root, "b")->str(), "t u v w x y");        // literal: one space per line break (LF CR too)
+  EXPECT_EQ(doc.get(root, "b")->str(), "t u v w x  y");       // literal: a space per line break (CR LF one, LF CR two)
   EXPECT_EQ(doc.get(root, "c")->str(), "<>&\"'\xE2\x82\xAC");
   EXPECT_EQ(doc.get(root, "d")->str(), "\xEE\x80\x80t\xEE\x80\x80");  // U+E000 is an ordinary character
 }

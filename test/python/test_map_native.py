@@ -173,6 +173,23 @@ def test_odd_coordinate_texts_load_as_without_the_module(text, monkeypatch):
 
 
 @needs_module
+@pytest.mark.parametrize("size", [1200000, 10000001])
+def test_huge_values_and_names_are_lxmls_to_judge(size, monkeypatch):
+    """libxml2 refuses a start tag reaching about 10 MB into its buffer, a value over 10,000,000 bytes and a name
+    over 50,000 (Debian's; the lxml wheel of the 3.8 venv takes the long value): the module leaves values over 1 MB,
+    and the names the C++ reader refuses, to lxml, so the model or the error is the one lxml gives without it."""
+    base = open(DEMO, "rb").read()
+    data = base.replace(b"<tag k='name' v='root' />", b"<tag k='name' v='root' /><tag k='big' v='%s' />"
+                        % (b"v" * size), 1)
+    assert data != base
+    with_module, without = _both(data, monkeypatch)
+    assert with_module == without
+    long_name = base.replace(b"<tag k='name' v='root' />", b"<tag k='name' v='root' /><%s/>" % (b"n" * 50001), 1)
+    with_module, without = _both(long_name, monkeypatch)
+    assert with_module == without
+
+
+@needs_module
 def test_an_error_is_lxmls_with_the_module(monkeypatch):
     base = open(DEMO, "rb").read()
     for bad in (base.replace(b"</way>", b"</wayy>", 1), base.replace(b"</osm>", b"<a:b/></osm>"),

@@ -35,6 +35,10 @@ using osmag::detail::StrRef;
 using osmag::detail::XmlDoc;
 using osmag::detail::XmlElem;
 
+/// An attribute value this long (bytes) is left to lxml: libxml2 refuses a start tag that reaches about 10 MB into
+/// its input buffer, which depends on its buffering (xml_io.h); no map has such a value.
+const size_t kDeclineAttrBytes = 1000000;
+
 /// Owned references, released together.
 class Refs
 {
@@ -214,6 +218,8 @@ PyObject* read(PyObject*, PyObject* args)
   {
     data.assign(static_cast<const char*>(buf.buf), static_cast<size_t>(buf.len));
     doc = osmag::detail::parseXml(data, "<bytes>");
+    for (const osmag::detail::XmlAttr& a : doc.attrs_)  // libxml2 may refuse a start tag this long ("Huge input
+      refused = refused || a.value.size > kDeclineAttrBytes;  // lookup"): lxml decides
   }
   catch (const osmag::MapError&)
   {

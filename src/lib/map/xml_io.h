@@ -6,7 +6,6 @@
 #ifndef OSMAG_LLM_MAP_XML_IO_H
 #define OSMAG_LLM_MAP_XML_IO_H
 
-#include <cstddef>
 #include <string>
 
 #include "xml_doc.h"
@@ -22,8 +21,6 @@ XmlDoc parseXml(const std::string& data, const std::string& path);
 XmlDoc parseXml(std::string&& data, const std::string& path) = delete;  // a temporary would leave the views dangling
 /// Read a file, refusing it when over max_bytes.  Throws MapError.
 std::string readFileLimited(const std::string& path, std::size_t max_bytes);
-
-constexpr int kMaxElementDepth = 64;  ///< deeper documents are refused (libxml2: 256; OSM: 3)
 
 }  // namespace detail
 }  // namespace osmag

@@ -173,14 +173,14 @@ void PreScan::endTag()
 void PreScan::appendLiteral(size_t b, size_t e)
 {
   // XML's attribute value normalisation of literal white space: each tab and line break becomes a space, after
-  // line-end normalisation as the C++ model has always done it (tinyxml2's rule): CR LF, LF CR and a lone CR are one
-  // line break.  A run ends before a reference or the closing quote, so such a pair never spans two runs.
+  // XML's line-end normalisation (libxml2's): CR LF and a lone CR are one line break, LF CR two.  A run ends before
+  // a reference or the closing quote, so a CR LF pair never spans two runs.
   for (size_t k = b; k < e; ++k)
   {
     const char c = s_[k];
     if (c == '\r' || c == '\n')
     {
-      if (k + 1 < e && s_[k + 1] == (c == '\r' ? '\n' : '\r'))
+      if (c == '\r' && k + 1 < e && s_[k + 1] == '\n')
         ++k;
       val_ += ' ';
     }
@@ -292,6 +292,8 @@ void PreScan::startTag()
       }
       ++r;
     }
+    if (r - v0 > kMaxAttrValueBytes)
+      fail("AttValue length too long", v0);
     if (seenAttr(first_attr, attr))
       fail("Attribute " + attr.str() + " redefined", r);
     XmlAttr a;
@@ -332,7 +334,7 @@ void PreScan::startTag()
   {
     ++depth_;
     if (depth_ > kMaxElementDepth)
-      fail("Excessive depth in document: " + std::to_string(kMaxElementDepth) + " (osmAG maps need 3)", p - 1);
+      fail("Excessive depth in document: 256 (osmAG maps need 3)", p - 1);
     open_.push_back(Open{ idx, -1 });
   }
   else if (depth_ == 0)

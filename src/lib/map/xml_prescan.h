@@ -22,6 +22,14 @@ namespace detail
 
 const char* const kNotWellFormed = "not well-formed XML: ";
 
+// libxml2's limits without XML_PARSE_HUGE (as lxml reads the Python model's files), so that both models refuse the
+// same documents: 257 nested elements ("Excessive depth in document: 256"), names of 50,000 bytes, attribute
+// values of 10,000,000 bytes. (libxml2 also refuses a start tag that reaches about 10 MB into its input buffer,
+// "Huge input lookup"; the C++ reader does not model that.)
+constexpr int kMaxElementDepth = 257;
+constexpr size_t kMaxNameLength = 50000;
+constexpr size_t kMaxAttrValueBytes = 10000000;
+
 /// Character classes of the tokenizer, one table lookup per byte.
 enum CharClass : unsigned char
 {
@@ -147,13 +155,15 @@ private:
     return s_.compare(pos_, std::strlen(lit), lit) == 0;
   }
 
-  size_t readName(size_t p) const
+  size_t readName(size_t p)
   {
     if (p >= s_.size() || !isNameStart(s_[p]))
       return p;
-    ++p;
+    const size_t start = p++;
     while (p < s_.size() && isNameChar(s_[p]))
       ++p;
+    if (p - start > kMaxNameLength)
+      fail("Name too long: NCName", start);
     return p;
   }
 
