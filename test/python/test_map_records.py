@@ -151,6 +151,27 @@ def test_lines_past_65535_are_the_files_lines(tmp_path):
         assert [w["line"] for w in _cpp_warnings(str(p))] == [w.line for w in m.warnings]
 
 
+@pytest.mark.parametrize("native_flag", ["1", "0"])
+def test_a_bad_reference_past_65535_names_its_nd_line(tmp_path, monkeypatch, native_flag):
+    """The message of a way's missing node names the <nd>'s own line past 65,535 too (it was libxml2's line of the
+    next text's end), with and without the compiled reader, as the C++ model does."""
+    monkeypatch.setenv("OSMAG_NATIVE", native_flag)
+    base = open(WARNED, "rb").read()
+    i = base.index(b"<way")
+    j = base.index(b"<nd ref='", base.index(b"<way", i + 1))      # the second way's first <nd>
+    data = base[:i] + b"\n" * 70000 + base[i:j] + b"<nd ref='no_such_node' />\n    " + base[j:]
+    want = data.count(b"\n", 0, data.index(b"no_such_node")) + 1
+    with pytest.raises(MapError) as e:
+        load_map_bytes(data)
+    assert "references node no_such_node" in str(e.value) and e.value.line == want > 70000, str(e.value)
+    p = tmp_path / "tall.osm"
+    p.write_bytes(data)
+    if DUMP is not None:
+        import subprocess
+        r = subprocess.run([DUMP, str(p)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        assert ":%d:" % want in r.stderr, r.stderr
+
+
 def test_start_tag_lines_count_to_each_start_tags_end():
     """The line of each <node> / <way> start tag is that of its closing ">" (the tag may span lines, and values may
     hold ">" and line breaks); names that only begin with node / way are not start tags of either."""

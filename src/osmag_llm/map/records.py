@@ -208,9 +208,22 @@ def _root_line(data: bytes) -> int:
     return 1 + data.count(b"\n", 0, data.find(b">", data.find(b"<osm")))
 
 
+# Any start tag, to its closing ">" (as _START_TAG): streamable input holds nothing else that starts with "<" and a
+# name character (no comment, CDATA, PI or DOCTYPE after the declaration, "<" never unescaped in a value).
+_ANY_START_TAG = re.compile(rb"<[A-Za-z_:\x80-\xff][^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>")
+
+
 def _nd_line_reader(data: bytes, path: str) -> Callable[[int, int], Optional[int]]:
+    """nd_line of streamable ``data``: the element found in the tree, its line counted in the bytes (libxml2's
+    ``sourceline`` is not the start tag's past line 65,535): its start tag is the n-th of the file, n its place in
+    document order."""
     def nd_line(w: int, k: int) -> Optional[int]:
-        return records_from_tree(parse_osm_bytes(data, path)).nd_line(w, k)
+        root = parse_osm_bytes(data, path).getroot()
+        el = root.findall("way")[w].findall("nd")[k]
+        n = next(i for i, e in enumerate(root.iter()) if e is el)
+        decl = _DECL.match(data)
+        m = next(islice(_ANY_START_TAG.finditer(data, decl.end() if decl else 0), n, None), None)
+        return el.sourceline if m is None else 1 + data.count(b"\n", 0, m.end() - 1)
     return nd_line
 
 
