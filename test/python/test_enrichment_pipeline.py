@@ -153,6 +153,14 @@ def test_never_overwrites_its_other_inputs(work, capsys):
     assert not (work / "semantic.enriched.osm").exists()
 
 
+def test_an_unwritable_out_is_refused_before_the_work(work, capsys):
+    (work / "adir").mkdir()
+    for out, why in ((work / "adir", "is a directory"), (work / "no" / "x.osm", "no directory")):
+        assert _run(work, "--out", str(out)) == 1
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and why in err and "osmag-tmp" not in err, err
+
+
 @pytest.mark.parametrize("flag,value", [("--min-score", "nan"), ("--min-score", "1.5"), ("--min-size", "nan"),
                                         ("--max-size", "-1"), ("--merge-radius", "nan"), ("--merge-radius", "-1"),
                                         ("--kf-min-dist", "inf"), ("--timeout", "0"), ("--z-offset", "nan")])

@@ -191,6 +191,19 @@ def test_fuzz_regressions_agree(path):
         assert _cpp_warnings(path) == _py_warnings(m)
 
 
+@needs_cpp
+@pytest.mark.parametrize("path", MAPS + FUZZ_FILES, ids=_ids(MAPS + FUZZ_FILES))
+def test_the_two_dumps_are_the_same_text(path):
+    """Beyond the 1 mm comparison above: `osmag dump` and `osmag_dump` print the same bytes (the sign of a zero
+    coordinate too: fuzz_regressions/minus_zero.osm)."""
+    m, py_err = _py_outcome(path)
+    if py_err is not None:
+        return
+    rc, out, err = _run_cpp(path)
+    assert rc == 0, err
+    assert json.dumps(dump_model(m), indent=1, sort_keys=True) + "\n" == out
+
+
 def _mutants(data, rng, n):
     """Small deterministic mutations of a valid map: attribute values swapped, lines dropped or duplicated, tags
     renamed, numbers perturbed; the kinds of untidiness a hand-edited map has."""

@@ -74,8 +74,8 @@ struct JVal
   static JVal point(const Point& p)
   {
     JVal j = arr();
-    j.a.push_back(number(py::round4(p.x)));
-    j.a.push_back(number(py::round4(p.y)));
+    j.a.push_back(number(py::round4(p.x) + 0.0));  // + 0.0: -0.0 dumps as 0.0 (canonical.py's _r)
+    j.a.push_back(number(py::round4(p.y) + 0.0));
     return j;
   }
   JVal& operator[](const std::string& key) { return o[key]; }
@@ -217,8 +217,8 @@ std::string canonicalJson(const Map& m)
     d["kind"] = JVal::str(toString(s->kind));
     d["label"] = JVal::str(s->label);
     d["observed"] = JVal::strings(s->observed);
-    d["x"] = JVal::number(py::round4(s->x));
-    d["y"] = JVal::number(py::round4(s->y));
+    d["x"] = JVal::number(py::round4(s->x) + 0.0);
+    d["y"] = JVal::number(py::round4(s->y) + 0.0);
     d["level"] = JVal::str(s->level);
     d["room"] = JVal::strOrNull(s->room_id);
     d["room_how"] = JVal::str(toString(s->room_how));

@@ -1,5 +1,6 @@
 #include "xml_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -262,7 +263,7 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
             if (!kCp1252[c - 0x80])
               throw MapError(std::string(kNotWellFormed) + "byte 0x" + "89ABCDEF"[(c >> 4) - 8] +
                                  "0123456789ABCDEF"[c & 15] + " is undefined in windows-1252",
-                             path, 1);
+                             path, 1 + static_cast<int>(std::count(input.begin(), input.begin() + i, '\n')));
             appendUtf8(&converted, kCp1252[c - 0x80]);
           }
           else

@@ -84,6 +84,7 @@ def cmd_enrich(args) -> int:
     from ..llm.venv import add_workspace_venv
     add_workspace_venv()      # `osmag` runs with the system python: make .ws/venv's packages (openai) importable
     from ..map import load_map
+    from ..map.xml_io import output_problem
     from .instances import read_instances
     from .pipeline import QUIET_SKIPS, EnrichOptions, enrich, write_result
     from .prompts import OBSERVED_OBJECTS, ROOM_DESCRIPTION, load_prompt
@@ -107,6 +108,9 @@ def cmd_enrich(args) -> int:
     inputs = {"--instances file": args.instances, "--keyframes file": args.keyframes,
               "--transform-pairs file": args.transform_pairs}
     refuse_inputs({"--out": out}, inputs)
+    problem = output_problem(out)
+    if problem and not args.dry_run:      # checked before the work, not found by the write after it
+        raise ValueError("--out %s: %s" % (out, problem))
     al = ScanAlignment(z_offset=args.z_offset)
     if args.transform:
         al.transform = parse_transform(args.transform)

@@ -8,7 +8,7 @@ from .model import OsmagMap
 
 
 def _r(v: float) -> float:
-    return round(v, 4)
+    return round(v, 4) + 0.0      # + 0.0: -0.0 dumps as 0.0 (both models)
 
 
 def dump_model(m: OsmagMap) -> Dict[str, Any]:
