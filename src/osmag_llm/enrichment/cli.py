@@ -38,7 +38,8 @@ def add_parser(sub) -> None:
     g.add_argument("--source", default="mask3d", help="semantic_osmAG:source of object nodes (default mask3d)")
     g = sp.add_argument_group("viewpoints and descriptions")
     g.add_argument("--kf-min-dist", type=number_in(0.0), default=0.5, help="m between kept keyframes of one heading")
-    g.add_argument("--kf-min-angle", type=number_in(0.0, 360.0), default=30.0, help="deg between kept keyframes at one spot")
+    g.add_argument("--kf-min-angle", type=number_in(0.0, 360.0), default=30.0,
+                   help="deg between kept keyframes at one spot")
     g.add_argument("--vlm", choices=("none", "openai"), default="none", help="viewpoint answers (default none)")
     g.add_argument("--llm", choices=("none", "openai"), help="room descriptions (default: as --vlm; none = offline)")
     g.add_argument("--describe", choices=("touched", "missing", "all", "none"), default="touched",
