@@ -7,6 +7,7 @@
 #include <string>
 
 #include "osmag_llm/osmag_map.h"
+#include "tool_flags.h"
 
 namespace
 {
@@ -41,11 +42,10 @@ int main(int argc, char** argv)
     }
     else if (a == "--max-mb" && i + 1 < argc)
     {
-      char* end = nullptr;
       const char* text = argv[++i];
-      max_mb = std::strtod(text, &end);
-      // finite, > 0 and <= 1e6 MB: the byte count must fit size_t (inf / 1e30 used to wrap to 0)
-      if (!end || *end || !std::isfinite(max_mb) || !(max_mb > 0.0) || max_mb > 1e6)
+      // finite, > 0 and <= 1e6 MB: the byte count must fit size_t (inf / 1e30 used to wrap to 0); decimal, as the
+      // Python tools read it (0x10 is refused there)
+      if (!osmag::tools::finiteNumber(text, &max_mb) || !(max_mb > 0.0) || max_mb > 1e6)
       {
         std::fprintf(stderr, "osmag_dump: error: --max-mb must be a number in (0, 1e6] MB, got '%s'\n", text);
         return 2;

@@ -47,7 +47,7 @@ def test_python_align_pairs_must_be_finite():
 
 
 @needs_cpp
-@pytest.mark.parametrize("value", ["inf", "1e30", "-1", "nan", "x"])
+@pytest.mark.parametrize("value", ["inf", "1e30", "-1", "nan", "x", "0x10"])   # 0x10: strtod's hexadecimal
 def test_cpp_dump_max_mb(value):
     rc, _, err = _run([DUMP, "--max-mb", value, DEMO_MAP])
     assert rc == 2 and err == "osmag_dump: error: --max-mb must be a number in (0, 1e6] MB, got '%s'\n" % value
