@@ -115,6 +115,26 @@ def test_nul_after_root_is_refused_by_both(tmp_path):
         assert r.returncode == 1 and "%s:%d: not well-formed XML" % (p, ei.value.line) in r.stderr.decode()
 
 
+def test_a_nul_is_the_error_before_bad_utf8_in_both(tmp_path):
+    # before: C++ checked the UTF-8 first ("not proper UTF-8", line 11), Python the NUL ("invalid character value
+    # 0x0", line 13): the same file, two errors
+    src = os.path.join(REPO, "test", "data", "maps", "two_rooms.osm")
+    with open(src, "rb") as f:
+        data = f.read()
+    lines = data.split(b"\n")
+    lines[3] = lines[3] + b"<!-- \xff -->"
+    data = b"\n".join(lines) + b"\0\n"
+    p = tmp_path / "nul_utf8.osm"
+    p.write_bytes(data)
+    with pytest.raises(MapError) as ei:
+        load_map(str(p))
+    assert str(ei.value).endswith("not well-formed XML: invalid character value 0x0") and ei.value.line == data.count(
+        b"\n")
+    if DUMP is not None:
+        r = subprocess.run([DUMP, str(p)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30)
+        assert r.returncode == 1 and r.stderr.decode() == "osmag_dump: error: %s\n" % ei.value
+
+
 # ---------------------------------------------------------------------------------------------------- warnings
 def test_self_intersection_rule():
     from osmag_llm.map.checks import self_intersects

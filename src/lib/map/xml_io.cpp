@@ -232,6 +232,13 @@ XmlDoc parseXml(const std::string& input, const std::string& path)
   if (input.size() >= 2 && (input[0] == '\0' || input[1] == '\0'))
     throw MapError(std::string(kNotWellFormed) + "UTF-16/UTF-32 input is not supported (the C++ model reads "
                    "UTF-8, US-ASCII, ISO-8859-1 and windows-1252)", path, 1);
+  if (const void* nul = std::memchr(input.data(), '\0', input.size()))
+  {
+    // before the encoding and the UTF-8 check, as xml_io.py's _refuse_nul: the same error at the same line
+    const size_t at = static_cast<size_t>(static_cast<const char*>(nul) - input.data());
+    throw MapError(std::string(kNotWellFormed) + "invalid character value 0x0", path,
+                   1 + static_cast<int>(std::count(input.begin(), input.begin() + static_cast<long>(at), '\n')));
+  }
   if (input.compare(0, 3, "\xEF\xBB\xBF") == 0)
     start = 3;
   size_t body = start;
