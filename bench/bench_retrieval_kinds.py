@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Issue #12's retrieval figures on generated benchmarks (``osmag benchmark make`` directories) and the demo map:
 per query kind the right room first; for viewpoint-only queries the first node within 3 m of a goal (same level);
-for never-mapped objects the right room *type* first.
+for never-mapped objects the right room *type* first: the type of a room the object was placed in, and (second
+figure) any type whose ``unmapped`` list in the generator's tables holds the object (``electric fan``: office and
+open office; the generator places it in one of them).
 
     OPENBLAS_NUM_THREADS=1 .ws/venv/bin/python bench/bench_retrieval_kinds.py DIR [DIR ...] [--json]
 
@@ -19,6 +21,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(REPO, "src"))
 
+from osmag_llm.benchmark.tables import ROOM_TYPES  # noqa: E402  (the generator's tables: the truth's side)
 from osmag_llm.map import load_map  # noqa: E402
 from osmag_llm.retrieval import RetrievalConfig, Retriever  # noqa: E402
 
@@ -54,7 +57,7 @@ def run(d, cache_dir):
         k = q["kind"]
         ok_names = {r["name"] for r in q["rooms"]}
         first = res.nodes[0] if res.nodes else None
-        row = by.setdefault(k, {"n": 0, "room": 0, "node3m": 0, "node_n": 0, "type": 0})
+        row = by.setdefault(k, {"n": 0, "room": 0, "node3m": 0, "node_n": 0, "type": 0, "type_listed": 0})
         row["n"] += 1
         row["room"] += int(first is not None and first.room_name in ok_names)
         if k == "viewpoint_only" and first is not None:
@@ -65,7 +68,9 @@ def run(d, cache_dir):
                                          and math.hypot(g["x"] - first.x, g["y"] - first.y) <= 3.0 for g in goals))
         if k == "unmapped" and first is not None:
             want = {rtype.get(r["name"]) for r in q["rooms"]} - {None}
+            listed = want | {t for t, spec in ROOM_TYPES.items() if q.get("object") in spec.get("unmapped", ())}
             row["type"] += int(rtype.get(first.room_name) in want)
+            row["type_listed"] += int(rtype.get(first.room_name) in listed)
     return by
 
 
@@ -81,15 +86,16 @@ def main():
     if a.json:
         print(json.dumps(out, indent=1))
         return 0
-    print("| benchmark | static | constrained | viewpoint-only room / node ≤ 3 m | unmapped room / type |")
+    print("| benchmark | static | constrained | viewpoint-only room / node ≤ 3 m | unmapped room / type (placed / "
+          "listed) |")
     print("|---|---|---|---|---|")
     for d, by in out.items():
         def f(k, key="room", n="n"):
             r = by.get(k)
             return "%d/%d" % (r[key], r[n]) if r else "–"
-        print("| %s | %s | %s | %s / %s | %s / %s |" % (os.path.basename(d.rstrip("/")), f("static"),
+        print("| %s | %s | %s | %s / %s | %s / %s / %s |" % (os.path.basename(d.rstrip("/")), f("static"),
               f("constrained"), f("viewpoint_only"), f("viewpoint_only", "node3m", "node_n"), f("unmapped"),
-              f("unmapped", "type")))
+              f("unmapped", "type"), f("unmapped", "type_listed")))
     return 0
 
 
