@@ -1,6 +1,7 @@
 // The command-line tools' check of the files they are about to write (osmag_render, osmag_plan), before any work:
-// an output may not be one of the tool's inputs (the same file, also through a link), not a directory, and not the
-// same file as another output of the same run. Each problem is one line naming the option and the path.
+// an output may not be one of the tool's inputs (the same file, also through a link), not a directory nor in a
+// missing one, not the same file as another output of the same run, and may be asked to end in an extension. Each
+// problem is one line naming the option and the path.
 #ifndef OSMAG_LLM_TOOLS_TOOL_OUTPUTS_H
 #define OSMAG_LLM_TOOLS_TOOL_OUTPUTS_H
 
