@@ -43,6 +43,8 @@ def test_level_normalised_to_string():
     (dict(GOOD, rooms=[]), "field 'rooms': must be a non-empty list"),
     (dict(GOOD, rooms=["kitchen", ""]), "field 'rooms': every room must be a non-empty string"),
     (dict(GOOD, rooms=["kitchen", "kitchen"]), "field 'rooms': repeated room name"),
+    (dict(GOOD, query="mug \ud800"), "field 'query': 'mug \\ud800' holds '\\ud800', not a character"),
+    (dict(GOOD, rooms=[{"name": "k\udcff", "level": "1"}]), "field 'rooms': 'k\\udcff' holds"),
     (dict(GOOD, level=["1"]), "field 'level': must be a string"),
     (dict(GOOD, level=True), "field 'level': must be a string"),
     (dict(GOOD, level=""), "field 'level': empty"),

@@ -59,7 +59,8 @@ def test_unaccepted_preposition_stays_in_object():
     assert "microwave" in p.object
 
 
-@pytest.mark.parametrize("q", ["", "   ", "\x00", "?!", None, 42, "x" * 501])
+@pytest.mark.parametrize("q", ["", "   ", "\x00", "?!", None, 42, "x" * 501,
+                               "mug \ud800", b"mug \xff".decode("utf-8", "surrogateescape")])   # not UTF-8
 def test_bad_queries(q):
     with pytest.raises(BadQuery):
         parse_query(q)

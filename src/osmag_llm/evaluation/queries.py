@@ -81,6 +81,31 @@ def _nonempty_str(v: Any) -> bool:
     return isinstance(v, str) and bool(v.strip())
 
 
+def _strings(v: Any):
+    """Every string in a field's value (a string, or lists / room objects of them)."""
+    if isinstance(v, str):
+        yield v
+    elif isinstance(v, list):
+        for x in v:
+            for t in _strings(x):
+                yield t
+    elif isinstance(v, dict):
+        for x in v.values():
+            for t in _strings(x):
+                yield t
+
+
+def _check_text(w: str, e: dict) -> None:
+    """Every text of the entry encodes as UTF-8 (JSON's "\\ud800" decodes to a lone surrogate, which does not)."""
+    for key, v in e.items():
+        for t in _strings(v):
+            try:
+                t.encode("utf-8")
+            except UnicodeEncodeError as err:
+                raise QueryFileError("%s: field %r: %r holds %r, not a character (a lone surrogate)"
+                                     % (w, key, t, t[err.start]))
+
+
 def parse_queries(data: Any, source: str = "<queries>") -> List[Query]:
     """Validate already-parsed JSON ``data`` (a list of entries) and return the queries in file order."""
     if not isinstance(data, list):
@@ -95,6 +120,7 @@ def parse_queries(data: Any, source: str = "<queries>") -> List[Query]:
         for key in e:
             if key not in _FIELDS:
                 raise QueryFileError("%s: field %r: unknown field (allowed: %s)" % (w, key, ", ".join(_FIELDS)))
+        _check_text(w, e)
         for key in ("query", "kind", "object", "rooms"):
             if key not in e:
                 raise QueryFileError("%s: field %r: missing" % (w, key))

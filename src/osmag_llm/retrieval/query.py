@@ -122,6 +122,10 @@ def normalise(query: str) -> str:
     q = " ".join(query.replace("\x00", " ").split())
     if not q:
         raise BadQuery("the query is empty")
+    try:
+        q.encode("utf-8")
+    except UnicodeEncodeError as e:     # a lone surrogate: bytes that were not UTF-8 (a shell argument), or "\ud800"
+        raise BadQuery("the query is not valid text: character %d is %r (not UTF-8)" % (e.start, q[e.start]))
     if len(q) > MAX_QUERY_CHARS:
         raise BadQuery("the query is %d characters long (limit %d)" % (len(q), MAX_QUERY_CHARS))
     if not re.search(r"\w", q):
