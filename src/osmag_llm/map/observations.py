@@ -33,7 +33,7 @@ from .errors import MapError
 from .geo import LocalTangentPlane
 from .geometry import boundary_distance
 from .levels import on_level
-from .xml_io import parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
+from .xml_io import directory_lock, parse_osm_bytes, read_osm_file, tree_to_bytes, write_atomic
 
 LAST_SEEN = 'semantic_osmAG:last_seen'
 LAST_MISSED = 'semantic_osmAG:last_missed'
@@ -420,21 +420,22 @@ class Observations(object):
         if not self.dirty:
             return ''
         try:
-            cur = ''
-            if os.path.exists(self.path):
-                with open(self.path, 'rb') as f:
-                    cur = hashlib.sha256(f.read()).hexdigest()
-            if cur != self.read_hash:
-                return 'observations file %s changed since it was read: not overwritten' % self.path
-            data = tree_to_bytes(self.tree)
-            # never write what cannot be read back, or what the map does not load with (a sighting far outside it)
-            merged = _merged(self.map_path, parse_osm_bytes(data, self.path), data, self.path)
             d = os.path.dirname(os.path.abspath(self.path))
             if not os.path.isdir(d):
                 os.makedirs(d)
-            if os.path.exists(self.path):
-                _keep_revision(self.path)
-            write_atomic(os.path.realpath(self.path), data)     # a symlinked file: its target, the link stays
+            with directory_lock(history_dir(self.path)):        # writers take turns: compare, keep, replace
+                cur = ''
+                if os.path.exists(self.path):
+                    with open(self.path, 'rb') as f:
+                        cur = hashlib.sha256(f.read()).hexdigest()
+                if cur != self.read_hash:
+                    return 'observations file %s changed since it was read: not overwritten' % self.path
+                data = tree_to_bytes(self.tree)
+                # never write what cannot be read back, or what the map does not load with (a far sighting)
+                merged = _merged(self.map_path, parse_osm_bytes(data, self.path), data, self.path)
+                if os.path.exists(self.path):
+                    _keep_revision(self.path)
+                write_atomic(os.path.realpath(self.path), data)     # a symlinked file: its target, the link stays
         except MapError as exc:
             return 'observations not written to %s: the map would not load with them: %s' % (self.path, exc)
         except OSError as exc:
@@ -518,7 +519,7 @@ def revisions(obs_path: str) -> List[Tuple[int, str]]:
         return []
     out = []
     for name in os.listdir(d):
-        m = re.match(r'^(\d{4,9})\.osm$', name)
+        m = re.match(r'^(\d{4,})\.osm$', name)
         if m and os.path.isfile(os.path.join(d, name)):
             out.append((int(m.group(1)), os.path.join(d, name)))
     return sorted(out)
@@ -543,6 +544,13 @@ def revert(obs_path: str, n: int, map_path: str = '') -> str:
     or when the map would not load with the revision (it may predate the map)."""
     if map_path and os.path.realpath(obs_path) == os.path.realpath(map_path):
         raise ValueError('the observations file must not be the map itself: %s' % obs_path)
+    if not os.path.isdir(history_dir(obs_path)):
+        raise ValueError('no revision %d of %s (have: none)' % (n, obs_path))
+    with directory_lock(history_dir(obs_path)):          # as Observations.write: one writer at a time
+        return _revert_locked(obs_path, n, map_path)
+
+
+def _revert_locked(obs_path: str, n: int, map_path: str) -> str:
     revs = dict(revisions(obs_path))
     if n not in revs:
         raise ValueError('no revision %d of %s (have: %s)' % (n, obs_path, ', '.join(str(k) for k in sorted(revs))

@@ -3,6 +3,8 @@
 The parser never resolves entities, never loads a DTD and never touches the network; a document with a DOCTYPE
 that declares entities is refused (billion laughs).  Files over ``max_bytes`` are refused before reading.
 """
+import contextlib
+import fcntl
 import os
 import stat
 import tempfile
@@ -161,6 +163,19 @@ def output_problem(path: str) -> Optional[str]:
     if not os.access(parent, os.W_OK | os.X_OK):
         return "cannot write in %s" % parent
     return None
+
+
+@contextlib.contextmanager
+def directory_lock(path: str):
+    """Holds an exclusive advisory lock (flock) on directory ``path`` (made when missing) for the block: the
+    writers of one file that read, compare and replace it take turns, so none overwrites another's update."""
+    os.makedirs(path, exist_ok=True)
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)        # the lock goes with the descriptor
 
 
 def write_atomic(path: str, data: bytes, mode_from: Optional[str] = None) -> None:
