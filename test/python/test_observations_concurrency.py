@@ -38,3 +38,18 @@ def test_writers_at_once_lose_no_update_and_no_revision(tmp_path):
     merged = O.load_map_with_observations(mp, op)
     assert int(merged.semantic_nodes[KETTLE].tags[O.MISSED_COUNT]) == landed >= 15
     assert [n for n, _ in O.revisions(op)] == list(range(1, landed))       # one per replaced version, none twice
+
+
+def test_revisions_past_nine_digits_are_listed_and_not_overwritten(tmp_path):
+    mp = str(tmp_path / 'demo.osm')
+    shutil.copy(DEMO, mp)
+    op = str(tmp_path / 'demo.observations.osm')
+    ob = O.Observations(mp, op)
+    ob.missed(KETTLE)
+    assert ob.write() == ''
+    os.makedirs(O.history_dir(op), exist_ok=True)
+    shutil.copy(op, os.path.join(O.history_dir(op), '999999999.osm'))
+    for _ in range(2):
+        ob.missed(KETTLE)
+        assert ob.write() == ''
+    assert [n for n, _ in O.revisions(op)] == [999999999, 1000000000, 1000000001]
