@@ -95,7 +95,8 @@ def records_from_tree(tree) -> Records:
 
 # The start tag of a <node> or <way>, to its closing ">" (attribute values may hold ">"; never "<"), as a group: a
 # split keeps the tags.
-_START_TAG = re.compile(rb"(<(?:node|way)(?=[\s/>])[^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>)")
+_TAG_TO_END = rb"[^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>"   # a start tag's rest, to its closing ">"
+_START_TAG = re.compile(rb"(<(?:node|way)(?=[\s/>])" + _TAG_TO_END + rb")")
 _DECL = re.compile(rb"^(?:\xef\xbb\xbf)?<\?xml[^>]*?\?>")
 _DECL_ENCODING = re.compile(rb"encoding\s*=\s*[\"']([^\"']*)[\"']")
 _ASCII_SAFE = (b"utf-8", b"utf8", b"us-ascii", b"ascii")
@@ -210,7 +211,7 @@ def _root_line(data: bytes) -> int:
 
 # Any start tag, to its closing ">" (as _START_TAG): streamable input holds nothing else that starts with "<" and a
 # name character (no comment, CDATA, PI or DOCTYPE after the declaration, "<" never unescaped in a value).
-_ANY_START_TAG = re.compile(rb"<[A-Za-z_:\x80-\xff][^>\"']*(?:(?:\"[^\"]*\"|'[^']*')[^>\"']*)*>")
+_ANY_START_TAG = re.compile(rb"<[A-Za-z_:\x80-\xff]" + _TAG_TO_END)
 
 
 def _nd_line_reader(data: bytes, path: str) -> Callable[[int, int], Optional[int]]:
