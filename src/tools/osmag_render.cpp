@@ -16,6 +16,7 @@
 #include "osmag_llm/rasterizer.h"
 #include "osmag_llm/render/grid_io.h"
 #include "osmag_llm/render/render_map.h"
+#include "tool_flags.h"
 #include "tool_outputs.h"
 
 namespace
@@ -74,9 +75,8 @@ double msSince(std::chrono::steady_clock::time_point t0)
 // A finite number in [lo, hi] (lo excluded when open_lo): one line naming the flag, the range and the value.
 double toDouble(const std::string& opt, const std::string& v, double lo, double hi, bool open_lo = false)
 {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0')
+  double d = 0.0;
+  if (!osmag::tools::decimalNumber(v, &d))
     flagError(opt + " needs a number, got '" + v + "'");
   if (!std::isfinite(d) || d < lo || (open_lo && d == lo) || d > hi)
   {

@@ -1,4 +1,4 @@
-// Numeric flags of the command-line tools (osmag_plan, osmag_dump): a finite number and its range, each tool
+// Numeric flags of the command-line tools (osmag_render, osmag_plan, osmag_dump): a finite number and its range, each tool
 // wording its own one-line error around these.
 #ifndef OSMAG_LLM_TOOLS_TOOL_FLAGS_H
 #define OSMAG_LLM_TOOLS_TOOL_FLAGS_H
@@ -13,14 +13,23 @@ namespace osmag
 namespace tools
 {
 
-/// `v` is a decimal number (what Python's float() reads, without '_': no hexadecimal, which strtod also takes)
-/// that strtod reads to the end, and finite: *out, true.
-inline bool finiteNumber(const std::string& v, double* out)
+/// `v` is a decimal number strtod reads to the end (what Python's float() reads, without '_'; no hexadecimal,
+/// which strtod also takes; inf and nan are numbers here): *out, true.
+inline bool decimalNumber(const std::string& v, double* out)
 {
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end == v.c_str() || *end != '\0' || !std::isfinite(d) ||
-      v.find_first_of("xX") != std::string::npos)
+  if (v.empty() || end == v.c_str() || *end != '\0' || v.find_first_of("xX") != std::string::npos)
+    return false;
+  *out = d;
+  return true;
+}
+
+/// decimalNumber, and finite.
+inline bool finiteNumber(const std::string& v, double* out)
+{
+  double d = 0.0;
+  if (!decimalNumber(v, &d) || !std::isfinite(d))
     return false;
   *out = d;
   return true;

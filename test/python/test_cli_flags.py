@@ -66,6 +66,13 @@ def test_cpp_render_flags(flag, value):
 
 
 @needs_cpp
+def test_cpp_render_reads_decimals_only():
+    """strtod also reads hexadecimal ('0x1' = 1): refused, as the Python tools and osmag_dump refuse it."""
+    rc, _, err = _run([RENDER, DEMO_MAP, "--level", "1", "--no-write", "--resolution", "0x1"])
+    assert rc == 2 and err == "osmag render: error: --resolution needs a number, got '0x1'\n", err
+
+
+@needs_cpp
 def test_cpp_render_accepts_good_flags():
     rc, out, err = _run([RENDER, DEMO_MAP, "--level", "1", "--no-write", "--wall-thickness", "0", "--padding", "0",
                          "--max-cells", "4000000"])
