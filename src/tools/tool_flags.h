@@ -1,5 +1,5 @@
-// Numeric flags of the command-line tools (osmag_render, osmag_plan, osmag_dump): a finite number and its range, each tool
-// wording its own one-line error around these.
+// Numeric flags of the command-line tools (osmag_render, osmag_plan, osmag_dump): a decimal number, finite, and
+// its range, each tool wording its own one-line error around these.
 #ifndef OSMAG_LLM_TOOLS_TOOL_FLAGS_H
 #define OSMAG_LLM_TOOLS_TOOL_FLAGS_H
 
